@@ -1,0 +1,6 @@
+//! Explicit MPS (Moving Particle Semi-implicit) simulation of water turning a water wheel,
+//! on one wgpu device, rendered off-screen as point sprites.
+
+pub mod gpu;
+pub mod particle;
+pub mod scenario;

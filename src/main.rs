@@ -1,0 +1,4 @@
+fn main() {
+    let gpu = mps_wheel::gpu::Gpu::new().unwrap();
+    println!("{}", gpu.describe());
+}

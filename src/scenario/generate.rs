@@ -1,0 +1,205 @@
+//! Particle generation: tank walls, water blocks and the wheel, on a simple cubic lattice.
+
+use super::{Axis, Scenario, WheelShape};
+use crate::particle::Kind;
+use glam::DVec3;
+use std::f64::consts::TAU;
+
+/// The rigid wheel: its axle, state and the rest positions of its particles (seed sec. 4).
+#[derive(Debug, Clone, PartialEq)]
+pub struct WheelBody {
+    /// A point on the axle.
+    pub centre: DVec3,
+    /// Unit vector along the axle.
+    pub axis: DVec3,
+    pub angle: f64,
+    pub omega: f64,
+    pub fixed: bool,
+    /// Mass of one wheel particle, density * l0^3.
+    pub particle_mass: f64,
+    /// I = sum m r^2 about the axle (eq. 11).
+    pub inertia: f64,
+    /// Offsets of the wheel's particles from `centre` at angle 0, in particle order.
+    pub rest: Vec<DVec3>,
+    /// Index of the first wheel particle in the particle arrays.
+    pub first: usize,
+}
+
+impl WheelBody {
+    /// The offset of rest position `r` turned by `angle` about the axle (Rodrigues).
+    pub fn rotate(&self, r: DVec3, angle: f64) -> DVec3 {
+        let (s, c) = angle.sin_cos();
+        let k = self.axis;
+        r * c + k.cross(r) * s + k * k.dot(r) * (1.0 - c)
+    }
+}
+
+/// Every particle of a scenario at time zero. Order: fluid, wheel, wall.
+#[derive(Debug, Clone)]
+pub struct InitialState {
+    pub spacing: f64,
+    pub position: Vec<DVec3>,
+    pub velocity: Vec<DVec3>,
+    pub kind: Vec<Kind>,
+    pub wheel: Option<WheelBody>,
+    /// Particles outside [domain_min, domain_max] have escaped and become inactive.
+    pub domain_min: DVec3,
+    pub domain_max: DVec3,
+    /// The tank's inner size after rounding to whole spacings.
+    pub tank_size: DVec3,
+}
+
+impl InitialState {
+    pub fn count(&self, kind: Kind) -> usize {
+        self.kind.iter().filter(|&&k| k == kind).count()
+    }
+
+    pub fn build(s: &Scenario) -> InitialState {
+        let l0 = s.particles.spacing;
+        let n: [i64; 3] = s.tank.size.map(|x| (x / l0).round().max(1.0) as i64);
+        let tank_size = DVec3::new(n[0] as f64, n[1] as f64, n[2] as f64) * l0;
+        let site = |i: i64, j: i64, k: i64| {
+            DVec3::new(i as f64 + 0.5, j as f64 + 0.5, k as f64 + 0.5) * l0
+        };
+
+        let (wheel_rest, wheel) = match &s.wheel {
+            Some(spec) => {
+                let rest = wheel_particles(spec, l0);
+                let axis = unit(spec.axis());
+                let centre = DVec3::from(spec.centre);
+                let particle_mass = spec.density * l0.powi(3);
+                let inertia = rest
+                    .iter()
+                    .map(|r| particle_mass * (*r - axis * axis.dot(*r)).length_squared())
+                    .sum();
+                let body = WheelBody {
+                    centre,
+                    axis,
+                    angle: 0.0,
+                    omega: spec.omega,
+                    fixed: spec.fixed,
+                    particle_mass,
+                    inertia,
+                    rest: rest.clone(),
+                    first: 0,
+                };
+                (rest.into_iter().map(|r| r + centre).collect(), Some(body))
+            }
+            None => (Vec::new(), None),
+        };
+
+        let mut position = Vec::new();
+        let mut velocity = Vec::new();
+        let mut kind = Vec::new();
+        let clearance2 = (0.9 * l0).powi(2);
+        for k in 0..n[2] {
+            for j in 0..n[1] {
+                for i in 0..n[0] {
+                    let p = site(i, j, k);
+                    let Some(block) = s
+                        .water
+                        .iter()
+                        .find(|b| (0..3).all(|a| p[a] >= b.min[a] && p[a] <= b.max[a]))
+                    else {
+                        continue;
+                    };
+                    if wheel_rest
+                        .iter()
+                        .any(|w| w.distance_squared(p) < clearance2)
+                    {
+                        continue;
+                    }
+                    position.push(p);
+                    velocity.push(DVec3::from(block.velocity));
+                    kind.push(Kind::Fluid);
+                }
+            }
+        }
+        let wheel = wheel.map(|mut body| {
+            body.first = position.len();
+            for &p in &wheel_rest {
+                position.push(p);
+                velocity.push(body.axis.cross(p - body.centre) * body.omega);
+                kind.push(Kind::Wheel);
+            }
+            body
+        });
+        let layers = s.tank.wall_layers as i64;
+        for k in -layers..n[2] + layers {
+            for j in -layers..n[1] {
+                for i in -layers..n[0] + layers {
+                    let inside = (0..n[0]).contains(&i) && j >= 0 && (0..n[2]).contains(&k);
+                    if !inside {
+                        position.push(site(i, j, k));
+                        velocity.push(DVec3::ZERO);
+                        kind.push(Kind::Wall);
+                    }
+                }
+            }
+        }
+        let outer = layers as f64 * l0;
+        let headroom = s.tank.headroom.unwrap_or(0.5 * tank_size.y);
+        InitialState {
+            spacing: l0,
+            position,
+            velocity,
+            kind,
+            wheel,
+            domain_min: DVec3::splat(-outer - l0),
+            domain_max: tank_size + DVec3::new(outer + l0, headroom, outer + l0),
+            tank_size,
+        }
+    }
+}
+
+fn unit(axis: Axis) -> DVec3 {
+    let mut v = DVec3::ZERO;
+    v[axis.index()] = 1.0;
+    v
+}
+
+/// Two unit vectors spanning the plane normal to the axle, with e1 x e2 = axle.
+fn plane_basis(axis: Axis) -> (DVec3, DVec3) {
+    match axis {
+        Axis::X => (DVec3::Y, DVec3::Z),
+        Axis::Y => (DVec3::Z, DVec3::X),
+        Axis::Z => (DVec3::X, DVec3::Y),
+    }
+}
+
+/// Rest offsets of the wheel's particles from its centre: one row of particles per blade
+/// (radially from the axle to the tip), `blade_width` along the axle and `blade_thickness`
+/// across; the rows meet at the axle, which is the axis of rotation (seed sec. 4).
+fn wheel_particles(spec: &super::WheelSpec, l0: f64) -> Vec<DVec3> {
+    let axis = unit(spec.axis());
+    let (e1, e2) = plane_basis(spec.axis());
+    let phase = match spec.shape {
+        WheelShape::Cross => 0.0,
+        WheelShape::X => TAU / (2.0 * spec.blades as f64),
+    };
+    let radial_count = (spec.radius / l0).round() as i64;
+    let centred = |i: u32, count: u32| (i as f64 - 0.5 * (count as f64 - 1.0)) * l0;
+    let mut offsets: Vec<DVec3> = Vec::new();
+    for blade in 0..spec.blades {
+        let theta = phase + TAU * blade as f64 / spec.blades as f64;
+        let radial = e1 * theta.cos() + e2 * theta.sin();
+        let across = axis.cross(radial);
+        for k in 0..=radial_count {
+            for t in 0..spec.blade_thickness {
+                for w in 0..spec.blade_width {
+                    let p = radial * (k as f64 * l0)
+                        + across * centred(t, spec.blade_thickness)
+                        + axis * centred(w, spec.blade_width);
+                    // Blades overlap near the axle: keep one particle per site.
+                    if offsets
+                        .iter()
+                        .all(|q| q.distance_squared(p) > 0.25 * l0 * l0)
+                    {
+                        offsets.push(p);
+                    }
+                }
+            }
+        }
+    }
+    offsets
+}

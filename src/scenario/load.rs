@@ -1,0 +1,534 @@
+//! Reading a scenario: the TOML file, `--set` overrides, and checks whose errors name the
+//! file, the line and the fix.
+
+use super::Scenario;
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// Where a scenario's text came from, kept for error messages and key lookups.
+#[derive(Debug, Clone)]
+pub struct Source {
+    pub path: PathBuf,
+    pub text: String,
+    /// `--set KEY=VALUE` overrides, in order.
+    pub overrides: Vec<(String, String)>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScenarioError {
+    pub file: String,
+    pub line: Option<usize>,
+    /// Dotted key the error is about, where there is one.
+    pub key: Option<String>,
+    pub message: String,
+    pub fix: String,
+}
+
+impl fmt::Display for ScenarioError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.file)?;
+        if let Some(line) = self.line {
+            write!(f, ", line {line}")?;
+        }
+        if let Some(key) = &self.key {
+            write!(f, " ({key})")?;
+        }
+        write!(f, ": {}", self.message)?;
+        if !self.fix.is_empty() {
+            write!(f, ". Fix: {}", self.fix)?;
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for ScenarioError {}
+
+/// Resolve `--scenario NAME_OR_PATH`: a path if it names a file, else `scenarios/NAME.toml`.
+pub fn resolve_path(name_or_path: &str) -> PathBuf {
+    let direct = PathBuf::from(name_or_path);
+    if direct.extension().is_some() || direct.components().count() > 1 {
+        return direct;
+    }
+    Path::new("scenarios").join(format!("{name_or_path}.toml"))
+}
+
+/// Read, override and check a scenario.
+pub fn load(
+    name_or_path: &str,
+    overrides: &[(String, String)],
+) -> Result<(Scenario, Source), ScenarioError> {
+    let path = resolve_path(name_or_path);
+    let file = path.display().to_string();
+    let plain = |message: String, fix: &str| ScenarioError {
+        file: file.clone(),
+        line: None,
+        key: None,
+        message,
+        fix: fix.to_string(),
+    };
+    if path.is_dir() {
+        return Err(plain(
+            "is a directory, not a scenario file".into(),
+            "name a .toml file, or a name from scenarios/",
+        ));
+    }
+    let text = std::fs::read_to_string(&path).map_err(|e| {
+        let fix = format!(
+            "check the path; shipped scenarios are {}",
+            shipped_names().join(", ")
+        );
+        plain(format!("cannot read the scenario file: {e}"), &fix)
+    })?;
+    let source = Source {
+        path,
+        text,
+        overrides: overrides.to_vec(),
+    };
+    let scenario = parse(&source)?;
+    Ok((scenario, source))
+}
+
+/// The scenario names under `scenarios/`.
+pub fn shipped_names() -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir("scenarios")
+        .into_iter()
+        .flatten()
+        .flatten()
+        .filter_map(|e| {
+            let p = e.path();
+            (p.extension()? == "toml").then(|| p.file_stem()?.to_str().map(str::to_string))?
+        })
+        .collect();
+    names.sort();
+    names
+}
+
+/// Parse, apply overrides and validate the text of a source.
+pub fn parse(source: &Source) -> Result<Scenario, ScenarioError> {
+    let file = source.path.display().to_string();
+    if source.text.trim().is_empty() {
+        return Err(ScenarioError {
+            file,
+            line: None,
+            key: None,
+            message: "the file is empty".into(),
+            fix: "start from one of the shipped scenarios in scenarios/".into(),
+        });
+    }
+    let mut table: toml::Table = toml::from_str(&source.text).map_err(|e| {
+        let line = e.span().map(|s| line_of_offset(&source.text, s.start));
+        ScenarioError {
+            file: file.clone(),
+            line,
+            key: None,
+            message: format!("not valid TOML: {}", e.message()),
+            fix: "correct the syntax at that line".into(),
+        }
+    })?;
+    for (key, value) in &source.overrides {
+        apply_override(&mut table, key, value).map_err(|message| ScenarioError {
+            file: format!("--set {key}={value}"),
+            line: None,
+            key: Some(key.clone()),
+            message,
+            fix: "use a dotted key of the scenario file, e.g. --set particles.spacing=0.015".into(),
+        })?;
+    }
+    let error_at = |key: String, message: String, fix: String| {
+        let from_override = source
+            .overrides
+            .iter()
+            .rev()
+            .find(|(k, _)| key == *k || key.starts_with(&format!("{k}.")));
+        match from_override {
+            Some((k, v)) => ScenarioError {
+                file: format!("--set {k}={v}"),
+                line: None,
+                key: Some(key),
+                message,
+                fix,
+            },
+            None => ScenarioError {
+                file: file.clone(),
+                line: locate_key(&source.text, &key),
+                key: Some(key),
+                message,
+                fix,
+            },
+        }
+    };
+    if let Some(key) = first_non_finite(&table, "") {
+        return Err(error_at(
+            key,
+            "a value is NaN or infinite".into(),
+            "give a finite number".into(),
+        ));
+    }
+    let scenario: Scenario =
+        serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
+            let key = e.path().to_string().replace('[', ".").replace(']', "");
+            let message = e.inner().message().to_string();
+            error_at(key, message, "see the scenario format in README.md".into())
+        })?;
+    validate(&scenario).map_err(|(key, message, fix)| error_at(key.into(), message, fix))?;
+    Ok(scenario)
+}
+
+fn line_of_offset(text: &str, offset: usize) -> usize {
+    text[..offset.min(text.len())].matches('\n').count() + 1
+}
+
+/// Set a dotted key (`wheel.radius`, `water.0.min`) to a TOML value; a value that does not
+/// parse as TOML is taken as a string.
+fn apply_override(table: &mut toml::Table, key: &str, value: &str) -> Result<(), String> {
+    let parsed: toml::Value = toml::from_str::<toml::Table>(&format!("v = {value}"))
+        .ok()
+        .and_then(|mut t| t.remove("v"))
+        .unwrap_or_else(|| toml::Value::String(value.to_string()));
+    let parts: Vec<&str> = key.split('.').collect();
+    if parts.iter().any(|p| p.is_empty()) {
+        return Err(format!("`{key}` is not a dotted key"));
+    }
+    let (last, path) = parts.split_last().expect("split gives at least one part");
+    let mut node = table;
+    for (depth, part) in path.iter().enumerate() {
+        let here = parts[..=depth].join(".");
+        let entry = node
+            .entry(part.to_string())
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        node = match entry {
+            toml::Value::Table(t) => t,
+            _ => return Err(format!("`{here}` is a value or a list, not a table")),
+        };
+    }
+    node.insert(last.to_string(), parsed);
+    Ok(())
+}
+
+/// The first float in the table that is NaN or infinite, as a dotted key.
+fn first_non_finite(table: &toml::Table, prefix: &str) -> Option<String> {
+    fn visit(value: &toml::Value, key: String) -> Option<String> {
+        match value {
+            toml::Value::Float(f) if !f.is_finite() => Some(key),
+            toml::Value::Table(t) => first_non_finite(t, &key),
+            toml::Value::Array(items) => items
+                .iter()
+                .enumerate()
+                .find_map(|(i, v)| visit(v, format!("{key}.{i}"))),
+            _ => None,
+        }
+    }
+    table.iter().find_map(|(k, v)| {
+        let key = if prefix.is_empty() {
+            k.clone()
+        } else {
+            format!("{prefix}.{k}")
+        };
+        visit(v, key)
+    })
+}
+
+/// The line (1-based) on which a dotted key is set; else the line of the closest enclosing
+/// table header. Array-of-table entries are numbered: `water.1.min`.
+pub fn locate_key(text: &str, key: &str) -> Option<usize> {
+    let wanted: Vec<&str> = key.split('.').collect();
+    let mut header: Vec<String> = Vec::new();
+    let mut array_counts: std::collections::HashMap<String, usize> = Default::default();
+    let mut best: Option<(usize, usize)> = None; // (matched depth, line)
+    for (number, raw) in text.lines().enumerate() {
+        let line = raw.split('#').next().unwrap_or("").trim();
+        let full: Vec<String> =
+            if let Some(name) = line.strip_prefix("[[").and_then(|l| l.strip_suffix("]]")) {
+                let name = name.trim().to_string();
+                let count = array_counts.entry(name.clone()).or_insert(0);
+                header = name.split('.').map(|s| s.trim().to_string()).collect();
+                header.push(count.to_string());
+                *count += 1;
+                header.clone()
+            } else if let Some(name) = line.strip_prefix('[').and_then(|l| l.strip_suffix(']')) {
+                header = name.split('.').map(|s| s.trim().to_string()).collect();
+                header.clone()
+            } else if let Some((k, _)) = line.split_once('=') {
+                let mut full = header.clone();
+                full.extend(k.split('.').map(|s| s.trim().trim_matches('"').to_string()));
+                full
+            } else {
+                continue;
+            };
+        let depth = full
+            .iter()
+            .zip(&wanted)
+            .take_while(|(a, b)| a.as_str() == **b)
+            .count();
+        if depth == full.len() && best.is_none_or(|(d, _)| depth > d) {
+            best = Some((depth, number + 1));
+        }
+        if depth == wanted.len() && depth == full.len() {
+            return Some(number + 1);
+        }
+    }
+    best.map(|(_, line)| line)
+}
+
+type Invalid = (&'static str, String, String);
+
+fn check(ok: bool, key: &'static str, message: String, fix: &str) -> Result<(), Invalid> {
+    if ok {
+        Ok(())
+    } else {
+        Err((key, message, fix.to_string()))
+    }
+}
+
+/// Range checks that serde cannot express.
+fn validate(s: &Scenario) -> Result<(), Invalid> {
+    let l0 = s.particles.spacing;
+    check(
+        l0 > 0.0,
+        "particles.spacing",
+        format!("the particle spacing must be positive, got {l0}"),
+        "give the spacing in metres, e.g. 0.02",
+    )?;
+    for (i, &size) in s.tank.size.iter().enumerate() {
+        check(
+            size >= 4.0 * l0,
+            "tank.size",
+            format!("the tank's inner size {size} m along axis {i} is under 4 particle spacings"),
+            "make the tank at least 4 spacings wide along every axis",
+        )?;
+    }
+    let cells: f64 = s.tank.size.iter().map(|x| x / l0).product();
+    check(
+        cells <= 5.0e8,
+        "tank.size",
+        format!("the tank holds {cells:.3e} particle sites, more than any device can hold"),
+        "use a larger particles.spacing or a smaller tank",
+    )?;
+    check(
+        (1..=8).contains(&s.tank.wall_layers),
+        "tank.wall_layers",
+        format!("wall_layers must be 1 to 8, got {}", s.tank.wall_layers),
+        "use 3 (a full neighbourhood at re = 3.1 l0)",
+    )?;
+    if let Some(h) = s.tank.headroom {
+        check(
+            h >= 0.0,
+            "tank.headroom",
+            format!("headroom must not be negative, got {h}"),
+            "give the free height above the rim in metres",
+        )?;
+    }
+    check(
+        !s.water.is_empty() || s.wheel.is_some(),
+        "water",
+        "the scenario has neither water nor a wheel".into(),
+        "add a [[water]] block",
+    )?;
+    let tolerance = 1e-9;
+    for block in &s.water {
+        for a in 0..3 {
+            check(
+                block.min[a] < block.max[a],
+                "water",
+                format!(
+                    "a water block's min {:?} is not below its max {:?}",
+                    block.min, block.max
+                ),
+                "give min < max along every axis",
+            )?;
+            check(
+                block.min[a] >= -tolerance && block.max[a] <= s.tank.size[a] + tolerance,
+                "water",
+                format!(
+                    "a water block [{:?}, {:?}] overlaps the walls of the tank [0, {:?}]",
+                    block.min, block.max, s.tank.size
+                ),
+                "keep water blocks inside the tank's inner size",
+            )?;
+        }
+    }
+    if let Some(w) = &s.wheel {
+        check(
+            w.radius >= 2.0 * l0,
+            "wheel.radius",
+            format!(
+                "the wheel's radius must be at least 2 spacings, got {}",
+                w.radius
+            ),
+            "give the blade tip radius in metres",
+        )?;
+        check(
+            (1..=64).contains(&w.blades),
+            "wheel.blades",
+            format!("blades must be 1 to 64, got {}", w.blades),
+            "use 4 as in the seed",
+        )?;
+        check(
+            w.blade_width >= 1 && w.blade_thickness >= 1 && w.blade_thickness <= 8,
+            "wheel.blade_width",
+            "blade width must be at least 1 particle and thickness 1 to 8".into(),
+            "give them in particles",
+        )?;
+        check(
+            w.density > 0.0,
+            "wheel.density",
+            format!("the wheel's density must be positive, got {}", w.density),
+            "give it in kg/m^3",
+        )?;
+        let axis = w.axis().index();
+        for a in 0..3 {
+            let half = if a == axis {
+                0.5 * w.blade_width as f64 * l0
+            } else {
+                w.radius + 0.5 * l0
+            };
+            check(
+                w.centre[a] - half >= 0.0 && w.centre[a] + half <= s.tank.size[a] + tolerance,
+                "wheel.centre",
+                format!(
+                    "the wheel (centre {:?}, radius {}, width {} particles) reaches outside the tank [0, {:?}] along {}",
+                    w.centre, w.radius, w.blade_width, s.tank.size, ["x", "y", "z"][a]
+                ),
+                "move the centre or make the wheel smaller",
+            )?;
+        }
+    }
+    let p = &s.physics;
+    check(
+        p.density > 0.0,
+        "physics.density",
+        format!("density must be positive, got {}", p.density),
+        "use 1000 for water",
+    )?;
+    check(
+        p.sound_speed > 0.0,
+        "physics.sound_speed",
+        format!("sound_speed must be positive, got {}", p.sound_speed),
+        "use 12 as in the seed",
+    )?;
+    check(
+        p.viscosity >= 0.0,
+        "physics.viscosity",
+        format!("viscosity must not be negative, got {}", p.viscosity),
+        "use 0 (seed) or 1e-6 for water",
+    )?;
+    check(
+        p.re_gradient > 1.0 && p.re_gradient <= 5.0,
+        "physics.re_gradient",
+        format!(
+            "re_gradient must be in (1, 5] spacings, got {}",
+            p.re_gradient
+        ),
+        "use 2.1 as in the seed",
+    )?;
+    check(
+        p.re_density > 1.0 && p.re_density <= 5.0,
+        "physics.re_density",
+        format!(
+            "re_density must be in (1, 5] spacings, got {}",
+            p.re_density
+        ),
+        "use 3.1 as in the seed",
+    )?;
+    check(
+        p.collision_distance > 0.0 && p.collision_distance <= 1.0,
+        "physics.collision_distance",
+        format!(
+            "collision_distance must be in (0, 1] spacings, got {}",
+            p.collision_distance
+        ),
+        "use 0.9",
+    )?;
+    check(
+        (0.0..=1.0).contains(&p.restitution),
+        "physics.restitution",
+        format!("restitution must be in [0, 1], got {}", p.restitution),
+        "use 0.2",
+    )?;
+    let t = &s.time;
+    check(
+        t.frames >= 1,
+        "time.frames",
+        "frames must be at least 1".into(),
+        "ask for one frame or more",
+    )?;
+    check(
+        t.frame_interval > 0.0 && t.frame_interval <= 1.0,
+        "time.frame_interval",
+        format!(
+            "frame_interval must be in (0, 1] s, got {}",
+            t.frame_interval
+        ),
+        "use 1/60",
+    )?;
+    check(
+        t.courant_flow > 0.0 && t.courant_flow <= 1.0,
+        "time.courant_flow",
+        format!("courant_flow must be in (0, 1], got {}", t.courant_flow),
+        "use 0.2",
+    )?;
+    check(
+        t.courant_acoustic > 0.0 && t.courant_acoustic <= 2.0,
+        "time.courant_acoustic",
+        format!(
+            "courant_acoustic must be in (0, 2], got {}",
+            t.courant_acoustic
+        ),
+        "use 0.5",
+    )?;
+    let r = &s.render;
+    check(
+        (16..=8192).contains(&r.width) && (16..=8192).contains(&r.height),
+        "render.width",
+        format!(
+            "the image size {}x{} must be 16 to 8192 pixels each way",
+            r.width, r.height
+        ),
+        "use 1280x720",
+    )?;
+    check(
+        r.camera.fov_deg > 1.0 && r.camera.fov_deg < 170.0,
+        "render.camera.fov_deg",
+        format!(
+            "fov_deg must be between 1 and 170, got {}",
+            r.camera.fov_deg
+        ),
+        "use 35",
+    )?;
+    check(
+        r.particle_radius > 0.0 && r.particle_radius <= 4.0,
+        "render.particle_radius",
+        format!(
+            "particle_radius must be in (0, 4] spacings, got {}",
+            r.particle_radius
+        ),
+        "use 0.6",
+    )?;
+    check(
+        r.speed_scale > 0.0,
+        "render.speed_scale",
+        format!("speed_scale must be positive, got {}", r.speed_scale),
+        "use 2",
+    )?;
+    for c in [r.background, r.water_colour, r.wheel_colour, r.wall_colour] {
+        check(
+            c.iter().all(|x| (0.0..=1.0).contains(x)),
+            "render",
+            format!("colour {c:?} has a channel outside 0..1"),
+            "give sRGB channels between 0 and 1",
+        )?;
+    }
+    check(
+        (1..=240).contains(&s.video.fps),
+        "video.fps",
+        format!("fps must be 1 to 240, got {}", s.video.fps),
+        "use 30",
+    )?;
+    check(
+        s.video.crf <= 51,
+        "video.crf",
+        format!("crf must be 0 to 51, got {}", s.video.crf),
+        "use 20",
+    )?;
+    Ok(())
+}

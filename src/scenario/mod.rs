@@ -1,0 +1,298 @@
+//! The scenario file: tank, water, wheel, physics, time, render and video settings.
+//!
+//! Every length given "in l0" is a multiple of the particle spacing `particles.spacing`.
+//! Defaults are the seed's (`../shared/seed`, see `docs/METHOD.md`).
+
+mod generate;
+mod load;
+
+pub use generate::{InitialState, WheelBody};
+pub use load::{load, locate_key, ScenarioError, Source};
+
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    pub particles: Particles,
+    pub tank: Tank,
+    #[serde(default)]
+    pub water: Vec<WaterBlock>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wheel: Option<WheelSpec>,
+    #[serde(default)]
+    pub physics: Physics,
+    #[serde(default)]
+    pub time: Time,
+    #[serde(default)]
+    pub render: Render,
+    #[serde(default)]
+    pub video: Video,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Particles {
+    /// Initial particle spacing l0 (m).
+    pub spacing: f64,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Tank {
+    /// Inner size (m) along x, y (up), z; the inner corner is at the origin.
+    pub size: [f64; 3],
+    /// Layers of wall particles on the floor and the four sides (the top is open).
+    #[serde(default = "default_wall_layers")]
+    pub wall_layers: u32,
+    /// Free space above the tank's rim (m) before a particle counts as escaped.
+    #[serde(default)]
+    pub headroom: Option<f64>,
+}
+
+fn default_wall_layers() -> u32 {
+    3
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct WaterBlock {
+    /// Lower corner (m).
+    pub min: [f64; 3],
+    /// Upper corner (m).
+    pub max: [f64; 3],
+    /// Initial velocity (m/s).
+    #[serde(default)]
+    pub velocity: [f64; 3],
+}
+
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum WheelShape {
+    /// Blades at 0, 90, 180, 270 degrees ("十字型").
+    Cross,
+    /// Blades turned by half a blade pitch, 45 degrees for four ("X 型").
+    X,
+}
+
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum Axis {
+    X,
+    Y,
+    Z,
+}
+
+impl Axis {
+    pub fn index(self) -> usize {
+        match self {
+            Axis::X => 0,
+            Axis::Y => 1,
+            Axis::Z => 2,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct WheelSpec {
+    pub shape: WheelShape,
+    /// The axle's direction; by default z for a cross wheel and y for an X wheel (seed sec. 4).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub axis: Option<Axis>,
+    /// A point on the axle (m).
+    pub centre: [f64; 3],
+    /// Blade tip radius (m).
+    pub radius: f64,
+    #[serde(default = "default_blades")]
+    pub blades: u32,
+    /// Blade width along the axle, in particles.
+    pub blade_width: u32,
+    /// Blade thickness, in particles.
+    #[serde(default = "default_blade_thickness")]
+    pub blade_thickness: u32,
+    /// Density of the wheel's material (kg/m^3): each wheel particle has mass density * l0^3.
+    #[serde(default = "default_wheel_density")]
+    pub density: f64,
+    /// Initial angular velocity about the axle (rad/s, right-handed).
+    #[serde(default)]
+    pub omega: f64,
+    /// Hold the wheel still (it still records the torque it receives).
+    #[serde(default)]
+    pub fixed: bool,
+}
+
+impl WheelSpec {
+    pub fn axis(&self) -> Axis {
+        self.axis.unwrap_or(match self.shape {
+            WheelShape::Cross => Axis::Z,
+            WheelShape::X => Axis::Y,
+        })
+    }
+}
+
+fn default_blades() -> u32 {
+    4
+}
+fn default_blade_thickness() -> u32 {
+    1
+}
+fn default_wheel_density() -> f64 {
+    1000.0
+}
+
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum DensityWeight {
+    /// w(r) = re/r + r/re - 2 (seed eq. 3).
+    Smooth,
+    /// w(r) = re/r - 1, the gradient's weight (seed eq. 2), used for everything.
+    Standard,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Physics {
+    /// m/s^2; y is up.
+    pub gravity: [f64; 3],
+    /// Water density rho0 (kg/m^3).
+    pub density: f64,
+    /// The virtual speed of sound c of eq. 8 (m/s).
+    pub sound_speed: f64,
+    /// Kinematic viscosity nu (m^2/s); 0 skips the viscous term entirely.
+    pub viscosity: f64,
+    /// Radius of the pressure gradient's weight (eq. 2), in l0.
+    pub re_gradient: f64,
+    /// Radius of number density and every other operator (eq. 3), in l0.
+    pub re_density: f64,
+    /// Weight function of number density and viscosity.
+    pub density_weight: DensityWeight,
+    /// Pairs closer than this (in l0) that approach each other collide.
+    pub collision_distance: f64,
+    /// Restitution coefficient of that collision.
+    pub restitution: f64,
+}
+
+impl Default for Physics {
+    fn default() -> Self {
+        Physics {
+            gravity: [0.0, -9.8, 0.0],
+            density: 1000.0,
+            sound_speed: 12.0,
+            viscosity: 0.0,
+            re_gradient: 2.1,
+            re_density: 3.1,
+            density_weight: DensityWeight::Smooth,
+            collision_distance: 0.9,
+            restitution: 0.2,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Time {
+    /// Frames to render (`--frames` overrides).
+    pub frames: u32,
+    /// Simulated time between frames (s).
+    pub frame_interval: f64,
+    /// Largest dt |u|max / l0.
+    pub courant_flow: f64,
+    /// Largest dt c / l0.
+    pub courant_acoustic: f64,
+}
+
+impl Default for Time {
+    fn default() -> Self {
+        Time {
+            frames: 300,
+            frame_interval: 1.0 / 60.0,
+            courant_flow: 0.2,
+            courant_acoustic: 0.5,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum ColourBy {
+    /// Water shaded from deep blue (still) to white (fast).
+    Speed,
+    /// One flat colour per particle kind.
+    Kind,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Camera {
+    /// Eye position (m); by default a three-quarter view of the whole tank.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub eye: Option<[f64; 3]>,
+    /// Point looked at (m); by default the tank's centre.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub target: Option<[f64; 3]>,
+    /// Vertical field of view (degrees).
+    pub fov_deg: f64,
+}
+
+impl Default for Camera {
+    fn default() -> Self {
+        Camera {
+            eye: None,
+            target: None,
+            fov_deg: 35.0,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Render {
+    pub width: u32,
+    pub height: u32,
+    pub camera: Camera,
+    pub colour_by: ColourBy,
+    /// Speed (m/s) drawn as the lightest water colour.
+    pub speed_scale: f64,
+    /// Sprite radius in l0.
+    pub particle_radius: f64,
+    /// Draw wall particles too (otherwise the tank is drawn as an outline).
+    pub show_walls: bool,
+    /// sRGB colours, 0..1.
+    pub background: [f64; 3],
+    pub water_colour: [f64; 3],
+    pub wheel_colour: [f64; 3],
+    pub wall_colour: [f64; 3],
+}
+
+impl Default for Render {
+    fn default() -> Self {
+        Render {
+            width: 1280,
+            height: 720,
+            camera: Camera::default(),
+            colour_by: ColourBy::Speed,
+            speed_scale: 2.0,
+            particle_radius: 0.6,
+            show_walls: false,
+            background: [0.96, 0.96, 0.94],
+            water_colour: [0.10, 0.35, 0.85],
+            wheel_colour: [0.90, 0.35, 0.05],
+            wall_colour: [0.55, 0.57, 0.60],
+        }
+    }
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Video {
+    pub fps: u32,
+    /// x264 constant rate factor (0 lossless .. 51 worst).
+    pub crf: u32,
+}
+
+impl Default for Video {
+    fn default() -> Self {
+        Video { fps: 30, crf: 20 }
+    }
+}
