@@ -4,3 +4,4 @@
 pub mod gpu;
 pub mod particle;
 pub mod scenario;
+pub mod physics;

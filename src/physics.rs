@@ -1,0 +1,171 @@
+//! The method's constants and weight functions (seed eqs. 2-4, 8), shared by the GPU passes
+//! and the f64 reference so that both use the same numbers.
+
+use crate::scenario::{DensityWeight, Physics, Time};
+use glam::DVec3;
+
+/// Space dimension d of eq. 9.
+pub const DIMENSION: f64 = 3.0;
+
+/// Every number a step needs, in SI units (radii in metres, not in l0).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Constants {
+    pub spacing: f64,
+    pub gravity: DVec3,
+    pub density: f64,
+    /// m = rho0 l0^3 of a fluid (and wall) particle.
+    pub fluid_mass: f64,
+    pub sound_speed: f64,
+    pub viscosity: f64,
+    pub re_gradient: f64,
+    pub re_density: f64,
+    pub density_weight: DensityWeight,
+    /// n0 of the number-density weight at re_density (eq. 4), normalising eq. 8.
+    pub n0_density: f64,
+    /// n0 of the gradient weight at re_gradient, normalising eq. 9.
+    pub n0_gradient: f64,
+    /// lambda0 = sum r^2 w / sum w of the Laplacian model (viscosity only).
+    pub lambda0: f64,
+    pub collision_distance: f64,
+    pub restitution: f64,
+}
+
+impl Constants {
+    pub fn new(physics: &Physics, spacing: f64) -> Constants {
+        let re_gradient = physics.re_gradient * spacing;
+        let re_density = physics.re_density * spacing;
+        let weight = physics.density_weight;
+        let lattice = lattice_offsets(physics.re_density.max(physics.re_gradient), spacing);
+        let n0_density = lattice.iter().map(|&r| density_weight(weight, r, re_density)).sum();
+        let n0_gradient = lattice.iter().map(|&r| gradient_weight(r, re_gradient)).sum();
+        let weighted_r2: f64 = lattice
+            .iter()
+            .map(|&r| r * r * density_weight(weight, r, re_density))
+            .sum();
+        Constants {
+            spacing,
+            gravity: DVec3::from(physics.gravity),
+            density: physics.density,
+            fluid_mass: physics.density * spacing.powi(3),
+            sound_speed: physics.sound_speed,
+            viscosity: physics.viscosity,
+            re_gradient,
+            re_density,
+            density_weight: weight,
+            n0_density,
+            n0_gradient,
+            lambda0: weighted_r2 / n0_density,
+            collision_distance: physics.collision_distance * spacing,
+            restitution: physics.restitution,
+        }
+    }
+
+    pub fn density_weight(&self, r: f64) -> f64 {
+        density_weight(self.density_weight, r, self.re_density)
+    }
+
+    pub fn gradient_weight(&self, r: f64) -> f64 {
+        gradient_weight(r, self.re_gradient)
+    }
+
+    /// Explicit pressure of eq. 8, negative values clamped to zero.
+    pub fn pressure(&self, number_density: f64) -> f64 {
+        let c2 = self.sound_speed * self.sound_speed;
+        (c2 * self.density / self.n0_density * (number_density - self.n0_density)).max(0.0)
+    }
+
+    /// The largest radius any pass searches.
+    pub fn search_radius(&self) -> f64 {
+        self.re_density.max(self.re_gradient)
+    }
+}
+
+/// Number density weight: eq. 3 (smooth) or eq. 2's form (standard), zero at and beyond re.
+pub fn density_weight(kind: DensityWeight, r: f64, re: f64) -> f64 {
+    if r <= 0.0 || r >= re {
+        return 0.0;
+    }
+    match kind {
+        DensityWeight::Smooth => re / r + r / re - 2.0,
+        DensityWeight::Standard => re / r - 1.0,
+    }
+}
+
+/// Pressure gradient weight, eq. 2: (re - r) / r.
+pub fn gradient_weight(r: f64, re: f64) -> f64 {
+    if r <= 0.0 || r >= re {
+        0.0
+    } else {
+        re / r - 1.0
+    }
+}
+
+/// Distances from a simple cubic lattice point to its neighbours within `radius` spacings.
+fn lattice_offsets(radius: f64, spacing: f64) -> Vec<f64> {
+    let reach = radius.ceil() as i64;
+    let mut distances = Vec::new();
+    for i in -reach..=reach {
+        for j in -reach..=reach {
+            for k in -reach..=reach {
+                if (i, j, k) != (0, 0, 0) {
+                    let r = ((i * i + j * j + k * k) as f64).sqrt();
+                    if r < radius {
+                        distances.push(r * spacing);
+                    }
+                }
+            }
+        }
+    }
+    distances
+}
+
+/// The time step of one frame: the largest dt within both Courant limits that divides the
+/// frame interval into a whole number of equal sub-steps. `max_speed` is |u|max at the start
+/// of the frame; speeds may grow by |g| T within the frame, so that is added.
+pub fn frame_substeps(time: &Time, constants: &Constants, max_speed: f64) -> (u32, f64) {
+    let l0 = constants.spacing;
+    let speed = max_speed + constants.gravity.length() * time.frame_interval;
+    let dt_flow = if speed > 0.0 {
+        time.courant_flow * l0 / speed
+    } else {
+        f64::INFINITY
+    };
+    let dt_acoustic = time.courant_acoustic * l0 / constants.sound_speed;
+    let dt_max = dt_flow.min(dt_acoustic);
+    let substeps = (time.frame_interval / dt_max).ceil().max(1.0) as u32;
+    (substeps, time.frame_interval / substeps as f64)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lattice_number_densities_match_the_seed_radii() {
+        let c = Constants::new(&Physics::default(), 0.01);
+        // 122 neighbours inside 3.1 l0 and 32 inside 2.1 l0 on a simple cubic lattice.
+        assert_eq!(lattice_offsets(3.1, 1.0).len(), 122);
+        assert_eq!(lattice_offsets(2.1, 1.0).len(), 32);
+        assert!((c.n0_density - 24.3281).abs() < 1e-4, "{}", c.n0_density);
+        assert!((c.n0_gradient - 14.4186).abs() < 1e-4, "{}", c.n0_gradient);
+    }
+
+    #[test]
+    fn pressure_is_zero_at_rest_density_and_clamped_below() {
+        let c = Constants::new(&Physics::default(), 0.01);
+        assert_eq!(c.pressure(c.n0_density), 0.0);
+        assert_eq!(c.pressure(0.5 * c.n0_density), 0.0);
+        let p = c.pressure(1.01 * c.n0_density);
+        assert!((p - 144.0 * 1000.0 * 0.01).abs() < 1e-9, "{p}");
+    }
+
+    #[test]
+    fn substeps_land_on_the_frame_and_respect_both_limits() {
+        let c = Constants::new(&Physics::default(), 0.01);
+        let time = Time::default();
+        let (n, dt) = frame_substeps(&time, &c, 1.5);
+        assert!((n as f64 * dt - time.frame_interval).abs() < 1e-15);
+        assert!(dt * 12.0 / 0.01 <= time.courant_acoustic + 1e-12);
+        assert!(dt * (1.5 + 9.8 * time.frame_interval) / 0.01 <= time.courant_flow + 1e-12);
+    }
+}
