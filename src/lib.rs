@@ -3,5 +3,6 @@
 
 pub mod gpu;
 pub mod particle;
-pub mod scenario;
 pub mod physics;
+pub mod scenario;
+pub mod sim;

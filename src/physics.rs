@@ -36,8 +36,14 @@ impl Constants {
         let re_density = physics.re_density * spacing;
         let weight = physics.density_weight;
         let lattice = lattice_offsets(physics.re_density.max(physics.re_gradient), spacing);
-        let n0_density = lattice.iter().map(|&r| density_weight(weight, r, re_density)).sum();
-        let n0_gradient = lattice.iter().map(|&r| gradient_weight(r, re_gradient)).sum();
+        let n0_density = lattice
+            .iter()
+            .map(|&r| density_weight(weight, r, re_density))
+            .sum();
+        let n0_gradient = lattice
+            .iter()
+            .map(|&r| gradient_weight(r, re_gradient))
+            .sum();
         let weighted_r2: f64 = lattice
             .iter()
             .map(|&r| r * r * density_weight(weight, r, re_density))

@@ -1,0 +1,25 @@
+// Neighbour grid, part 1 of the counting sort: each moving particle's cell, and how many
+// particles each cell holds. Inactive particles go to the tail cell `cell_count`.
+
+@group(0) @binding(2) var<storage, read> position: array<vec4<f32>>;
+@group(0) @binding(3) var<storage, read_write> cell_counts: array<atomic<u32>>;
+@group(0) @binding(4) var<storage, read_write> particle_cell: array<u32>;
+
+@compute @workgroup_size(128)
+fn count_cells(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = gid.x;
+    if i >= scene.dynamic_count {
+        return;
+    }
+    let p = position[i];
+    var cell = scene.cell_count;
+    if kind_of(p) != INACTIVE {
+        let c = cell_of(p.xyz);
+        if all(c >= vec3<i32>(0)) && all(vec3<u32>(c) < scene.grid) {
+            let g = scene.grid;
+            cell = (u32(c.z) * g.y + u32(c.y)) * g.x + u32(c.x);
+        }
+    }
+    particle_cell[i] = cell;
+    atomicAdd(&cell_counts[cell], 1u);
+}

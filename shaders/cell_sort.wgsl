@@ -1,0 +1,28 @@
+// Neighbour grid, part 4: sort each cell's slots by the particles' previous index, so the
+// whole counting sort is stable and a run is bit-identical every time. Zeroes the fill counts.
+
+@group(0) @binding(2) var<storage, read_write> sorted_index: array<u32>;
+@group(0) @binding(3) var<storage, read_write> cell_fill: array<u32>;
+
+@compute @workgroup_size(128)
+fn sort_cells(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let cell = gid.x;
+    if cell > scene.cell_count {
+        return;
+    }
+    let first = cell_start[cell];
+    var last = scene.dynamic_count;
+    if cell < scene.cell_count {
+        last = cell_start[cell + 1u];
+    }
+    for (var k = first + 1u; k < last; k++) {
+        let index = sorted_index[k];
+        var slot = k;
+        while slot > first && sorted_index[slot - 1u] > index {
+            sorted_index[slot] = sorted_index[slot - 1u];
+            slot--;
+        }
+        sorted_index[slot] = index;
+    }
+    cell_fill[cell] = 0u;
+}

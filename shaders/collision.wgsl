@@ -1,0 +1,78 @@
+// Step 3: collision. Pairs closer than the collision distance that approach each other
+// exchange momentum along the line of centres with restitution e; every du is computed from
+// the old velocities and applied at once (into the scratch buffer). A wheel particle keeps
+// the angular impulse about the axle of what the fluid gave it, for step 4 (eq. 12).
+
+@group(0) @binding(2) var<storage, read> position: array<vec4<f32>>;
+@group(0) @binding(3) var<storage, read> velocity: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read> id: array<u32>;
+@group(0) @binding(5) var<storage, read> wall_position: array<vec4<f32>>;
+@group(0) @binding(6) var<storage, read_write> scratch: array<vec4<f32>>;
+@group(0) @binding(7) var<storage, read_write> wheel_torque: array<f32>;
+
+fn collision_impulse(ri: vec3<f32>, ui: vec3<f32>, mi: f32, rj: vec3<f32>, uj: vec3<f32>, mj: f32) -> vec3<f32> {
+    let x = rj - ri;
+    let d2 = dot(x, x);
+    if d2 >= scene.collision_distance * scene.collision_distance || d2 == 0.0 {
+        return vec3<f32>(0.0);
+    }
+    let normal = x * inverseSqrt(d2);
+    let approach = dot(ui - uj, normal);
+    if approach <= 0.0 {
+        return vec3<f32>(0.0);
+    }
+    return -(1.0 + scene.restitution) * mj / (mi + mj) * approach * normal;
+}
+
+fn mass_of(kind: u32) -> f32 {
+    if kind == WHEEL {
+        return scene.wheel_mass;
+    }
+    return scene.fluid_mass;
+}
+
+@compute @workgroup_size(128)
+fn collide(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = gid.x;
+    if i >= scene.dynamic_count {
+        return;
+    }
+    let p = position[i];
+    let u = velocity[i];
+    let kind = kind_of(p);
+    scratch[i] = p;
+    scratch[scene.dynamic_count + i] = u;
+    if kind != FLUID && kind != WHEEL {
+        return;
+    }
+    let mi = mass_of(kind);
+    var du = vec3<f32>(0.0);
+    let box = search_box(p.xyz, scene.collision_distance);
+    for (var z = box.lo.z; z <= box.hi.z; z++) {
+        for (var y = box.lo.y; y <= box.hi.y; y++) {
+            let moving = row_span(box, y, z, 0u);
+            for (var j = moving.x; j < moving.y; j++) {
+                let q = position[j];
+                let other = kind_of(q);
+                // Fluid meets everything; a wheel particle meets fluid only.
+                let meets = other == FLUID || (kind == FLUID && other == WHEEL);
+                if j != i && meets {
+                    du += collision_impulse(p.xyz, u.xyz, mi, q.xyz, velocity[j].xyz, mass_of(other));
+                }
+            }
+            if kind == FLUID {
+                let walls = row_span(box, y, z, 1u);
+                for (var j = walls.x; j < walls.y; j++) {
+                    du += collision_impulse(p.xyz, u.xyz, mi, wall_position[j].xyz, vec3<f32>(0.0), scene.fluid_mass);
+                }
+            }
+        }
+    }
+    if kind == FLUID {
+        scratch[i] = vec4<f32>(p.xyz + scene.dt * du, p.w);
+        scratch[scene.dynamic_count + i] = vec4<f32>(u.xyz + du, u.w);
+    } else {
+        let arm = p.xyz - scene.wheel_centre;
+        wheel_torque[id[i] - scene.wheel_first] = dot(cross(arm, mi * du), scene.wheel_axis);
+    }
+}

@@ -1,0 +1,91 @@
+// Once per frame: reduce the health of the run in a fixed order (one workgroup), copy the
+// wheel's state and restart its impulse sum.
+
+struct WheelState {
+    angle: f32,
+    omega: f32,
+    frame_impulse: f32,
+    turns: i32,
+}
+
+struct FrameStats {
+    max_speed: f32,
+    density_ratio_sum: f32,
+    max_density_ratio: f32,
+    fluid: u32,
+    inactive: u32,
+    non_finite: u32,
+    wheel_angle: f32,
+    wheel_omega: f32,
+    wheel_impulse: f32,
+    wheel_turns: i32,
+    _pad0: u32,
+    _pad1: u32,
+}
+
+@group(0) @binding(2) var<storage, read> position: array<vec4<f32>>;
+@group(0) @binding(3) var<storage, read> velocity: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read> number_density: array<f32>;
+@group(0) @binding(5) var<storage, read_write> wheel_state: WheelState;
+@group(0) @binding(6) var<storage, read_write> stats: FrameStats;
+
+var<workgroup> max_speed: array<f32, 256>;
+var<workgroup> ratio_sum: array<f32, 256>;
+var<workgroup> max_ratio: array<f32, 256>;
+var<workgroup> counts: array<vec3<u32>, 256>;
+
+// NaN or infinity in any component (exponent all ones), immune to fast-math folding.
+fn non_finite(v: vec3<f32>) -> bool {
+    let exponent = bitcast<vec3<u32>>(v) & vec3<u32>(0x7f800000u);
+    return any(exponent == vec3<u32>(0x7f800000u));
+}
+
+@compute @workgroup_size(256)
+fn frame_stats(@builtin(local_invocation_id) lid: vec3<u32>) {
+    var speed = 0.0;
+    var sum = 0.0;
+    var ratio = 0.0;
+    var count = vec3<u32>(0u); // fluid, inactive, non-finite
+    for (var i = lid.x; i < scene.dynamic_count; i += 256u) {
+        let p = position[i];
+        let kind = kind_of(p);
+        let u = velocity[i].xyz;
+        if kind == FLUID {
+            if non_finite(p.xyz) || non_finite(u) {
+                count.z += 1u;
+            } else {
+                speed = max(speed, length(u));
+                let r = number_density[i] / scene.n0_density;
+                sum += r;
+                ratio = max(ratio, r);
+            }
+            count.x += 1u;
+        } else if kind == INACTIVE {
+            count.y += 1u;
+            if non_finite(p.xyz) {
+                count.z += 1u;
+            }
+        }
+    }
+    max_speed[lid.x] = speed;
+    ratio_sum[lid.x] = sum;
+    max_ratio[lid.x] = ratio;
+    counts[lid.x] = count;
+    workgroupBarrier();
+    for (var half = 128u; half > 0u; half /= 2u) {
+        if lid.x < half {
+            max_speed[lid.x] = max(max_speed[lid.x], max_speed[lid.x + half]);
+            ratio_sum[lid.x] += ratio_sum[lid.x + half];
+            max_ratio[lid.x] = max(max_ratio[lid.x], max_ratio[lid.x + half]);
+            counts[lid.x] += counts[lid.x + half];
+        }
+        workgroupBarrier();
+    }
+    if lid.x == 0u {
+        var state = wheel_state;
+        stats = FrameStats(max_speed[0], ratio_sum[0], max_ratio[0], counts[0].x, counts[0].y, counts[0].z,
+            state.angle, state.omega, state.frame_impulse, state.turns, 0u, 0u);
+        state.frame_impulse = 0.0;
+        wheel_state = state;
+    }
+}

@@ -1,0 +1,36 @@
+// Step 2: gravity (and viscosity) explicitly, eq. 1: u* = u + dt (g + nu lap u), r* = r + dt u*.
+// A fluid particle that leaves the domain, or whose position is no longer finite, becomes
+// inactive (its position is kept, so that the frame statistics can tell NaN from escape).
+
+override VISCOSITY: bool = false;
+
+@group(0) @binding(2) var<storage, read_write> position: array<vec4<f32>>;
+@group(0) @binding(3) var<storage, read_write> velocity: array<vec4<f32>>;
+// The viscosity pass's Laplacian (first half of the scratch buffer); read only with VISCOSITY.
+@group(0) @binding(4) var<storage, read> laplacian: array<vec4<f32>>;
+
+@compute @workgroup_size(128)
+fn predict(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = gid.x;
+    if i >= scene.dynamic_count {
+        return;
+    }
+    let p = position[i];
+    if kind_of(p) != FLUID {
+        return;
+    }
+    var acceleration = scene.gravity;
+    if VISCOSITY {
+        acceleration += scene.viscosity * laplacian[i].xyz;
+    }
+    let u = velocity[i].xyz + scene.dt * acceleration;
+    let r = p.xyz + scene.dt * u;
+    let inside = all(r >= scene.domain_min) && all(r <= scene.domain_max);
+    if inside {
+        position[i] = vec4<f32>(r, p.w);
+        velocity[i] = vec4<f32>(u, velocity[i].w);
+    } else {
+        position[i] = vec4<f32>(r, f32(INACTIVE));
+        velocity[i] = vec4<f32>(0.0);
+    }
+}

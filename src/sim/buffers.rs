@@ -1,0 +1,294 @@
+//! The GPU-resident state: particle arrays, the neighbour grid's tables, the wheel and the
+//! per-frame statistics. Moving particles (fluid, wheel, inactive) are re-sorted by cell every
+//! step; walls never move, so they are sorted once here, on the CPU.
+
+use super::scene::{Grid, Scene};
+use crate::particle::Kind;
+use crate::scenario::InitialState;
+use bytemuck::{Pod, Zeroable};
+use wgpu::util::DeviceExt;
+use wgpu::BufferUsages as U;
+
+/// Mirrors `struct WheelState` in `shaders/wheel.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable, PartialEq)]
+pub struct WheelState {
+    pub angle: f32,
+    pub omega: f32,
+    pub frame_impulse: f32,
+    pub turns: i32,
+}
+
+/// Mirrors `struct FrameStats` in `shaders/frame_stats.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable, PartialEq)]
+pub struct FrameStats {
+    pub max_speed: f32,
+    pub density_ratio_sum: f32,
+    pub max_density_ratio: f32,
+    pub fluid: u32,
+    pub inactive: u32,
+    pub non_finite: u32,
+    pub wheel_angle: f32,
+    pub wheel_omega: f32,
+    pub wheel_impulse: f32,
+    pub wheel_turns: i32,
+    pub _pad: [u32; 2],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+pub struct ScanParams {
+    pub length: u32,
+    pub block_count: u32,
+}
+
+pub const SCAN_BLOCK: u32 = 512;
+
+pub struct Buffers {
+    pub scene: wgpu::Buffer,
+    pub scan_params: wgpu::Buffer,
+    /// Cell starts: moving particles [0, cell_count], then walls [0, cell_count].
+    pub cell_start: wgpu::Buffer,
+    pub cell_counts: wgpu::Buffer,
+    pub block_sums: wgpu::Buffer,
+    pub particle_cell: wgpu::Buffer,
+    pub sorted_index: wgpu::Buffer,
+    /// xyz, w = kind code.
+    pub position: wgpu::Buffer,
+    /// xyz, w = pressure (eq. 8).
+    pub velocity: wgpu::Buffer,
+    /// Index of each moving particle in the initial state.
+    pub id: wgpu::Buffer,
+    pub id_sorted: wgpu::Buffer,
+    pub number_density: wgpu::Buffer,
+    /// Two arrays of `dynamic_count` vec4: positions then velocities written by a pass.
+    pub scratch: wgpu::Buffer,
+    pub wall_position: wgpu::Buffer,
+    /// Zero, for drawing walls with the same vertex layout as moving particles.
+    pub wall_velocity: wgpu::Buffer,
+    pub wall_pressure: wgpu::Buffer,
+    /// The part of each wall particle's number density due to the other walls.
+    pub wall_density: wgpu::Buffer,
+    pub wheel_rest: wgpu::Buffer,
+    pub wheel_torque: wgpu::Buffer,
+    pub wheel_state: wgpu::Buffer,
+    pub stats: wgpu::Buffer,
+    pub stats_readback: wgpu::Buffer,
+    pub dynamic_count: u32,
+    pub wall_count: u32,
+    pub cell_count: u32,
+    /// Index in the initial state of each wall particle, in wall-buffer order.
+    pub wall_ids: Vec<usize>,
+}
+
+fn storage(device: &wgpu::Device, label: &str, contents: &[u8], extra: U) -> wgpu::Buffer {
+    device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some(label),
+        contents,
+        usage: U::STORAGE | U::COPY_SRC | U::COPY_DST | extra,
+    })
+}
+
+fn zeroed(device: &wgpu::Device, label: &str, bytes: u64, extra: U) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size: bytes.max(16),
+        usage: U::STORAGE | U::COPY_SRC | U::COPY_DST | extra,
+        mapped_at_creation: false,
+    })
+}
+
+/// Bytes of GPU memory `Buffers::new` allocates for these counts.
+pub fn bytes_needed(dynamic: u64, walls: u64, cells: u64, wheel: u64) -> u64 {
+    dynamic * (16 * 4 + 4 * 5) + walls * (16 * 2 + 4) + cells * 4 * 3 + wheel * 20
+}
+
+impl Buffers {
+    pub fn new(
+        device: &wgpu::Device,
+        initial: &InitialState,
+        scene: &Scene,
+        grid: &Grid,
+    ) -> Buffers {
+        let moving: Vec<usize> = (0..initial.position.len())
+            .filter(|&i| initial.kind[i] != Kind::Wall)
+            .collect();
+        let mut wall_ids: Vec<usize> = (0..initial.position.len())
+            .filter(|&i| initial.kind[i] == Kind::Wall)
+            .collect();
+        let wall_cell = |i: usize| {
+            grid.cell_of(initial.position[i])
+                .unwrap_or(grid.cell_count())
+        };
+        wall_ids.sort_by_key(|&i| wall_cell(i));
+        let cells = grid.cell_count() as usize;
+        let mut wall_start = vec![0u32; cells + 1];
+        for &i in &wall_ids {
+            let c = wall_cell(i) as usize;
+            if c < cells {
+                wall_start[c + 1] += 1;
+            }
+        }
+        for c in 0..cells {
+            wall_start[c + 1] += wall_start[c];
+        }
+        let mut cell_start = vec![0u32; cells + 1];
+        cell_start.extend_from_slice(&wall_start);
+
+        let vec4 = |v: glam::DVec3, w: f32| [v.x as f32, v.y as f32, v.z as f32, w];
+        let position: Vec<[f32; 4]> = moving
+            .iter()
+            .map(|&i| vec4(initial.position[i], initial.kind[i] as u32 as f32))
+            .collect();
+        let velocity: Vec<[f32; 4]> = moving
+            .iter()
+            .map(|&i| vec4(initial.velocity[i], 0.0))
+            .collect();
+        let id: Vec<u32> = moving.iter().map(|&i| i as u32).collect();
+        let walls: Vec<[f32; 4]> = wall_ids
+            .iter()
+            .map(|&i| vec4(initial.position[i], Kind::Wall as u32 as f32))
+            .collect();
+        let rest: Vec<[f32; 4]> = initial
+            .wheel
+            .iter()
+            .flat_map(|w| w.rest.iter().map(|&r| vec4(r, 0.0)))
+            .collect();
+        let wheel_state = initial
+            .wheel
+            .as_ref()
+            .map_or(WheelState::default(), |w| WheelState {
+                angle: w.angle as f32,
+                omega: w.omega as f32,
+                frame_impulse: 0.0,
+                turns: 0,
+            });
+        let n = moving.len() as u64;
+        let padded = |mut bytes: Vec<u8>| {
+            bytes.resize(bytes.len().max(16), 0);
+            bytes
+        };
+        let block_count = (cells as u32 + 1).div_ceil(SCAN_BLOCK);
+        Buffers {
+            scene: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("scene"),
+                contents: bytemuck::bytes_of(scene),
+                usage: U::UNIFORM | U::COPY_DST,
+            }),
+            scan_params: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("scan params"),
+                contents: bytemuck::bytes_of(&ScanParams {
+                    length: cells as u32 + 1,
+                    block_count,
+                }),
+                usage: U::UNIFORM,
+            }),
+            cell_start: storage(
+                device,
+                "cell start",
+                bytemuck::cast_slice(&cell_start),
+                U::empty(),
+            ),
+            cell_counts: zeroed(device, "cell counts", 4 * (cells as u64 + 1), U::empty()),
+            block_sums: zeroed(device, "block sums", 4 * block_count as u64, U::empty()),
+            particle_cell: zeroed(device, "particle cell", 4 * n, U::empty()),
+            sorted_index: zeroed(device, "sorted index", 4 * n, U::empty()),
+            position: storage(
+                device,
+                "position",
+                &padded(bytemuck::cast_slice(&position).to_vec()),
+                U::VERTEX,
+            ),
+            velocity: storage(
+                device,
+                "velocity",
+                &padded(bytemuck::cast_slice(&velocity).to_vec()),
+                U::VERTEX,
+            ),
+            id: storage(
+                device,
+                "id",
+                &padded(bytemuck::cast_slice(&id).to_vec()),
+                U::empty(),
+            ),
+            id_sorted: zeroed(device, "id sorted", 4 * n, U::empty()),
+            number_density: zeroed(device, "number density", 4 * n, U::empty()),
+            scratch: zeroed(device, "scratch", 32 * n, U::empty()),
+            wall_position: storage(
+                device,
+                "wall position",
+                &padded(bytemuck::cast_slice(&walls).to_vec()),
+                U::VERTEX,
+            ),
+            wall_velocity: zeroed(device, "wall velocity", 16 * walls.len() as u64, U::VERTEX),
+            wall_pressure: zeroed(device, "wall pressure", 4 * walls.len() as u64, U::empty()),
+            wall_density: zeroed(device, "wall density", 4 * walls.len() as u64, U::empty()),
+            wheel_rest: storage(
+                device,
+                "wheel rest",
+                &padded(bytemuck::cast_slice(&rest).to_vec()),
+                U::empty(),
+            ),
+            wheel_torque: zeroed(device, "wheel torque", 4 * rest.len() as u64, U::empty()),
+            wheel_state: storage(
+                device,
+                "wheel state",
+                bytemuck::bytes_of(&wheel_state),
+                U::empty(),
+            ),
+            stats: zeroed(
+                device,
+                "frame stats",
+                std::mem::size_of::<FrameStats>() as u64,
+                U::empty(),
+            ),
+            stats_readback: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("frame stats readback"),
+                size: std::mem::size_of::<FrameStats>() as u64,
+                usage: U::MAP_READ | U::COPY_DST,
+                mapped_at_creation: false,
+            }),
+            dynamic_count: n as u32,
+            wall_count: walls.len() as u32,
+            cell_count: cells as u32,
+            wall_ids,
+        }
+    }
+}
+
+/// Copy a buffer's first `bytes` to the CPU (blocking). For snapshots and tests, not per step.
+pub fn read_buffer(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    buffer: &wgpu::Buffer,
+    bytes: u64,
+) -> Vec<u8> {
+    let bytes = bytes.max(4).next_multiple_of(4);
+    let staging = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("readback"),
+        size: bytes,
+        usage: U::MAP_READ | U::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let mut encoder = device.create_command_encoder(&Default::default());
+    encoder.copy_buffer_to_buffer(buffer, 0, &staging, 0, bytes);
+    queue.submit([encoder.finish()]);
+    map_blocking(device, &staging)
+}
+
+/// Map a MAP_READ buffer, wait, copy it out and unmap.
+pub fn map_blocking(device: &wgpu::Device, buffer: &wgpu::Buffer) -> Vec<u8> {
+    buffer.map_async(wgpu::MapMode::Read, .., |result| {
+        result.expect("mapping a readback buffer failed");
+    });
+    device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .expect("the GPU stopped answering");
+    let data = buffer
+        .get_mapped_range(..)
+        .expect("a mapped readback buffer")
+        .to_vec();
+    buffer.unmap();
+    data
+}

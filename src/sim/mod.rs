@@ -1,0 +1,292 @@
+//! The simulation on the GPU: buffers, one type per compute pass, and the stepper that
+//! records many steps into one command buffer (docs/METHOD.md, steps 1-6).
+
+mod buffers;
+mod collision;
+mod frame_stats;
+mod grid;
+mod kernel;
+mod predict;
+mod pressure;
+mod pressure_gradient;
+mod scene;
+mod viscosity;
+mod wheel;
+
+pub use buffers::{bytes_needed, FrameStats, WheelState};
+pub use scene::{Grid, Scene, CELL_FRACTION, SEARCH_MARGIN};
+
+use crate::gpu::Gpu;
+use crate::particle::Kind;
+use crate::physics::Constants;
+use crate::scenario::{DensityWeight, InitialState, Physics};
+use buffers::{map_blocking, read_buffer, Buffers};
+use collision::Collision;
+use frame_stats::FrameStatsPass;
+use grid::NeighbourGrid;
+use predict::Predict;
+use pressure::Pressure;
+use pressure_gradient::PressureGradient;
+use viscosity::Viscosity;
+use wheel::Wheel;
+
+#[derive(Debug, thiserror::Error)]
+pub enum SimError {
+    #[error(
+        "the scene needs {needed} bytes in one GPU buffer ({particles} particles) but the \
+         device ({device}) allows {limit}: use a larger particles.spacing or a smaller tank"
+    )]
+    TooLarge {
+        particles: usize,
+        needed: u64,
+        limit: u64,
+        device: String,
+    },
+}
+
+/// One pass of a step, for tests that run passes one at a time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Pass {
+    Viscosity,
+    Predict,
+    Grid,
+    Collision,
+    Wheel,
+    Pressure,
+    PressureGradient,
+}
+
+/// The particles' state read back, in the initial state's order.
+#[derive(Debug, Clone)]
+pub struct Snapshot {
+    pub position: Vec<[f32; 3]>,
+    pub velocity: Vec<[f32; 3]>,
+    pub kind: Vec<Kind>,
+    pub pressure: Vec<f32>,
+    pub number_density: Vec<f32>,
+    pub wheel: WheelState,
+}
+
+pub struct Simulation {
+    pub buffers: Buffers,
+    pub scene: Scene,
+    pub grid: Grid,
+    pub constants: Constants,
+    viscosity: Option<Viscosity>,
+    predict: Predict,
+    neighbour_grid: NeighbourGrid,
+    collision: Collision,
+    wheel: Option<Wheel>,
+    pressure: Pressure,
+    pressure_gradient: PressureGradient,
+    frame_stats: FrameStatsPass,
+    /// Simulated time and steps so far.
+    pub time: f64,
+    pub steps: u64,
+}
+
+/// Take the positions and velocities a pass wrote into the scratch buffer.
+fn copy_scratch_back(encoder: &mut wgpu::CommandEncoder, b: &Buffers) {
+    let bytes = 16 * b.dynamic_count as u64;
+    encoder.copy_buffer_to_buffer(&b.scratch, 0, &b.position, 0, bytes);
+    encoder.copy_buffer_to_buffer(&b.scratch, bytes, &b.velocity, 0, bytes);
+}
+
+impl Simulation {
+    pub fn new(
+        gpu: &Gpu,
+        initial: &InitialState,
+        physics: &Physics,
+    ) -> Result<Simulation, SimError> {
+        let constants = Constants::new(physics, initial.spacing);
+        let grid = Grid::new(initial, &constants);
+        let walls = initial.count(Kind::Wall);
+        let moving = initial.position.len() - walls;
+        let limits = gpu.device.limits();
+        let limit = limits
+            .max_storage_buffer_binding_size
+            .min(limits.max_buffer_size);
+        let largest = (32 * moving as u64)
+            .max(16 * walls as u64)
+            .max(8 * (grid.cell_count() as u64 + 1));
+        if largest > limit || moving > u32::MAX as usize / 2 {
+            return Err(SimError::TooLarge {
+                particles: initial.position.len(),
+                needed: largest,
+                limit,
+                device: gpu.describe(),
+            });
+        }
+        let scene = Scene::new(initial, &constants, &grid, moving as u32, walls as u32);
+        let device = &gpu.device;
+        let buffers = Buffers::new(device, initial, &scene, &grid);
+        let smooth = physics.density_weight == DensityWeight::Smooth;
+        let viscous = physics.viscosity > 0.0;
+        let simulation = Simulation {
+            viscosity: viscous.then(|| Viscosity::new(device, &buffers, smooth)),
+            predict: Predict::new(device, &buffers, viscous),
+            neighbour_grid: NeighbourGrid::new(device, &buffers),
+            collision: Collision::new(device, &buffers),
+            wheel: initial.wheel.as_ref().map(|_| Wheel::new(device, &buffers)),
+            pressure: Pressure::new(device, &buffers, smooth),
+            pressure_gradient: PressureGradient::new(device, &buffers),
+            frame_stats: FrameStatsPass::new(device, &buffers),
+            buffers,
+            scene,
+            grid,
+            constants,
+            time: 0.0,
+            steps: 0,
+        };
+        // The viscosity pass of the first step searches the grid of the initial positions.
+        let mut encoder = device.create_command_encoder(&Default::default());
+        {
+            let mut pass = encoder.begin_compute_pass(&Default::default());
+            simulation.pressure.record_wall_base(&mut pass);
+        }
+        simulation.encode_pass(&mut encoder, Pass::Grid);
+        gpu.queue.submit([encoder.finish()]);
+        Ok(simulation)
+    }
+
+    /// The time step of the steps recorded next (written before their submission).
+    pub fn set_dt(&mut self, queue: &wgpu::Queue, dt: f64) {
+        self.scene.dt = dt as f32;
+        queue.write_buffer(&self.buffers.scene, 0, bytemuck::bytes_of(&self.scene));
+    }
+
+    /// Record one pass (with the copies that complete it).
+    pub fn encode_pass(&self, encoder: &mut wgpu::CommandEncoder, which: Pass) {
+        if self.buffers.dynamic_count == 0 {
+            return;
+        }
+        {
+            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("step"),
+                timestamp_writes: None,
+            });
+            match which {
+                Pass::Viscosity => {
+                    if let Some(v) = &self.viscosity {
+                        v.record(&mut pass)
+                    }
+                }
+                Pass::Predict => self.predict.record(&mut pass),
+                Pass::Grid => self.neighbour_grid.record(&mut pass),
+                Pass::Collision => self.collision.record(&mut pass),
+                Pass::Wheel => {
+                    if let Some(w) = &self.wheel {
+                        w.record(&mut pass)
+                    }
+                }
+                Pass::Pressure => self.pressure.record(&mut pass),
+                Pass::PressureGradient => self.pressure_gradient.record(&mut pass),
+            }
+        }
+        match which {
+            Pass::Grid => self.neighbour_grid.finish(encoder, &self.buffers),
+            Pass::Collision | Pass::PressureGradient => copy_scratch_back(encoder, &self.buffers),
+            _ => {}
+        }
+    }
+
+    /// Record one whole step of length `dt` as set by `set_dt`.
+    pub fn encode_step(&mut self, encoder: &mut wgpu::CommandEncoder) {
+        if self.buffers.dynamic_count == 0 {
+            return;
+        }
+        let b = &self.buffers;
+        {
+            let mut pass = encoder.begin_compute_pass(&Default::default());
+            if let Some(v) = &self.viscosity {
+                v.record(&mut pass);
+            }
+            self.predict.record(&mut pass);
+            self.neighbour_grid.record(&mut pass);
+        }
+        self.neighbour_grid.finish(encoder, b);
+        {
+            let mut pass = encoder.begin_compute_pass(&Default::default());
+            self.collision.record(&mut pass);
+        }
+        copy_scratch_back(encoder, b);
+        {
+            let mut pass = encoder.begin_compute_pass(&Default::default());
+            if let Some(w) = &self.wheel {
+                w.record(&mut pass);
+            }
+            self.pressure.record(&mut pass);
+            self.pressure_gradient.record(&mut pass);
+        }
+        copy_scratch_back(encoder, b);
+        self.time += self.scene.dt as f64;
+        self.steps += 1;
+    }
+
+    /// Record the frame statistics and their copy to the readback buffer.
+    pub fn encode_frame_stats(&self, encoder: &mut wgpu::CommandEncoder) {
+        {
+            let mut pass = encoder.begin_compute_pass(&Default::default());
+            self.frame_stats.record(&mut pass);
+        }
+        let b = &self.buffers;
+        encoder.copy_buffer_to_buffer(
+            &b.stats,
+            0,
+            &b.stats_readback,
+            0,
+            b.stats.size().min(b.stats_readback.size()),
+        );
+    }
+
+    /// After the submission holding `encode_frame_stats` completed.
+    pub fn read_frame_stats(&self, device: &wgpu::Device) -> FrameStats {
+        let bytes = map_blocking(device, &self.buffers.stats_readback);
+        bytemuck::pod_read_unaligned(&bytes[..std::mem::size_of::<FrameStats>()])
+    }
+
+    /// Every particle's state, in the order of the initial state (blocking; not per step).
+    pub fn snapshot(&self, gpu: &Gpu) -> Snapshot {
+        let b = &self.buffers;
+        let n = b.dynamic_count as usize;
+        let read = |buffer: &wgpu::Buffer, bytes: usize| {
+            read_buffer(&gpu.device, &gpu.queue, buffer, bytes as u64)
+        };
+        let position: Vec<[f32; 4]> =
+            bytemuck::pod_collect_to_vec(&read(&b.position, 16 * n)[..16 * n]);
+        let velocity: Vec<[f32; 4]> =
+            bytemuck::pod_collect_to_vec(&read(&b.velocity, 16 * n)[..16 * n]);
+        let id: Vec<u32> = bytemuck::pod_collect_to_vec(&read(&b.id, 4 * n)[..4 * n]);
+        let density: Vec<f32> =
+            bytemuck::pod_collect_to_vec(&read(&b.number_density, 4 * n)[..4 * n]);
+        let w = b.wall_count as usize;
+        let walls: Vec<[f32; 4]> =
+            bytemuck::pod_collect_to_vec(&read(&b.wall_position, 16 * w)[..16 * w]);
+        let wall_pressure: Vec<f32> =
+            bytemuck::pod_collect_to_vec(&read(&b.wall_pressure, 4 * w)[..4 * w]);
+        let wheel: WheelState = bytemuck::pod_read_unaligned(&read(&b.wheel_state, 16)[..16]);
+        let total = n + w;
+        let mut snapshot = Snapshot {
+            position: vec![[0.0; 3]; total],
+            velocity: vec![[0.0; 3]; total],
+            kind: vec![Kind::Inactive; total],
+            pressure: vec![0.0; total],
+            number_density: vec![0.0; total],
+            wheel,
+        };
+        for k in 0..n {
+            let i = id[k] as usize;
+            snapshot.position[i] = [position[k][0], position[k][1], position[k][2]];
+            snapshot.velocity[i] = [velocity[k][0], velocity[k][1], velocity[k][2]];
+            snapshot.kind[i] = Kind::from_code(position[k][3] as u32);
+            snapshot.pressure[i] = velocity[k][3];
+            snapshot.number_density[i] = density[k];
+        }
+        for (k, &i) in b.wall_ids.iter().enumerate() {
+            snapshot.position[i] = [walls[k][0], walls[k][1], walls[k][2]];
+            snapshot.kind[i] = Kind::Wall;
+            snapshot.pressure[i] = wall_pressure[k];
+        }
+        snapshot
+    }
+}

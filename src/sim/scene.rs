@@ -1,0 +1,129 @@
+//! The uniform every pass reads: constants of the method, the domain and the grid.
+
+use crate::physics::Constants;
+use crate::scenario::InitialState;
+use bytemuck::{Pod, Zeroable};
+use glam::DVec3;
+
+/// Every neighbour search reaches this many l0 beyond its radius, so that it stays exact
+/// while particles move after the grid was built in a step (by the collision and the
+/// correction: a few tenths of l0 at most at the Courant limits).
+pub const SEARCH_MARGIN: f64 = 0.25;
+
+/// Cell size in units of the largest search radius: half of it, so that a search visits
+/// cells close to its sphere (fewer candidates than 27 cells of the full radius).
+pub const CELL_FRACTION: f64 = 0.5;
+
+/// Mirrors `struct Scene` in `shaders/common.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct Scene {
+    pub domain_min: [f32; 3],
+    pub cell_size: f32,
+    pub domain_max: [f32; 3],
+    pub dt: f32,
+    pub grid: [u32; 3],
+    pub cell_count: u32,
+    pub gravity: [f32; 3],
+    pub dynamic_count: u32,
+    pub wheel_centre: [f32; 3],
+    pub wheel_first: u32,
+    pub wheel_axis: [f32; 3],
+    pub wheel_count: u32,
+    pub wall_count: u32,
+    pub re_density: f32,
+    pub re_gradient: f32,
+    pub n0_density: f32,
+    pub n0_gradient: f32,
+    pub sound_speed: f32,
+    pub density: f32,
+    pub collision_distance: f32,
+    pub restitution: f32,
+    pub fluid_mass: f32,
+    pub wheel_mass: f32,
+    pub viscosity: f32,
+    pub lambda0: f32,
+    pub wheel_inertia: f32,
+    pub wheel_fixed: u32,
+    pub search_margin: f32,
+}
+
+/// The uniform grid of cells over the domain.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Grid {
+    pub origin: DVec3,
+    pub cell_size: f64,
+    pub dims: [u32; 3],
+}
+
+impl Grid {
+    pub fn new(initial: &InitialState, constants: &Constants) -> Grid {
+        let cell_size = CELL_FRACTION * constants.search_radius();
+        let extent = initial.domain_max - initial.domain_min;
+        let dims = [0, 1, 2].map(|a| ((extent[a] / cell_size).ceil() as u32).max(1));
+        Grid {
+            origin: initial.domain_min,
+            cell_size,
+            dims,
+        }
+    }
+
+    pub fn cell_count(&self) -> u32 {
+        self.dims.iter().product()
+    }
+
+    /// The linear cell index of a point (x fastest), as `cell_count.wgsl` computes it in f32.
+    pub fn cell_of(&self, p: DVec3) -> Option<u32> {
+        let origin = self.origin.as_vec3();
+        let size = self.cell_size as f32;
+        let c = ((p.as_vec3() - origin) / size).floor();
+        let inside = (0..3).all(|a| c[a] >= 0.0 && (c[a] as u32) < self.dims[a]);
+        inside.then(|| {
+            let [nx, ny, _] = self.dims;
+            (c.z as u32 * ny + c.y as u32) * nx + c.x as u32
+        })
+    }
+}
+
+impl Scene {
+    pub fn new(
+        initial: &InitialState,
+        constants: &Constants,
+        grid: &Grid,
+        dynamic_count: u32,
+        wall_count: u32,
+    ) -> Scene {
+        let v = |d: DVec3| d.as_vec3().to_array();
+        let wheel = initial.wheel.as_ref();
+        Scene {
+            domain_min: v(initial.domain_min),
+            cell_size: grid.cell_size as f32,
+            domain_max: v(initial.domain_max),
+            dt: 0.0,
+            grid: grid.dims,
+            cell_count: grid.cell_count(),
+            gravity: v(constants.gravity),
+            dynamic_count,
+            wheel_centre: wheel.map_or([0.0; 3], |w| v(w.centre)),
+            wheel_first: wheel.map_or(0, |w| w.first as u32),
+            wheel_axis: wheel.map_or([0.0; 3], |w| v(w.axis)),
+            wheel_count: wheel.map_or(0, |w| w.rest.len() as u32),
+            wall_count,
+            re_density: constants.re_density as f32,
+            re_gradient: constants.re_gradient as f32,
+            n0_density: constants.n0_density as f32,
+            n0_gradient: constants.n0_gradient as f32,
+            sound_speed: constants.sound_speed as f32,
+            density: constants.density as f32,
+            collision_distance: constants.collision_distance as f32,
+            restitution: constants.restitution as f32,
+            fluid_mass: constants.fluid_mass as f32,
+            wheel_mass: wheel.map_or(0.0, |w| w.particle_mass as f32),
+            viscosity: constants.viscosity as f32,
+            lambda0: constants.lambda0 as f32,
+            wheel_inertia: wheel.map_or(1.0, |w| w.inertia as f32),
+            wheel_fixed: wheel.is_some_and(|w| w.fixed) as u32,
+            search_margin: (SEARCH_MARGIN * constants.spacing) as f32,
+        }
+    }
+}
