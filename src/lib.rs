@@ -2,6 +2,7 @@
 //! on one wgpu device, rendered off-screen as point sprites.
 
 pub mod gpu;
+pub mod health;
 pub mod particle;
 pub mod physics;
 pub mod scenario;

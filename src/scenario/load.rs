@@ -170,7 +170,7 @@ pub fn parse(source: &Source) -> Result<Scenario, ScenarioError> {
             let message = e.inner().message().to_string();
             error_at(key, message, "see the scenario format in README.md".into())
         })?;
-    validate(&scenario).map_err(|(key, message, fix)| error_at(key.into(), message, fix))?;
+    validate(&scenario).map_err(|(key, message, fix)| error_at(key, message, fix))?;
     Ok(scenario)
 }
 
@@ -270,13 +270,13 @@ pub fn locate_key(text: &str, key: &str) -> Option<usize> {
     best.map(|(_, line)| line)
 }
 
-type Invalid = (&'static str, String, String);
+type Invalid = (String, String, String);
 
-fn check(ok: bool, key: &'static str, message: String, fix: &str) -> Result<(), Invalid> {
+fn check(ok: bool, key: impl Into<String>, message: String, fix: &str) -> Result<(), Invalid> {
     if ok {
         Ok(())
     } else {
-        Err((key, message, fix.to_string()))
+        Err((key.into(), message, fix.to_string()))
     }
 }
 
@@ -325,20 +325,25 @@ fn validate(s: &Scenario) -> Result<(), Invalid> {
         "add a [[water]] block",
     )?;
     let tolerance = 1e-9;
-    for block in &s.water {
+    for (i, block) in s.water.iter().enumerate() {
         for a in 0..3 {
             check(
                 block.min[a] < block.max[a],
-                "water",
+                format!("water.{i}.max"),
                 format!(
                     "a water block's min {:?} is not below its max {:?}",
                     block.min, block.max
                 ),
                 "give min < max along every axis",
             )?;
+            let bound = if block.min[a] < -tolerance {
+                "min"
+            } else {
+                "max"
+            };
             check(
                 block.min[a] >= -tolerance && block.max[a] <= s.tank.size[a] + tolerance,
-                "water",
+                format!("water.{i}.{bound}"),
                 format!(
                     "a water block [{:?}, {:?}] overlaps the walls of the tank [0, {:?}]",
                     block.min, block.max, s.tank.size

@@ -83,6 +83,7 @@ pub struct Simulation {
     /// Simulated time and steps so far.
     pub time: f64,
     pub steps: u64,
+    dt: f64,
 }
 
 /// Take the positions and velocities a pass wrote into the scratch buffer.
@@ -137,6 +138,7 @@ impl Simulation {
             constants,
             time: 0.0,
             steps: 0,
+            dt: 0.0,
         };
         // The viscosity pass of the first step searches the grid of the initial positions.
         let mut encoder = device.create_command_encoder(&Default::default());
@@ -145,12 +147,15 @@ impl Simulation {
             simulation.pressure.record_wall_base(&mut pass);
         }
         simulation.encode_pass(&mut encoder, Pass::Grid);
+        // Pressure at time zero, so that the first frame's statistics are complete.
+        simulation.encode_pass(&mut encoder, Pass::Pressure);
         gpu.queue.submit([encoder.finish()]);
         Ok(simulation)
     }
 
     /// The time step of the steps recorded next (written before their submission).
     pub fn set_dt(&mut self, queue: &wgpu::Queue, dt: f64) {
+        self.dt = dt;
         self.scene.dt = dt as f32;
         queue.write_buffer(&self.buffers.scene, 0, bytemuck::bytes_of(&self.scene));
     }
@@ -219,7 +224,7 @@ impl Simulation {
             self.pressure_gradient.record(&mut pass);
         }
         copy_scratch_back(encoder, b);
-        self.time += self.scene.dt as f64;
+        self.time += self.dt;
         self.steps += 1;
     }
 
