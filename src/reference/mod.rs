@@ -1,0 +1,110 @@
+//! The plain f64 CPU reference solver: exactly the steps of `docs/METHOD.md`, one pass per
+//! file, in the same order and on the same particles as the GPU passes, to check them against.
+
+mod collision;
+mod neighbours;
+mod predict;
+mod pressure;
+mod pressure_gradient;
+#[cfg(test)]
+mod tests;
+mod viscosity;
+mod wheel;
+
+use crate::particle::Kind;
+use crate::physics::{frame_substeps, Constants};
+use crate::scenario::{InitialState, Physics, Time, WheelBody};
+use glam::DVec3;
+use neighbours::Grid;
+
+/// The whole particle state of one simulation, in f64.
+#[derive(Debug, Clone)]
+pub struct Reference {
+    pub constants: Constants,
+    pub position: Vec<DVec3>,
+    pub velocity: Vec<DVec3>,
+    pub kind: Vec<Kind>,
+    pub number_density: Vec<f64>,
+    pub pressure: Vec<f64>,
+    /// The rigid wheel; its angle and omega advance in place.
+    pub wheel: Option<WheelBody>,
+    /// Sum of the wheel's angular impulse L (step 4) over the steps since the caller last
+    /// set it to zero; accumulated also while the wheel is fixed.
+    pub angular_impulse: f64,
+    pub domain_min: DVec3,
+    pub domain_max: DVec3,
+    pub time: f64,
+    pub steps: u64,
+}
+
+impl Reference {
+    /// The state at time zero; number density and pressure start at zero.
+    pub fn new(initial: &InitialState, physics: &Physics) -> Reference {
+        let count = initial.position.len();
+        Reference {
+            constants: Constants::new(physics, initial.spacing),
+            position: initial.position.clone(),
+            velocity: initial.velocity.clone(),
+            kind: initial.kind.clone(),
+            number_density: vec![0.0; count],
+            pressure: vec![0.0; count],
+            wheel: initial.wheel.clone(),
+            angular_impulse: 0.0,
+            domain_min: initial.domain_min,
+            domain_max: initial.domain_max,
+            time: 0.0,
+            steps: 0,
+        }
+    }
+
+    /// One step of length dt: steps 1-6 of METHOD.md.
+    pub fn step(&mut self, dt: f64) {
+        let laplacian = (self.constants.viscosity > 0.0).then(|| self.viscosity_laplacian());
+        self.predict(dt, laplacian.as_deref());
+        let impulses = self.collide(dt);
+        self.move_wheel(&impulses, dt);
+        self.update_pressure();
+        self.correct(dt);
+        self.time += dt;
+        self.steps += 1;
+    }
+
+    /// |u|max over the fluid particles (zero without any).
+    pub fn max_fluid_speed(&self) -> f64 {
+        self.fluid()
+            .map(|i| self.velocity[i].length())
+            .fold(0.0, f64::max)
+    }
+
+    /// One frame: dt from `physics::frame_substeps` at the current |u|max, then that many
+    /// steps. Returns (sub-steps, dt).
+    pub fn advance_frame(&mut self, time: &Time) -> (u32, f64) {
+        let (substeps, dt) = frame_substeps(time, &self.constants, self.max_fluid_speed());
+        for _ in 0..substeps {
+            self.step(dt);
+        }
+        (substeps, dt)
+    }
+
+    fn len(&self) -> usize {
+        self.position.len()
+    }
+
+    /// Indices of the fluid particles.
+    fn fluid(&self) -> impl Iterator<Item = usize> + '_ {
+        (0..self.len()).filter(|&i| self.kind[i] == Kind::Fluid)
+    }
+
+    /// m_w for a wheel particle, m_f = rho0 l0^3 for fluid and wall.
+    fn mass(&self, i: usize) -> f64 {
+        match (self.kind[i], &self.wheel) {
+            (Kind::Wheel, Some(wheel)) => wheel.particle_mass,
+            _ => self.constants.fluid_mass,
+        }
+    }
+
+    /// A neighbour grid of the current positions, for any radius up to the largest.
+    fn grid(&self) -> Grid {
+        Grid::new(&self.position, &self.kind, self.constants.search_radius())
+    }
+}
