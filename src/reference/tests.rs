@@ -1,5 +1,14 @@
 //! Physics checks of the reference solver, each on a small hand-made or generated scene.
 
+use super::Reference;
+use crate::particle::Kind;
+use crate::scenario::{
+    InitialState, Particles, Physics, Scenario, Tank, Time, WaterBlock, WheelBody,
+};
+use glam::DVec3;
+
+const L0: f64 = 0.01;
+
 /// xorshift64*: reproducible pseudo-random numbers in [0, 1) without a dependency.
 pub(super) struct Random(u64);
 
@@ -14,4 +23,372 @@ impl Random {
         self.0 ^= self.0 >> 27;
         (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
     }
+
+    fn vector(&mut self) -> DVec3 {
+        DVec3::new(self.next(), self.next(), self.next())
+    }
+}
+
+fn weightless() -> Physics {
+    Physics {
+        gravity: [0.0; 3],
+        ..Physics::default()
+    }
+}
+
+/// A scene of the given particles, spacing L0, in the domain [-1, 1]^3 m.
+fn scene(
+    particles: &[(DVec3, DVec3, Kind)],
+    wheel: Option<WheelBody>,
+    physics: &Physics,
+) -> Reference {
+    let initial = InitialState {
+        spacing: L0,
+        position: particles.iter().map(|p| p.0).collect(),
+        velocity: particles.iter().map(|p| p.1).collect(),
+        kind: particles.iter().map(|p| p.2).collect(),
+        wheel,
+        domain_min: DVec3::splat(-1.0),
+        domain_max: DVec3::splat(1.0),
+        tank_size: DVec3::splat(2.0),
+    };
+    Reference::new(&initial, physics)
+}
+
+/// Resting fluid on a simple cubic lattice of `count` sites and the given spacing.
+fn lattice(count: [usize; 3], spacing: f64) -> Vec<(DVec3, DVec3, Kind)> {
+    let mut particles = Vec::new();
+    for k in 0..count[2] {
+        for j in 0..count[1] {
+            for i in 0..count[0] {
+                let p = DVec3::new(i as f64, j as f64, k as f64) * spacing;
+                particles.push((p, DVec3::ZERO, Kind::Fluid));
+            }
+        }
+    }
+    particles
+}
+
+fn site(count: [usize; 3], [i, j, k]: [usize; 3]) -> usize {
+    (k * count[1] + j) * count[0] + i
+}
+
+fn close(a: DVec3, b: DVec3, tolerance: f64) -> bool {
+    (a - b).length() <= tolerance
+}
+
+fn momentum(r: &Reference) -> DVec3 {
+    (0..r.len()).map(|i| r.mass(i) * r.velocity[i]).sum()
+}
+
+#[test]
+fn lone_particle_falls_as_symplectic_euler() {
+    let physics = Physics::default();
+    let (r0, u0) = (DVec3::new(0.1, 0.5, -0.2), DVec3::new(0.3, 0.2, -0.1));
+    let mut r = scene(&[(r0, u0, Kind::Fluid)], None, &physics);
+    let (dt, n) = (1e-3, 100);
+    for _ in 0..n {
+        r.step(dt);
+    }
+    // u_n = u0 + n dt g; r_n = r0 + dt sum_{k=1..n} u_k = r0 + n dt u0 + n (n + 1) / 2 dt^2 g.
+    let g = r.constants.gravity;
+    let nf = n as f64;
+    let u = u0 + nf * dt * g;
+    let p = r0 + nf * dt * u0 + 0.5 * nf * (nf + 1.0) * dt * dt * g;
+    assert!(close(r.velocity[0], u, 1e-13), "{} vs {u}", r.velocity[0]);
+    assert!(close(r.position[0], p, 1e-13), "{} vs {p}", r.position[0]);
+    assert_eq!(r.kind[0], Kind::Fluid);
+    assert_eq!((r.pressure[0], r.number_density[0]), (0.0, 0.0));
+    assert_eq!(r.steps, n);
+    assert!((r.time - nf * dt).abs() < 1e-15);
+}
+
+#[test]
+fn lattice_interior_has_reference_density_and_no_pressure_gradient() {
+    // At spacing l0 every particle with a full neighbourhood (3 layers) has n = n0, so P = 0
+    // up to rounding, and the clamp keeps the thinner surface at P = 0.
+    let count = [9, 9, 9];
+    let mut r = scene(&lattice(count, L0), None, &weightless());
+    r.update_pressure();
+    for i in 3..6 {
+        for j in 3..6 {
+            for k in 3..6 {
+                let n = r.number_density[site(count, [i, j, k])];
+                assert!((n - r.constants.n0_density).abs() < 1e-12, "{n}");
+            }
+        }
+    }
+    assert!(r.pressure.iter().all(|&p| p < 1e-9), "{:?}", r.pressure);
+
+    // Compressed to 0.98 l0 the interior has P > 0, the same on every particle the centre
+    // sees within re_g, so the centre's gradient vanishes and correct() leaves it at rest.
+    let count = [11, 11, 11];
+    let centre = site(count, [5, 5, 5]);
+    let mut r = scene(&lattice(count, 0.98 * L0), None, &weightless());
+    r.update_pressure();
+    let p = r.pressure[centre];
+    assert!(
+        r.number_density[centre] > r.constants.n0_density && p > 1000.0,
+        "{p}"
+    );
+    let gradient = r.pressure_gradient()[centre];
+    assert!(gradient.length() < 1e-9 * p / L0, "{gradient}");
+    r.correct(1e-4);
+    assert!(r.velocity[centre].length() < 1e-12);
+}
+
+#[test]
+fn pressure_gradient_pushes_a_compressed_pair_apart() {
+    // Two neighbours in the middle of a lattice block, each moved 0.2 l0 towards the other.
+    let count = [10, 9, 9];
+    let mut particles = lattice(count, L0);
+    let (a, b) = (site(count, [4, 4, 4]), site(count, [5, 4, 4]));
+    particles[a].0.x += 0.2 * L0;
+    particles[b].0.x -= 0.2 * L0;
+    let mut r = scene(&particles, None, &weightless());
+    r.update_pressure();
+    assert!(r.pressure[a] > 0.0 && r.pressure[b] > 0.0);
+    r.correct(1e-4);
+    let (ua, ub) = (r.velocity[a], r.velocity[b]);
+    assert!(ua.x < 0.0 && ub.x > 0.0, "{ua} {ub}");
+    // The block is symmetric about the pair's midpoint.
+    assert!((ua.x + ub.x).abs() < 1e-9 * ub.x, "{ua} {ub}");
+}
+
+#[test]
+fn head_on_collision_conserves_momentum_and_restitutes_normal_velocity() {
+    let (ri, rj) = (DVec3::ZERO, DVec3::new(0.5 * L0, 0.0, 0.0));
+    let (ui, uj) = (DVec3::new(1.0, 0.3, 0.0), DVec3::new(-0.5, -0.2, 0.1));
+    let dt = 1e-4;
+    let mut r = scene(
+        &[(ri, ui, Kind::Fluid), (rj, uj, Kind::Fluid)],
+        None,
+        &weightless(),
+    );
+    let before = momentum(&r);
+    let impulses = r.collide(dt);
+    assert!(impulses.iter().all(|&j| j == DVec3::ZERO));
+    assert!(
+        close(momentum(&r), before, 1e-18),
+        "{} vs {before}",
+        momentum(&r)
+    );
+    let relative = r.velocity[0] - r.velocity[1];
+    let e = r.constants.restitution;
+    assert!((relative.x - -e * (ui - uj).x).abs() < 1e-15, "{relative}");
+    // Tangential velocities are untouched; positions move by dt du.
+    assert_eq!((r.velocity[0].y, r.velocity[0].z), (ui.y, ui.z));
+    assert!(close(r.position[0], ri + dt * (r.velocity[0] - ui), 1e-18));
+    assert!(close(r.position[1], rj + dt * (r.velocity[1] - uj), 1e-18));
+
+    // The same pair receding does not collide.
+    let mut r = scene(
+        &[(ri, -ui, Kind::Fluid), (rj, -uj, Kind::Fluid)],
+        None,
+        &weightless(),
+    );
+    r.collide(dt);
+    assert_eq!(r.velocity, vec![-ui, -uj]);
+    assert_eq!(r.position, vec![ri, rj]);
+}
+
+#[test]
+fn collisions_conserve_the_momentum_of_a_fluid_cloud() {
+    let mut random = Random::new(11);
+    let particles: Vec<_> = (0..300)
+        .map(|_| {
+            let p = random.vector() * 8.0 * L0;
+            let u = (random.vector() - 0.5) * 2.0;
+            (p, u, Kind::Fluid)
+        })
+        .collect();
+    let mut r = scene(&particles, None, &weightless());
+    let before = momentum(&r);
+    let mut collided = 0;
+    for _ in 0..5 {
+        r.predict(1e-4, None);
+        let old = r.velocity.clone();
+        r.collide(1e-4);
+        collided += (0..r.len()).filter(|&i| r.velocity[i] != old[i]).count();
+    }
+    assert!(collided > 50, "{collided}");
+    let scale = r.constants.fluid_mass * r.len() as f64;
+    assert!((momentum(&r) - before).length() < 1e-13 * scale);
+}
+
+/// A 6-particle blade along +x from the axle (z) at the origin, after one fluid particle
+/// at index 0 that falls onto its fourth particle from 0.5 l0 above.
+fn blade_and_drop(fixed: bool) -> Reference {
+    let particle_mass = 700.0 * L0.powi(3);
+    let rest: Vec<DVec3> = (0..6)
+        .map(|k| DVec3::new(k as f64 * L0, 0.0, 0.0))
+        .collect();
+    let inertia = rest
+        .iter()
+        .map(|r| particle_mass * r.length_squared())
+        .sum();
+    let wheel = WheelBody {
+        centre: DVec3::ZERO,
+        axis: DVec3::Z,
+        angle: 0.0,
+        omega: 0.0,
+        fixed,
+        particle_mass,
+        inertia,
+        rest: rest.clone(),
+        first: 1,
+    };
+    let drop = (
+        DVec3::new(3.0 * L0, 0.5 * L0, 0.0),
+        DVec3::new(0.0, -1.0, 0.0),
+        Kind::Fluid,
+    );
+    let mut particles = vec![drop];
+    particles.extend(rest.iter().map(|&r| (r, DVec3::ZERO, Kind::Wheel)));
+    scene(&particles, Some(wheel), &weightless())
+}
+
+#[test]
+fn fixed_wheel_records_the_angular_impulse_and_stays_still() {
+    let mut r = blade_and_drop(true);
+    let dt = 1e-4;
+    let u_before = r.velocity[0];
+    let impulses = r.collide(dt);
+    // Only the blade particle under the drop is hit, with J = -m_f du_f (action, reaction).
+    let hit = 4;
+    let j = impulses[hit];
+    assert!(j.y < 0.0, "{j}");
+    assert!(close(
+        j,
+        -r.constants.fluid_mass * (r.velocity[0] - u_before),
+        1e-18
+    ));
+    assert!((0..r.len()).all(|i| i == hit || impulses[i] == DVec3::ZERO));
+    let (m_f, m_w, e) = (
+        r.constants.fluid_mass,
+        700.0 * L0.powi(3),
+        r.constants.restitution,
+    );
+    assert!((j.y - -(1.0 + e) * m_f * m_w / (m_f + m_w)).abs() < 1e-18);
+
+    let positions = r.position.clone();
+    r.move_wheel(&impulses, dt);
+    let wheel = r.wheel.as_ref().unwrap();
+    let expected = (r.position[hit] - wheel.centre).cross(j).dot(wheel.axis);
+    assert!(expected < 0.0);
+    assert_eq!(r.angular_impulse, expected);
+    assert_eq!((wheel.omega, wheel.angle), (0.0, 0.0));
+    assert_eq!(r.position, positions);
+    assert!(r.velocity[1..].iter().all(|&u| u == DVec3::ZERO));
+}
+
+#[test]
+fn free_wheel_turns_rigidly_by_the_angular_impulse() {
+    let mut r = blade_and_drop(false);
+    let dt = 1e-4;
+    let (r_f, u_f) = (r.position[0], r.velocity[0]);
+    let impulses = r.collide(dt);
+    r.move_wheel(&impulses, dt);
+    let wheel = r.wheel.clone().unwrap();
+    let l = r.angular_impulse;
+    assert!(l < 0.0);
+    assert_eq!(wheel.omega, l / wheel.inertia);
+    assert_eq!(wheel.angle, wheel.omega * dt);
+    for (k, &rest) in wheel.rest.iter().enumerate() {
+        let i = wheel.first + k;
+        let expected = wheel.centre + wheel.rotate(rest, wheel.angle);
+        assert!(close(r.position[i], expected, 1e-18));
+        let rigid = wheel.omega * wheel.axis.cross(r.position[i] - wheel.centre);
+        assert!(close(r.velocity[i], rigid, 1e-15));
+    }
+    // Angular momentum about the axle: the wheel gains what the drop loses.
+    let drop = (r_f - wheel.centre).cross(r.constants.fluid_mass * (r.velocity[0] - u_f));
+    assert!((wheel.inertia * wheel.omega + drop.dot(wheel.axis)).abs() < 1e-18);
+}
+
+#[test]
+fn viscosity_laplacian_of_a_quadratic_shear_is_two() {
+    // u_x = y^2 has Laplacian (2, 0, 0); the model is exact for it on a full lattice
+    // neighbourhood, and zero on a non-fluid particle.
+    let count = [7, 7, 7];
+    let mut particles = lattice(count, L0);
+    for p in &mut particles {
+        p.1 = DVec3::new(p.0.y * p.0.y, 0.0, 0.0);
+    }
+    particles[0].2 = Kind::Wall;
+    let r = scene(&particles, None, &weightless());
+    let laplacian = r.viscosity_laplacian();
+    let centre = laplacian[site(count, [3, 3, 3])];
+    assert!(close(centre, DVec3::new(2.0, 0.0, 0.0), 1e-9), "{centre}");
+    assert_eq!(laplacian[0], DVec3::ZERO);
+}
+
+#[test]
+fn hydrostatic_block_stays_calm() {
+    let scenario = Scenario {
+        particles: Particles { spacing: L0 },
+        tank: Tank {
+            size: [6.0 * L0, 12.0 * L0, 6.0 * L0],
+            wall_layers: 3,
+            headroom: None,
+        },
+        water: vec![WaterBlock {
+            min: [0.0; 3],
+            max: [6.0 * L0, 10.0 * L0, 6.0 * L0],
+            velocity: [0.0; 3],
+        }],
+        wheel: None,
+        physics: Physics::default(),
+        time: Time::default(),
+        render: Default::default(),
+        video: Default::default(),
+    };
+    let initial = InitialState::build(&scenario);
+    assert_eq!(initial.count(Kind::Fluid), 360);
+    let mut r = Reference::new(&initial, &scenario.physics);
+    let (substeps, dt) = r.advance_frame(&scenario.time);
+    assert!((substeps as f64 * dt - scenario.time.frame_interval).abs() < 1e-15);
+    assert_eq!(r.steps, substeps as u64);
+    while r.steps < 50 {
+        r.step(dt);
+    }
+    assert!(r.position.iter().all(|p| p.is_finite()));
+    assert!(r.velocity.iter().all(|u| u.is_finite()));
+    assert_eq!(r.kind, initial.kind);
+    let speed = r.max_fluid_speed();
+    assert!(speed < 0.3, "{speed}");
+    // Walls far from the water see no fluid and carry no pressure.
+    let top_wall = (0..r.len())
+        .filter(|&i| r.kind[i] == Kind::Wall)
+        .max_by(|&a, &b| r.position[a].y.total_cmp(&r.position[b].y))
+        .unwrap();
+    assert_eq!(
+        (r.number_density[top_wall], r.pressure[top_wall]),
+        (0.0, 0.0)
+    );
+    assert!(r.pressure.iter().any(|&p| p > 0.0));
+}
+
+#[test]
+fn particle_leaving_the_domain_becomes_inactive() {
+    let leaving = (
+        DVec3::new(1.0 - 0.1 * L0, 0.0, 0.0),
+        DVec3::new(2.0, 0.0, 0.0),
+    );
+    let staying = (DVec3::new(0.5, 0.0, 0.0), DVec3::new(2.0, 0.0, 0.0));
+    let mut r = scene(
+        &[
+            (leaving.0, leaving.1, Kind::Fluid),
+            (staying.0, staying.1, Kind::Fluid),
+        ],
+        None,
+        &weightless(),
+    );
+    r.step(1e-3);
+    assert_eq!(r.kind, vec![Kind::Inactive, Kind::Fluid]);
+    assert_eq!(r.velocity[0], DVec3::ZERO);
+    let parked = r.position[0];
+    r.step(1e-3);
+    assert_eq!(r.position[0], parked);
+    assert_eq!(r.max_fluid_speed(), 2.0);
 }
