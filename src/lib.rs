@@ -5,5 +5,6 @@ pub mod gpu;
 pub mod health;
 pub mod particle;
 pub mod physics;
+pub mod reference;
 pub mod scenario;
 pub mod sim;
