@@ -76,7 +76,8 @@ impl InitialState {
                     centre,
                     axis,
                     angle: 0.0,
-                    omega: spec.omega,
+                    // A fixed wheel is held still, whatever its initial omega.
+                    omega: if spec.fixed { 0.0 } else { spec.omega },
                     fixed: spec.fixed,
                     particle_mass,
                     inertia,

@@ -1,0 +1,61 @@
+//! Shared by the integration tests: the device and small random particle sets.
+#![allow(dead_code)]
+
+use mps_wheel::gpu::Gpu;
+use mps_wheel::particle::Kind;
+use mps_wheel::scenario::{InitialState, Physics, Scenario};
+
+/// The test device: lavapipe on CI (VK_ICD_FILENAMES pins it in `.ci/run`).
+pub fn gpu() -> Gpu {
+    Gpu::new().unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// A scenario from TOML text.
+pub fn scenario(text: &str) -> Scenario {
+    toml::from_str(text).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// xorshift64*: reproducible numbers in [0, 1) without a dependency.
+pub struct Random(u64);
+
+impl Random {
+    pub fn new(seed: u64) -> Random {
+        Random(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1)
+    }
+    pub fn next(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
+    }
+    /// Uniform in [-1, 1).
+    pub fn signed(&mut self) -> f64 {
+        2.0 * self.next() - 1.0
+    }
+}
+
+/// About 1500 fluid particles on a jittered lattice (±0.15 l0) with random velocities
+/// (±0.3 m/s) in a small tank, optionally around a wheel.
+pub fn random_state(seed: u64, with_wheel: bool) -> (InitialState, Physics) {
+    let wheel = if with_wheel {
+        "[wheel]\nshape = \"cross\"\ncentre = [0.12, 0.1, 0.06]\nradius = 0.07\nblade_width = 10\ndensity = 700.0\nomega = 2.0\n"
+    } else {
+        ""
+    };
+    let s = scenario(&format!(
+        "[particles]\nspacing = 0.01\n[tank]\nsize = [0.24, 0.2, 0.12]\n\
+         [[water]]\nmin = [0.0, 0.0, 0.0]\nmax = [0.24, 0.1, 0.12]\n{wheel}"
+    ));
+    let mut initial = InitialState::build(&s);
+    let mut random = Random::new(seed);
+    let l0 = initial.spacing;
+    for i in 0..initial.position.len() {
+        if initial.kind[i] == Kind::Fluid {
+            for a in 0..3 {
+                initial.position[i][a] += 0.15 * l0 * random.signed();
+                initial.velocity[i][a] = 0.3 * random.signed();
+            }
+        }
+    }
+    (initial, s.physics)
+}

@@ -1,0 +1,193 @@
+//! Each GPU pass against the f64 reference (`src/reference/`) on small random particle sets,
+//! and a short whole simulation. Tolerances are what f32 rounding explains: the GPU works in
+//! f32 (relative rounding 6e-8 per operation, sums of ~100 neighbour terms), the reference in
+//! f64, so the passes agree to about 1e-5 relative.
+
+mod common;
+
+use common::{gpu, random_state};
+use glam::DVec3;
+use mps_wheel::particle::Kind;
+use mps_wheel::reference::Reference;
+use mps_wheel::scenario::Physics;
+use mps_wheel::sim::{Pass, Simulation, Snapshot};
+
+const DT: f64 = 4e-4;
+
+fn position(s: &Snapshot, i: usize) -> DVec3 {
+    DVec3::from(s.position[i].map(f64::from))
+}
+
+fn velocity(s: &Snapshot, i: usize) -> DVec3 {
+    DVec3::from(s.velocity[i].map(f64::from))
+}
+
+/// Largest difference of positions (in l0) and velocities (m/s) over the moving particles.
+fn differences(s: &Snapshot, r: &Reference) -> (f64, f64) {
+    let l0 = r.constants.spacing;
+    let mut worst = (0.0f64, 0.0f64);
+    for i in 0..r.position.len() {
+        if r.kind[i] == Kind::Wall {
+            continue;
+        }
+        assert_eq!(s.kind[i], r.kind[i], "kind of particle {i}");
+        worst.0 = worst.0.max((position(s, i) - r.position[i]).length() / l0);
+        worst.1 = worst.1.max((velocity(s, i) - r.velocity[i]).length());
+    }
+    worst
+}
+
+fn run_pass(sim: &mut Simulation, gpu: &mps_wheel::gpu::Gpu, pass: Pass) {
+    sim.set_dt(&gpu.queue, DT);
+    let mut encoder = gpu.device.create_command_encoder(&Default::default());
+    sim.encode_pass(&mut encoder, pass);
+    gpu.queue.submit([encoder.finish()]);
+}
+
+#[test]
+fn number_density_and_pressure_match_the_reference() {
+    let gpu = gpu();
+    let (initial, physics) = random_state(1, false);
+    let sim = Simulation::new(&gpu, &initial, &physics).unwrap();
+    let mut reference = Reference::new(&initial, &physics);
+    reference.update_pressure();
+    let s = sim.snapshot(&gpu);
+    let c = &reference.constants;
+    // n is a sum of ~100 weights of size ~1: f32 gives ~1e-5; P = c^2 rho0 / n0 (n - n0).
+    let pressure_tolerance = c.sound_speed.powi(2) * c.density / c.n0_density * 1e-4;
+    let mut compared = 0;
+    for i in 0..reference.position.len() {
+        if reference.kind[i] != Kind::Wall {
+            assert!(
+                (s.number_density[i] as f64 - reference.number_density[i]).abs() < 1e-4,
+                "n of {i}: {} vs {}",
+                s.number_density[i],
+                reference.number_density[i]
+            );
+        }
+        assert!(
+            (s.pressure[i] as f64 - reference.pressure[i]).abs() < pressure_tolerance,
+            "P of {i} ({:?}): {} vs {}",
+            reference.kind[i],
+            s.pressure[i],
+            reference.pressure[i]
+        );
+        compared += (reference.pressure[i] > 0.0) as usize;
+    }
+    assert!(compared > 100, "only {compared} particles under pressure");
+}
+
+#[test]
+fn predict_matches_the_reference() {
+    let gpu = gpu();
+    let (initial, physics) = random_state(2, false);
+    let mut sim = Simulation::new(&gpu, &initial, &physics).unwrap();
+    let mut reference = Reference::new(&initial, &physics);
+    run_pass(&mut sim, &gpu, Pass::Predict);
+    reference.predict(DT, None);
+    let (dr, du) = differences(&sim.snapshot(&gpu), &reference);
+    assert!(dr < 1e-5 && du < 1e-5, "position {dr} l0, velocity {du} m/s");
+}
+
+#[test]
+fn collision_and_wheel_match_the_reference() {
+    let gpu = gpu();
+    let (mut initial, physics) = random_state(3, true);
+    // Turn the blades into the water around them, so that many pairs are close.
+    let wheel = initial.wheel.as_mut().unwrap();
+    wheel.angle = 0.3;
+    for (k, rest) in wheel.rest.iter().enumerate() {
+        initial.position[wheel.first + k] = wheel.centre + wheel.rotate(*rest, 0.3);
+    }
+    let mut sim = Simulation::new(&gpu, &initial, &physics).unwrap();
+    let mut reference = Reference::new(&initial, &physics);
+    run_pass(&mut sim, &gpu, Pass::Collision);
+    run_pass(&mut sim, &gpu, Pass::Wheel);
+    let impulses = reference.collide(DT);
+    reference.move_wheel(&impulses, DT);
+    let collided = impulses.iter().filter(|j| j.length() > 0.0).count();
+    assert!(collided > 0, "no wheel particle was hit: the test checks nothing");
+    let s = sim.snapshot(&gpu);
+    let (dr, du) = differences(&s, &reference);
+    assert!(dr < 1e-5 && du < 1e-4, "position {dr} l0, velocity {du} m/s");
+    let wheel = reference.wheel.as_ref().unwrap();
+    assert!(
+        (s.wheel.omega as f64 - wheel.omega).abs() < 1e-4 * wheel.omega.abs().max(1e-3),
+        "omega {} vs {}",
+        s.wheel.omega,
+        wheel.omega
+    );
+}
+
+#[test]
+fn pressure_gradient_matches_the_reference() {
+    let gpu = gpu();
+    let (initial, physics) = random_state(4, false);
+    let mut sim = Simulation::new(&gpu, &initial, &physics).unwrap();
+    let mut reference = Reference::new(&initial, &physics);
+    reference.update_pressure();
+    run_pass(&mut sim, &gpu, Pass::PressureGradient);
+    reference.correct(DT);
+    // u' = dt grad P / rho: with P ~ 1e3 Pa over l0, |u'| ~ 0.1 m/s, f32 relative 1e-5.
+    let (dr, du) = differences(&sim.snapshot(&gpu), &reference);
+    assert!(dr < 1e-5 && du < 1e-5, "position {dr} l0, velocity {du} m/s");
+}
+
+#[test]
+fn viscosity_matches_the_reference() {
+    let gpu = gpu();
+    let (initial, mut physics) = random_state(5, false);
+    physics.viscosity = 1e-2;
+    let mut sim = Simulation::new(&gpu, &initial, &physics).unwrap();
+    let mut reference = Reference::new(&initial, &physics);
+    run_pass(&mut sim, &gpu, Pass::Viscosity);
+    run_pass(&mut sim, &gpu, Pass::Predict);
+    let laplacian = reference.viscosity_laplacian();
+    reference.predict(DT, Some(&laplacian));
+    let (dr, du) = differences(&sim.snapshot(&gpu), &reference);
+    assert!(dr < 1e-5 && du < 1e-5, "position {dr} l0, velocity {du} m/s");
+}
+
+/// Largest and RMS position differences (in l0) after `steps` whole steps on both.
+fn run_both(steps: usize) -> (f64, f64, f64) {
+    let gpu = gpu();
+    let (initial, physics): (_, Physics) = random_state(6, true);
+    let mut sim = Simulation::new(&gpu, &initial, &physics).unwrap();
+    let mut reference = Reference::new(&initial, &physics);
+    sim.set_dt(&gpu.queue, DT);
+    let mut encoder = gpu.device.create_command_encoder(&Default::default());
+    for _ in 0..steps {
+        sim.encode_step(&mut encoder);
+    }
+    gpu.queue.submit([encoder.finish()]);
+    for _ in 0..steps {
+        reference.step(DT);
+    }
+    let s = sim.snapshot(&gpu);
+    let l0 = reference.constants.spacing;
+    let moving: Vec<usize> = (0..reference.position.len())
+        .filter(|&i| reference.kind[i] != Kind::Wall)
+        .collect();
+    let squares: f64 = moving
+        .iter()
+        .map(|&i| ((position(&s, i) - reference.position[i]).length() / l0).powi(2))
+        .sum();
+    let wheel = reference.wheel.as_ref().unwrap();
+    let angle = (s.wheel.angle as f64 - wheel.angle).abs();
+    (differences(&s, &reference).0, (squares / moving.len() as f64).sqrt(), angle)
+}
+
+#[test]
+fn a_short_simulation_tracks_the_reference() {
+    // Ten steps: rounding differences grow smoothly (measured 7e-6 l0 at most).
+    let (largest, _, angle) = run_both(10);
+    assert!(largest < 1e-4, "positions differ by up to {largest} l0 after 10 steps");
+    assert!(angle < 1e-5, "wheel angles differ by {angle} rad");
+    // Twenty steps: a pair at the collision distance may collide in one solver and not the
+    // other (a threshold), which moves that particle by up to ~0.01 l0 a step; the bulk
+    // still agrees to rounding.
+    let (largest, rms, angle) = run_both(20);
+    assert!(largest < 0.05, "positions differ by up to {largest} l0 after 20 steps");
+    assert!(rms < 1e-4, "RMS position difference {rms} l0 after 20 steps");
+    assert!(angle < 1e-4, "wheel angles differ by {angle} rad");
+}
