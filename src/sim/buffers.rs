@@ -36,6 +36,18 @@ pub struct FrameStats {
     pub _pad: [u32; 2],
 }
 
+impl FrameStats {
+    /// Mean n/n0 over the fluid particles with finite state.
+    pub fn mean_density_ratio(&self) -> f64 {
+        self.density_ratio_sum as f64 / self.fluid.saturating_sub(self.non_finite).max(1) as f64
+    }
+
+    /// The wheel's full angle (rad), turns included.
+    pub fn wheel_total_angle(&self) -> f64 {
+        self.wheel_angle as f64 + std::f64::consts::TAU * self.wheel_turns as f64
+    }
+}
+
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
 pub struct ScanParams {

@@ -18,8 +18,8 @@ pub use scene::{Grid, Scene, CELL_FRACTION, SEARCH_MARGIN};
 
 use crate::gpu::Gpu;
 use crate::particle::Kind;
-use crate::physics::Constants;
-use crate::scenario::{DensityWeight, InitialState, Physics};
+use crate::physics::{frame_substeps, Constants};
+use crate::scenario::{DensityWeight, InitialState, Physics, Time};
 use buffers::{map_blocking, read_buffer, Buffers};
 use collision::Collision;
 use frame_stats::FrameStatsPass;
@@ -248,6 +248,29 @@ impl Simulation {
     pub fn read_frame_stats(&self, device: &wgpu::Device) -> FrameStats {
         let bytes = map_blocking(device, &self.buffers.stats_readback);
         bytemuck::pod_read_unaligned(&bytes[..std::mem::size_of::<FrameStats>()])
+    }
+
+    /// Run one frame of `time.frame_interval` in equal sub-steps chosen from the fluid's
+    /// |u|max at its start (`physics::frame_substeps`) and read back its statistics, without
+    /// drawing. Returns the statistics, the sub-steps and dt.
+    pub fn advance_frame(&mut self, gpu: &Gpu, time: &Time, max_speed: f64) -> (FrameStats, u32, f64) {
+        let (substeps, dt) = frame_substeps(time, &self.constants, max_speed);
+        self.set_dt(&gpu.queue, dt);
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        for _ in 0..substeps {
+            self.encode_step(&mut encoder);
+        }
+        self.encode_frame_stats(&mut encoder);
+        gpu.queue.submit([encoder.finish()]);
+        (self.read_frame_stats(&gpu.device), substeps, dt)
+    }
+
+    /// The statistics of the current state (blocking).
+    pub fn current_stats(&self, gpu: &Gpu) -> FrameStats {
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        self.encode_frame_stats(&mut encoder);
+        gpu.queue.submit([encoder.finish()]);
+        self.read_frame_stats(&gpu.device)
     }
 
     /// Every particle's state, in the order of the initial state (blocking; not per step).
