@@ -1,0 +1,241 @@
+//! The per-frame logs `wheel.csv` and `stats.csv`: one row per frame, each on disk as soon
+//! as it is appended, so a crash loses at most the row being written.
+
+use super::folder::{io_error, write_atomic, OutputError};
+use std::fs::{File, OpenOptions};
+use std::io::Write;
+use std::marker::PhantomData;
+use std::path::{Path, PathBuf};
+
+/// A row of one of the logs.
+pub trait Row {
+    /// The log's file name in the output folder.
+    const FILE_NAME: &'static str;
+    const HEADER: &'static str;
+    /// The row's fields, in the header's order.
+    fn fields(&self) -> Vec<String>;
+}
+
+/// The wheel's state at the end of a frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WheelRow {
+    pub time_s: f64,
+    pub angle_rad: f64,
+    pub omega_rad_s: f64,
+    /// Torque about the axle from the fluid, averaged over the frame.
+    pub torque_n_m: f64,
+}
+
+impl Row for WheelRow {
+    const FILE_NAME: &'static str = "wheel.csv";
+    const HEADER: &'static str = "time_s,angle_rad,omega_rad_s,torque_n_m";
+
+    fn fields(&self) -> Vec<String> {
+        [
+            self.time_s,
+            self.angle_rad,
+            self.omega_rad_s,
+            self.torque_n_m,
+        ]
+        .map(number)
+        .to_vec()
+    }
+}
+
+/// The simulation's health at the end of a frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StatsRow {
+    pub frame: u32,
+    pub time_s: f64,
+    /// Time steps taken during the frame.
+    pub steps: u32,
+    /// The frame's time step.
+    pub dt_s: f64,
+    pub max_speed_m_s: f64,
+    pub fluid_particles: u32,
+    /// Mean of n_i / n0 over the fluid.
+    pub mean_density_ratio: f64,
+    /// Fluid particles that have left the domain and become inactive.
+    pub escaped_particles: u32,
+    pub max_density_ratio: f64,
+    pub wheel_angle_rad: f64,
+}
+
+impl Row for StatsRow {
+    const FILE_NAME: &'static str = "stats.csv";
+    const HEADER: &'static str = "frame,time_s,steps,dt_s,max_speed_m_s,fluid_particles,\
+        mean_density_ratio,escaped_particles,max_density_ratio,wheel_angle_rad";
+
+    fn fields(&self) -> Vec<String> {
+        vec![
+            self.frame.to_string(),
+            number(self.time_s),
+            self.steps.to_string(),
+            number(self.dt_s),
+            number(self.max_speed_m_s),
+            self.fluid_particles.to_string(),
+            number(self.mean_density_ratio),
+            self.escaped_particles.to_string(),
+            number(self.max_density_ratio),
+            number(self.wheel_angle_rad),
+        ]
+    }
+}
+
+/// A number that reads back to the same f64: plain decimals for everyday magnitudes,
+/// exponent notation (`1.5e-9`) for tiny and huge ones.
+fn number(value: f64) -> String {
+    let magnitude = value.abs();
+    if magnitude == 0.0 || !magnitude.is_finite() || (1e-4..1e15).contains(&magnitude) {
+        format!("{value}")
+    } else {
+        format!("{value:e}")
+    }
+}
+
+/// An open log that rows of type `R` are appended to.
+#[derive(Debug)]
+pub struct CsvLog<R> {
+    path: PathBuf,
+    file: File,
+    row: PhantomData<R>,
+}
+
+pub type WheelLog = CsvLog<WheelRow>;
+pub type StatsLog = CsvLog<StatsRow>;
+
+impl<R: Row> CsvLog<R> {
+    /// Start the log `dir/R::FILE_NAME` with just its header, replacing an older one.
+    pub fn create(dir: &Path) -> Result<CsvLog<R>, OutputError> {
+        let path = dir.join(R::FILE_NAME);
+        write_atomic(&path, format!("{}\n", R::HEADER).as_bytes())?;
+        let file = OpenOptions::new()
+            .append(true)
+            .open(&path)
+            .map_err(io_error("open", &path))?;
+        Ok(CsvLog {
+            path,
+            file,
+            row: PhantomData,
+        })
+    }
+
+    /// Append one row with a single unbuffered write.
+    pub fn append(&mut self, row: &R) -> Result<(), OutputError> {
+        let line = format!("{}\n", row.fields().join(","));
+        self.file
+            .write_all(line.as_bytes())
+            .map_err(io_error("write", &self.path))
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::output::scratch::Scratch;
+    use std::fs;
+
+    fn lines(path: &Path) -> Vec<String> {
+        fs::read_to_string(path)
+            .unwrap()
+            .lines()
+            .map(str::to_owned)
+            .collect()
+    }
+
+    fn parse(line: &str) -> Vec<f64> {
+        line.split(',').map(|f| f.parse().unwrap()).collect()
+    }
+
+    #[test]
+    fn wheel_log_rows_read_back_exactly() {
+        let scratch = Scratch::new("wheel-csv");
+        let mut log = WheelLog::create(scratch.path()).unwrap();
+        assert_eq!(log.path(), scratch.path().join("wheel.csv"));
+        assert_eq!(
+            lines(log.path()),
+            ["time_s,angle_rad,omega_rad_s,torque_n_m"]
+        );
+        let rows = [
+            WheelRow {
+                time_s: 1.0 / 60.0,
+                angle_rad: -0.1,
+                omega_rad_s: 2.5e-12,
+                torque_n_m: 0.0,
+            },
+            WheelRow {
+                time_s: 2.0 / 60.0,
+                angle_rad: std::f64::consts::PI,
+                omega_rad_s: -3.0e20,
+                torque_n_m: 1.0e-5,
+            },
+        ];
+        for (n, row) in rows.iter().enumerate() {
+            log.append(row).unwrap();
+            assert_eq!(lines(log.path()).len(), n + 2, "on disk at once");
+        }
+        let lines = lines(log.path());
+        for (line, row) in lines[1..].iter().zip(&rows) {
+            let v = parse(line);
+            assert_eq!(
+                v,
+                [row.time_s, row.angle_rad, row.omega_rad_s, row.torque_n_m]
+            );
+        }
+        assert_eq!(lines[2], "0.03333333333333333,3.141592653589793,-3e20,1e-5");
+    }
+
+    #[test]
+    fn stats_log_has_its_header_and_one_field_per_column() {
+        let scratch = Scratch::new("stats-csv");
+        fs::write(scratch.path().join("stats.csv"), "old run\n1,2\n").unwrap();
+        let mut log = StatsLog::create(scratch.path()).unwrap();
+        let row = StatsRow {
+            frame: 12,
+            time_s: 0.2,
+            steps: 7,
+            dt_s: 4.0e-4,
+            max_speed_m_s: 1.25,
+            fluid_particles: 40_000,
+            mean_density_ratio: 0.98,
+            escaped_particles: 3,
+            max_density_ratio: 1.07,
+            wheel_angle_rad: -0.5,
+        };
+        log.append(&row).unwrap();
+        let lines = lines(log.path());
+        assert_eq!(lines.len(), 2, "the old log is replaced");
+        let header: Vec<&str> = lines[0].split(',').collect();
+        assert_eq!(header.len(), 10);
+        assert_eq!(header[0], "frame");
+        assert_eq!(header[9], "wheel_angle_rad");
+        assert_eq!(
+            parse(&lines[1]),
+            [12.0, 0.2, 7.0, 4.0e-4, 1.25, 40_000.0, 0.98, 3.0, 1.07, -0.5]
+        );
+    }
+
+    #[test]
+    fn numbers_stay_short_and_exact() {
+        for value in [
+            0.0,
+            -0.0,
+            1.0,
+            1e-4,
+            9.99e-5,
+            1e15,
+            123.456,
+            f64::MIN_POSITIVE,
+        ] {
+            let text = number(value);
+            assert_eq!(text.parse::<f64>().unwrap(), value, "{text}");
+            assert!(text.len() <= 24, "{text}");
+        }
+        assert_eq!(number(f64::NAN), "NaN");
+        assert_eq!(number(f64::INFINITY), "inf");
+    }
+}
