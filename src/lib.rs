@@ -6,3 +6,4 @@ pub mod particle;
 pub mod scenario;
 pub mod physics;
 pub mod output;
+pub mod video;

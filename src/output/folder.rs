@@ -124,8 +124,10 @@ impl OutputFolder {
             }
             _ => {}
         }
+        let video = dir.join(VIDEO_FILE);
         for file in [
-            dir.join(VIDEO_FILE),
+            crate::video::temporary_path(&video),
+            video,
             dir.join(PVD_FILE),
             dir.join(WheelRow::FILE_NAME),
             dir.join(StatsRow::FILE_NAME),
@@ -279,6 +281,7 @@ mod tests {
         fs::write(root.join("particles/particles_00000.vtu"), b"vtu").unwrap();
         for file in [
             "video.mp4",
+            "video.tmp.mp4",
             "particles.pvd",
             "wheel.csv",
             "stats.csv",
