@@ -3,8 +3,10 @@
 
 pub mod gpu;
 pub mod health;
+pub mod output;
 pub mod particle;
 pub mod physics;
 pub mod reference;
 pub mod scenario;
 pub mod sim;
+pub mod video;
