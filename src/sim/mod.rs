@@ -44,7 +44,7 @@ pub enum SimError {
     },
 }
 
-/// One pass of a step, for tests that run passes one at a time.
+/// One pass of a step, for tests and profiles that run passes one at a time.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Pass {
     Viscosity,
@@ -54,6 +54,19 @@ pub enum Pass {
     Wheel,
     Pressure,
     PressureGradient,
+}
+
+impl Pass {
+    /// The passes of one step, in order (`encode_step` records the same).
+    pub const STEP: [Pass; 7] = [
+        Pass::Viscosity,
+        Pass::Predict,
+        Pass::Grid,
+        Pass::Collision,
+        Pass::Wheel,
+        Pass::Pressure,
+        Pass::PressureGradient,
+    ];
 }
 
 /// The particles' state read back, in the initial state's order.
@@ -162,13 +175,23 @@ impl Simulation {
 
     /// Record one pass (with the copies that complete it).
     pub fn encode_pass(&self, encoder: &mut wgpu::CommandEncoder, which: Pass) {
+        self.encode_pass_timed(encoder, which, None);
+    }
+
+    /// The same, with timestamps written at the pass's beginning and end (profiling).
+    pub fn encode_pass_timed(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        which: Pass,
+        timestamp_writes: Option<wgpu::ComputePassTimestampWrites>,
+    ) {
         if self.buffers.dynamic_count == 0 {
             return;
         }
         {
             let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
                 label: Some("step"),
-                timestamp_writes: None,
+                timestamp_writes,
             });
             match which {
                 Pass::Viscosity => {
