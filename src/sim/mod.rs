@@ -14,6 +14,11 @@ mod viscosity;
 mod wheel;
 
 pub use buffers::{bytes_needed, FrameStats, WheelState};
+
+/// Copy the first `bytes` of a buffer to the CPU (blocking; not for every step).
+pub fn read_back(gpu: &Gpu, buffer: &wgpu::Buffer, bytes: u64) -> Vec<u8> {
+    read_buffer(&gpu.device, &gpu.queue, buffer, bytes)
+}
 pub use scene::{Grid, Scene, CELL_FRACTION, SEARCH_MARGIN};
 
 use crate::gpu::Gpu;

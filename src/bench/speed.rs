@@ -1,0 +1,241 @@
+//! `render bench speed`: particle-steps per second of each scenario, and where a step's time
+//! goes per pass (wgpu timestamp queries where the adapter has them, else wall-clock batches).
+
+use crate::gpu::Gpu;
+use crate::particle::Kind;
+use crate::scenario::{self, InitialState};
+use crate::sim::{Pass, Simulation};
+use anyhow::Context;
+use std::fmt::Write as _;
+use std::path::PathBuf;
+use std::time::Instant;
+
+#[derive(Debug, Clone)]
+pub struct SpeedOptions {
+    /// Scenario names or paths; `NAME@KEY=VALUE,KEY=VALUE` applies overrides.
+    pub scenarios: Vec<String>,
+    /// Frames per timed run.
+    pub frames: u32,
+    /// Timed runs; the median is reported.
+    pub repeats: u32,
+    pub out: PathBuf,
+}
+
+#[derive(Debug, Clone)]
+pub struct SpeedRecord {
+    pub case: String,
+    pub device: String,
+    pub fluid: usize,
+    pub wheel: usize,
+    pub walls: usize,
+    pub steps: u64,
+    /// Median wall time of a timed run (s).
+    pub seconds: f64,
+    pub fluid_steps_per_second: f64,
+    pub particle_steps_per_second: f64,
+    /// Milliseconds per step of each pass that the scene has.
+    pub passes: Vec<(Pass, f64)>,
+    /// "timestamps" or "batches".
+    pub timing: &'static str,
+}
+
+/// The default cases: every shipped scenario, and the dam break at about 30k fluid
+/// particles that the CPU comparison uses.
+pub fn default_cases() -> Vec<String> {
+    let mut cases = scenario::shipped_names();
+    cases.push("dam-break@particles.spacing=0.0046".into());
+    cases
+}
+
+fn parse_case(case: &str) -> (String, Vec<(String, String)>) {
+    let (name, sets) = case.split_once('@').unwrap_or((case, ""));
+    let overrides = sets
+        .split(',')
+        .filter_map(|kv| kv.split_once('='))
+        .map(|(k, v)| (k.to_string(), v.to_string()))
+        .collect();
+    (name.to_string(), overrides)
+}
+
+fn median(mut values: Vec<f64>) -> f64 {
+    values.sort_by(f64::total_cmp);
+    values[values.len() / 2]
+}
+
+/// Milliseconds per step of each pass, over `steps` steps recorded pass by pass.
+fn profile(gpu: &Gpu, sim: &mut Simulation, steps: u32) -> (Vec<(Pass, f64)>, &'static str) {
+    let passes = Pass::STEP;
+    if gpu.timestamps {
+        let count = 2 * passes.len() as u32 * steps;
+        let queries = gpu.device.create_query_set(&wgpu::QuerySetDescriptor {
+            label: Some("pass timestamps"),
+            ty: wgpu::QueryType::Timestamp,
+            count,
+        });
+        let bytes = 8 * count as u64;
+        let resolved = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("timestamps"),
+            size: bytes,
+            usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        });
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        for step in 0..steps {
+            for (k, &pass) in passes.iter().enumerate() {
+                let index = 2 * (step * passes.len() as u32 + k as u32);
+                sim.encode_pass_timed(
+                    &mut encoder,
+                    pass,
+                    Some(wgpu::ComputePassTimestampWrites {
+                        query_set: &queries,
+                        beginning_of_pass_write_index: Some(index),
+                        end_of_pass_write_index: Some(index + 1),
+                    }),
+                );
+            }
+        }
+        encoder.resolve_query_set(&queries, 0..count, &resolved, 0);
+        gpu.queue.submit([encoder.finish()]);
+        let ticks: Vec<u64> =
+            bytemuck::pod_collect_to_vec(&crate::sim::read_back(gpu, &resolved, bytes));
+        let period_ms = gpu.queue.get_timestamp_period() as f64 * 1e-6;
+        let per_pass = passes
+            .iter()
+            .enumerate()
+            .map(|(k, &pass)| {
+                let total: u64 = (0..steps)
+                    .map(|s| {
+                        let i = 2 * (s as usize * passes.len() + k);
+                        ticks[i + 1].saturating_sub(ticks[i])
+                    })
+                    .sum();
+                (pass, total as f64 * period_ms / steps as f64)
+            })
+            .collect();
+        (per_pass, "timestamps")
+    } else {
+        let per_pass = passes
+            .iter()
+            .map(|&pass| {
+                let started = Instant::now();
+                let mut encoder = gpu.device.create_command_encoder(&Default::default());
+                for _ in 0..steps {
+                    sim.encode_pass(&mut encoder, pass);
+                }
+                gpu.queue.submit([encoder.finish()]);
+                gpu.device
+                    .poll(wgpu::PollType::wait_indefinitely())
+                    .expect("the GPU stopped answering");
+                (pass, started.elapsed().as_secs_f64() * 1e3 / steps as f64)
+            })
+            .collect();
+        (per_pass, "batches")
+    }
+}
+
+pub fn speed(options: &SpeedOptions) -> anyhow::Result<Vec<SpeedRecord>> {
+    let gpu = Gpu::new()?;
+    let mut records = Vec::new();
+    for case in &options.scenarios {
+        let (name, overrides) = parse_case(case);
+        let (scenario, _) = scenario::load(&name, &overrides)?;
+        let initial = InitialState::build(&scenario);
+        let mut sim = Simulation::new(&gpu, &initial, &scenario.physics)
+            .with_context(|| format!("case {case}"))?;
+        // Warm-up: pipelines compiled, the first splash under way.
+        let (mut stats, _, _) = sim.advance_frame(&gpu, &scenario.time, 0.0);
+        let mut times = Vec::new();
+        let mut steps = 0;
+        for _ in 0..options.repeats {
+            let before = sim.steps;
+            let started = Instant::now();
+            for _ in 0..options.frames {
+                stats = sim.advance_frame(&gpu, &scenario.time, stats.max_speed as f64).0;
+            }
+            times.push(started.elapsed().as_secs_f64());
+            steps = sim.steps - before;
+        }
+        let seconds = median(times);
+        let (passes, timing) = profile(&gpu, &mut sim, 5);
+        let fluid = initial.count(Kind::Fluid);
+        let wheel = initial.count(Kind::Wheel);
+        let walls = initial.count(Kind::Wall);
+        let passes = passes
+            .into_iter()
+            .filter(|(pass, _)| match pass {
+                Pass::Viscosity => scenario.physics.viscosity > 0.0,
+                Pass::Wheel => wheel > 0,
+                _ => true,
+            })
+            .collect();
+        let record = SpeedRecord {
+            case: case.clone(),
+            device: gpu.describe(),
+            fluid,
+            wheel,
+            walls,
+            steps,
+            seconds,
+            fluid_steps_per_second: fluid as f64 * steps as f64 / seconds,
+            particle_steps_per_second: (fluid + wheel + walls) as f64 * steps as f64 / seconds,
+            passes,
+            timing,
+        };
+        eprintln!("{}", table_row(&record));
+        records.push(record);
+    }
+    std::fs::create_dir_all(&options.out)
+        .with_context(|| format!("creating {}", options.out.display()))?;
+    let csv = options.out.join("speed.csv");
+    crate::output::write_atomic(&csv, to_csv(&records).as_bytes())?;
+    Ok(records)
+}
+
+fn table_row(r: &SpeedRecord) -> String {
+    let total: f64 = r.passes.iter().map(|(_, ms)| ms).sum();
+    let mut row = format!(
+        "| {} | {} | {} | {} | {} | {:.3e} | {:.3e} |",
+        r.case, r.fluid, r.wheel, r.walls, r.steps, r.fluid_steps_per_second, r.particle_steps_per_second
+    );
+    for (pass, ms) in &r.passes {
+        let _ = write!(row, " {pass:?} {ms:.2} ms ({:.0}%),", 100.0 * ms / total);
+    }
+    row
+}
+
+/// A Markdown table of the records, for docs/PERFORMANCE.md.
+pub fn to_markdown(records: &[SpeedRecord]) -> String {
+    let mut text = String::from(
+        "| case | fluid | wheel | walls | steps | fluid-particle-steps/s | all-particle-steps/s | ms per step by pass |\n|---|---|---|---|---|---|---|---|\n",
+    );
+    for r in records {
+        text.push_str(&table_row(r));
+        text.push('\n');
+    }
+    text
+}
+
+fn to_csv(records: &[SpeedRecord]) -> String {
+    let mut text = String::from(
+        "case,device,fluid,wheel,walls,steps,seconds,fluid_steps_per_s,particle_steps_per_s,timing,pass_ms\n",
+    );
+    for r in records {
+        let passes: Vec<String> = r.passes.iter().map(|(p, ms)| format!("{p:?}={ms:.4}")).collect();
+        let _ = writeln!(
+            text,
+            "\"{}\",\"{}\",{},{},{},{},{:.4},{:.4e},{:.4e},{},{}",
+            r.case,
+            r.device,
+            r.fluid,
+            r.wheel,
+            r.walls,
+            r.steps,
+            r.seconds,
+            r.fluid_steps_per_second,
+            r.particle_steps_per_second,
+            r.timing,
+            passes.join(";")
+        );
+    }
+    text
+}
