@@ -5,3 +5,4 @@ pub mod gpu;
 pub mod particle;
 pub mod scenario;
 pub mod physics;
+pub mod render;
