@@ -1,5 +1,220 @@
 //! Off-screen rendering of the particles as shaded spheres, read back as RGBA8 images.
+//!
+//! The particle buffers are the simulation's own (`array<vec4<f32>>`, xyz and the kind code
+//! in w for positions), bound as instance-rate vertex buffers: they need `VERTEX` usage.
 
+mod camera;
+mod outline;
 mod png_writer;
+mod readback;
+mod sprites;
+mod targets;
 
 pub use png_writer::{PngError, PngWriter};
+
+use crate::scenario::{ColourBy, Render};
+use camera::Bounds;
+use glam::{DVec3, Mat4, Vec3};
+use outline::Outline;
+use readback::Readback;
+use sprites::Sprites;
+use targets::Targets;
+
+/// Room (in l0) the default camera leaves around the inner box for shown walls (three
+/// layers by default) and the spheres standing out of them.
+const WALLS_AROUND_TANK: f64 = 4.0;
+
+/// Everything that decides how a frame looks.
+#[derive(Debug, Clone, PartialEq)]
+pub struct View {
+    pub width: u32,
+    pub height: u32,
+    /// World (m) to clip space.
+    pub view_proj: Mat4,
+    pub eye: Vec3,
+    /// Sphere radius (m).
+    pub particle_radius: f32,
+    pub colour_by: ColourBy,
+    /// Speed (m/s) drawn as the lightest water colour.
+    pub speed_scale: f32,
+    /// sRGB colours, 0..1.
+    pub background: [f32; 3],
+    pub water_colour: [f32; 3],
+    pub wheel_colour: [f32; 3],
+    pub wall_colour: [f32; 3],
+    /// Draw wall particles; otherwise the inner box's outline.
+    pub show_walls: bool,
+    /// The tank's inner box (m).
+    pub tank_min: Vec3,
+    pub tank_max: Vec3,
+}
+
+impl View {
+    /// The view the render settings ask for, of a tank whose inner box is `[0, tank_size]`.
+    /// Without an eye, the camera looks from the front-left, above, at the whole tank (and
+    /// its walls when they are shown).
+    pub fn new(render: &Render, spacing: f64, tank_size: DVec3) -> View {
+        let tank = Bounds {
+            min: Vec3::ZERO,
+            max: tank_size.as_vec3(),
+        };
+        let walls = if render.show_walls {
+            WALLS_AROUND_TANK * spacing
+        } else {
+            0.0
+        };
+        let framed = tank.grown(walls as f32);
+        let to_vec3 = |p: [f64; 3]| DVec3::from(p).as_vec3();
+        let fov_y = (render.camera.fov_deg as f32).to_radians();
+        let aspect = render.width as f32 / render.height as f32;
+        let target = render
+            .camera
+            .target
+            .map_or((tank.min + tank.max) * 0.5, to_vec3);
+        let eye = render.camera.eye.map_or_else(
+            || camera::fitted_eye(target, framed, fov_y, aspect),
+            to_vec3,
+        );
+        let colour = |c: [f64; 3]| c.map(|x| x as f32);
+        View {
+            width: render.width,
+            height: render.height,
+            view_proj: camera::view_projection(eye, target, fov_y, aspect, framed),
+            eye,
+            particle_radius: (render.particle_radius * spacing) as f32,
+            colour_by: render.colour_by,
+            speed_scale: render.speed_scale as f32,
+            background: colour(render.background),
+            water_colour: colour(render.water_colour),
+            wheel_colour: colour(render.wheel_colour),
+            wall_colour: colour(render.wall_colour),
+            show_walls: render.show_walls,
+            tank_min: tank.min,
+            tank_max: tank.max,
+        }
+    }
+}
+
+/// Particles to draw: the first `count` entries of a position and a velocity buffer.
+#[derive(Debug, Clone, Copy)]
+pub struct ParticleBuffers<'a> {
+    pub position: &'a wgpu::Buffer,
+    pub velocity: &'a wgpu::Buffer,
+    pub count: u32,
+}
+
+/// Draws frames of one fixed view and reads them back.
+pub struct FrameRenderer {
+    sprites: Sprites,
+    outline: Outline,
+    targets: Targets,
+    readback: Readback,
+    background: wgpu::Color,
+    show_walls: bool,
+}
+
+impl FrameRenderer {
+    pub fn new(device: &wgpu::Device, view: &View) -> FrameRenderer {
+        let [r, g, b] = linear(view.background).map(f64::from);
+        FrameRenderer {
+            sprites: Sprites::new(device, view),
+            outline: Outline::new(device, view),
+            targets: Targets::new(device, view.width, view.height),
+            readback: Readback::new(device, view.width, view.height),
+            background: wgpu::Color { r, g, b, a: 1.0 },
+            show_walls: view.show_walls,
+        }
+    }
+
+    /// Record drawing of one frame (particles; walls drawn only if `view.show_walls`, else a
+    /// tank outline of the inner box) and the copy of the image into the readback buffer.
+    ///
+    /// The device is not needed by this renderer: every resource is made in `new`.
+    pub fn encode(
+        &self,
+        _device: &wgpu::Device,
+        encoder: &mut wgpu::CommandEncoder,
+        dynamic: ParticleBuffers,
+        walls: Option<ParticleBuffers>,
+    ) {
+        {
+            let mut pass = self.targets.begin_pass(encoder, self.background);
+            self.sprites.draw(&mut pass, dynamic);
+            if self.show_walls {
+                if let Some(walls) = walls {
+                    self.sprites.draw(&mut pass, walls);
+                }
+            } else {
+                self.outline.draw(&mut pass);
+            }
+        }
+        self.readback.copy_from(encoder, self.targets.resolved());
+    }
+
+    /// After the submission holding `encode` completed: map, copy out RGBA8 rows (unpadded),
+    /// unmap. The bytes are sRGB.
+    pub fn read_image(&self, device: &wgpu::Device) -> image::RgbaImage {
+        self.readback.read(device)
+    }
+}
+
+/// sRGB to linear light, the space the shaders and the clear colour work in.
+fn linear(srgb: [f32; 3]) -> [f32; 3] {
+    srgb.map(|c| {
+        if c <= 0.04045 {
+            c / 12.92
+        } else {
+            ((c + 0.055) / 1.055).powf(2.4)
+        }
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TANK: DVec3 = DVec3::new(1.0, 0.5, 0.3);
+
+    #[test]
+    fn the_default_view_follows_the_settings() {
+        let view = View::new(&Render::default(), 0.01, TANK);
+        assert_eq!((view.width, view.height), (1280, 720));
+        assert!((view.particle_radius - 0.006).abs() < 1e-7);
+        assert_eq!((view.tank_min, view.tank_max), (Vec3::ZERO, TANK.as_vec3()));
+        let centre = view.view_proj.project_point3(TANK.as_vec3() * 0.5);
+        assert!(centre.x.abs() < 1e-5 && centre.y.abs() < 1e-5, "{centre}");
+    }
+
+    #[test]
+    fn a_given_eye_and_target_are_kept() {
+        let mut render = Render::default();
+        render.camera.eye = Some([0.5, 2.0, 3.0]);
+        render.camera.target = Some([0.2, 0.1, 0.0]);
+        let view = View::new(&render, 0.01, TANK);
+        assert_eq!(view.eye, Vec3::new(0.5, 2.0, 3.0));
+        let target = view.view_proj.project_point3(Vec3::new(0.2, 0.1, 0.0));
+        assert!(target.x.abs() < 1e-5 && target.y.abs() < 1e-5, "{target}");
+    }
+
+    #[test]
+    fn shown_walls_are_framed_too() {
+        let hidden = View::new(&Render::default(), 0.01, TANK);
+        let shown = View::new(
+            &Render {
+                show_walls: true,
+                ..Render::default()
+            },
+            0.01,
+            TANK,
+        );
+        let centre = TANK.as_vec3() * 0.5;
+        assert!(shown.eye.distance(centre) > hidden.eye.distance(centre));
+    }
+
+    #[test]
+    fn srgb_mid_grey_is_a_fifth_of_linear_light() {
+        let [grey, black, white] = linear([0.5, 0.0, 1.0]);
+        assert!((grey - 0.214).abs() < 1e-3, "{grey}");
+        assert_eq!((black, white), (0.0, 1.0));
+    }
+}

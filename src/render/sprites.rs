@@ -1,0 +1,137 @@
+//! The particles: instanced sphere impostors (`shaders/sprite.wgsl`).
+
+use super::targets::{COLOUR_FORMAT, DEPTH_FORMAT, SAMPLES};
+use super::{camera, ParticleBuffers, View};
+use crate::scenario::ColourBy;
+use bytemuck::{Pod, Zeroable};
+use wgpu::util::DeviceExt;
+
+/// The lightest water, for particles at `speed_scale` or faster (sRGB).
+const FOAM: [f32; 3] = [0.92, 0.95, 0.98];
+
+/// One `vec4<f32>` per particle.
+const STRIDE: wgpu::BufferAddress = 16;
+
+/// `Frame` in the shader.
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+struct Uniforms {
+    view_proj: [[f32; 4]; 4],
+    eye: [f32; 3],
+    radius: f32,
+    light: [f32; 3],
+    speed_scale: f32,
+    /// sRGB, alpha unused.
+    water: [f32; 4],
+    foam: [f32; 4],
+    wheel: [f32; 4],
+    wall: [f32; 4],
+    colour_by_speed: u32,
+    show_walls: u32,
+    padding: [u32; 2],
+}
+
+impl Uniforms {
+    fn new(view: &View) -> Uniforms {
+        let rgba = |[r, g, b]: [f32; 3]| [r, g, b, 1.0];
+        Uniforms {
+            view_proj: view.view_proj.to_cols_array_2d(),
+            eye: view.eye.to_array(),
+            radius: view.particle_radius,
+            light: camera::key_light(view.view_proj, view.eye).to_array(),
+            speed_scale: view.speed_scale,
+            water: rgba(view.water_colour),
+            foam: rgba(FOAM),
+            wheel: rgba(view.wheel_colour),
+            wall: rgba(view.wall_colour),
+            colour_by_speed: u32::from(view.colour_by == ColourBy::Speed),
+            show_walls: u32::from(view.show_walls),
+            padding: [0; 2],
+        }
+    }
+}
+
+/// A buffer read once per instance: one particle per quad.
+fn per_particle(attributes: &[wgpu::VertexAttribute]) -> wgpu::VertexBufferLayout<'_> {
+    wgpu::VertexBufferLayout {
+        array_stride: STRIDE,
+        step_mode: wgpu::VertexStepMode::Instance,
+        attributes,
+    }
+}
+
+pub struct Sprites {
+    pipeline: wgpu::RenderPipeline,
+    bind_group: wgpu::BindGroup,
+}
+
+impl Sprites {
+    pub fn new(device: &wgpu::Device, view: &View) -> Sprites {
+        let shader = device.create_shader_module(wgpu::include_wgsl!("../../shaders/sprite.wgsl"));
+        let position = wgpu::vertex_attr_array![0 => Float32x4];
+        let velocity = wgpu::vertex_attr_array![1 => Float32x4];
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("sprites"),
+            layout: None,
+            vertex: wgpu::VertexState {
+                module: &shader,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[Some(per_particle(&position)), Some(per_particle(&velocity))],
+            },
+            primitive: wgpu::PrimitiveState {
+                topology: wgpu::PrimitiveTopology::TriangleStrip,
+                ..Default::default()
+            },
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Less),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: wgpu::MultisampleState {
+                count: SAMPLES,
+                ..Default::default()
+            },
+            fragment: Some(wgpu::FragmentState {
+                module: &shader,
+                entry_point: Some("fs_main"),
+                compilation_options: Default::default(),
+                targets: &[Some(COLOUR_FORMAT.into())],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        let uniforms = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("sprite uniforms"),
+            contents: bytemuck::bytes_of(&Uniforms::new(view)),
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("sprite uniforms"),
+            layout: &pipeline.get_bind_group_layout(0),
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: uniforms.as_entire_binding(),
+            }],
+        });
+        Sprites {
+            pipeline,
+            bind_group,
+        }
+    }
+
+    /// One quad (a four-vertex strip) per particle.
+    pub fn draw(&self, pass: &mut wgpu::RenderPass, particles: ParticleBuffers) {
+        if particles.count == 0 {
+            return;
+        }
+        let bytes = STRIDE * u64::from(particles.count);
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, &self.bind_group, &[]);
+        pass.set_vertex_buffer(0, particles.position.slice(..bytes));
+        pass.set_vertex_buffer(1, particles.velocity.slice(..bytes));
+        pass.draw(0..4, 0..particles.count);
+    }
+}
