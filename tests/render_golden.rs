@@ -1,0 +1,320 @@
+//! The off-screen renderer against committed golden images, plus properties no golden shows.
+//!
+//! After an intended change of the look, regenerate the goldens with
+//!
+//! ```sh
+//! UPDATE_GOLDENS=1 cargo test --test render_golden
+//! ```
+//!
+//! and look at `tests/golden/*.png` before committing them. Without a GPU, run with
+//! `VK_ICD_FILENAMES=/usr/share/vulkan/icd.d/lvp_icd.x86_64.json` (Mesa lavapipe).
+
+mod common;
+
+use common::golden::assert_matches_golden;
+use glam::{DVec3, Vec3};
+use mps_wheel::gpu::Gpu;
+use mps_wheel::particle::Kind;
+use mps_wheel::render::{FrameRenderer, ParticleBuffers, View};
+use mps_wheel::scenario::{ColourBy, Render};
+use std::sync::OnceLock;
+use wgpu::util::DeviceExt;
+
+/// Largest mean FLIP error accepted against a golden. The goldens come from lavapipe; a
+/// hardware rasteriser uses the same standard 4x sample pattern but rounds the per-sample
+/// sphere tests, line rasterisation and `pow`/`sqrt` differently, which flips single samples
+/// on edges and moves shading by a level or two. Measured on `fluid_speed_gradient`: moving
+/// every edge by about 0.1 pixel (field of view +0.1 %) gives 0.002, so 0.01 leaves five
+/// times that for other devices, while a water tint of 0.05 (0.022), speed scale x1.5
+/// (0.041) or sphere radius +10 % (0.016) fail. Subtler losses, such as a few missing
+/// particles (0.003), are left to the pixel-count tests.
+const THRESHOLD: f32 = 0.01;
+
+/// Particle spacing l0 (m) of every scene.
+const SPACING: f64 = 0.01;
+
+fn gpu() -> &'static Gpu {
+    static GPU: OnceLock<Gpu> = OnceLock::new();
+    GPU.get_or_init(|| Gpu::new().expect("a wgpu adapter (lavapipe will do)"))
+}
+
+#[derive(Clone, Copy)]
+struct Particle {
+    position: Vec3,
+    velocity: Vec3,
+    kind: Kind,
+}
+
+fn particle(position: Vec3, velocity: Vec3, kind: Kind) -> Particle {
+    Particle {
+        position,
+        velocity,
+        kind,
+    }
+}
+
+/// Lattice points (i + 0.5) l0 of the cells from `from` to `to` (in l0, exclusive).
+fn lattice(from: [i32; 3], to: [i32; 3]) -> impl Iterator<Item = Vec3> {
+    let l0 = SPACING as f32;
+    (from[2]..to[2]).flat_map(move |k| {
+        (from[1]..to[1]).flat_map(move |j| {
+            (from[0]..to[0]).map(move |i| (Vec3::new(i as f32, j as f32, k as f32) + 0.5) * l0)
+        })
+    })
+}
+
+/// Buffers made as the simulation makes its own.
+struct Uploaded {
+    position: wgpu::Buffer,
+    velocity: wgpu::Buffer,
+    count: u32,
+}
+
+impl Uploaded {
+    fn new(particles: &[Particle]) -> Uploaded {
+        let device = &gpu().device;
+        let buffer = |label, data: Vec<[f32; 4]>| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents: bytemuck::cast_slice(&data),
+                usage: wgpu::BufferUsages::STORAGE
+                    | wgpu::BufferUsages::VERTEX
+                    | wgpu::BufferUsages::COPY_SRC
+                    | wgpu::BufferUsages::COPY_DST,
+            })
+        };
+        let position = particles
+            .iter()
+            .map(|p| p.position.extend(p.kind as u32 as f32).to_array())
+            .collect();
+        let velocity = particles
+            .iter()
+            .map(|p| p.velocity.extend(0.0).to_array())
+            .collect();
+        Uploaded {
+            position: buffer("position", position),
+            velocity: buffer("velocity", velocity),
+            count: particles.len() as u32,
+        }
+    }
+
+    fn buffers(&self) -> ParticleBuffers<'_> {
+        ParticleBuffers {
+            position: &self.position,
+            velocity: &self.velocity,
+            count: self.count,
+        }
+    }
+}
+
+fn draw_frame(view: &View, dynamic: &[Particle], walls: Option<&[Particle]>) -> image::RgbaImage {
+    let Gpu { device, queue, .. } = gpu();
+    let renderer = FrameRenderer::new(device, view);
+    let dynamic = Uploaded::new(dynamic);
+    let walls = walls.map(Uploaded::new);
+    let mut encoder = device.create_command_encoder(&Default::default());
+    renderer.encode(
+        device,
+        &mut encoder,
+        dynamic.buffers(),
+        walls.as_ref().map(Uploaded::buffers),
+    );
+    queue.submit([encoder.finish()]);
+    renderer.read_image(device)
+}
+
+fn settings() -> Render {
+    Render {
+        width: 320,
+        height: 180,
+        ..Render::default()
+    }
+}
+
+fn view_of(render: &Render, tank_in_l0: [f64; 3]) -> View {
+    View::new(render, SPACING, DVec3::from(tank_in_l0) * SPACING)
+}
+
+/// A block of still-to-fast water: speed grows along x up to `speed_scale`.
+fn speed_gradient_block(cells: [i32; 3], speed_scale: f32) -> Vec<Particle> {
+    let length = cells[0] as f32 * SPACING as f32;
+    lattice([0; 3], cells)
+        .map(|p| {
+            let speed = speed_scale * p.x / length;
+            particle(p, Vec3::new(speed, -0.3 * speed, 0.0), Kind::Fluid)
+        })
+        .collect()
+}
+
+/// Wall particles: `layers` of them under the floor and outside the four sides of the
+/// inner box `[0, tank]` (l0), up to its rim.
+fn tank_walls(tank: [i32; 3], layers: i32) -> Vec<Particle> {
+    let size = Vec3::from(tank.map(|n| n as f32)) * SPACING as f32;
+    lattice(
+        [-layers, -layers, -layers],
+        [tank[0] + layers, tank[1], tank[2] + layers],
+    )
+    .filter(|p| p.x < 0.0 || p.y < 0.0 || p.z < 0.0 || p.x > size.x || p.z > size.z)
+    .map(|p| particle(p, Vec3::ZERO, Kind::Wall))
+    .collect()
+}
+
+/// Non-background pixels.
+fn covered(image: &image::RgbaImage, view: &View) -> usize {
+    let background = view.background.map(|c| (c * 255.0).round() as i32);
+    image
+        .pixels()
+        .filter(|p| (0..3).any(|c| (i32::from(p[c]) - background[c]).abs() > 2))
+        .count()
+}
+
+#[test]
+fn fluid_speed_gradient() {
+    let render = settings();
+    let water = speed_gradient_block([20, 8, 15], render.speed_scale as f32);
+    let image = draw_frame(&view_of(&render, [30.0, 20.0, 15.0]), &water, None);
+    assert_matches_golden("fluid_speed_gradient", &image, THRESHOLD);
+}
+
+/// A cross wheel (hub, four blades and a rim) over a pool, flat colours per kind.
+#[test]
+fn wheel_over_water_by_kind() {
+    let render = Render {
+        colour_by: ColourBy::Kind,
+        ..settings()
+    };
+    let centre = Vec3::new(0.15, 0.11, 0.075);
+    let l0 = SPACING as f32;
+    let mut particles = speed_gradient_block([30, 4, 15], 2.0);
+    for k in -2..=2 {
+        let z = centre.z + k as f32 * l0;
+        let mut add = |offset: Vec3| {
+            let p = Vec3::new(centre.x + offset.x, centre.y + offset.y, z);
+            particles.push(particle(p, Vec3::ZERO, Kind::Wheel));
+        };
+        for step in 0..7 {
+            let r = step as f32 * l0;
+            for d in [Vec3::X, Vec3::Y, Vec3::NEG_X, Vec3::NEG_Y] {
+                add(d * r);
+            }
+        }
+        let rim = 7.0 * l0;
+        let around = (std::f32::consts::TAU * rim / l0).round() as i32;
+        for i in 0..around {
+            let (s, c) = (std::f32::consts::TAU * i as f32 / around as f32).sin_cos();
+            add(Vec3::new(c, s, 0.0) * rim);
+        }
+    }
+    let image = draw_frame(&view_of(&render, [30.0, 20.0, 15.0]), &particles, None);
+    assert_matches_golden("wheel_over_water_by_kind", &image, THRESHOLD);
+}
+
+/// Big interpenetrating spheres seen up close: the intersection curves come from the
+/// spheres' true depth, not from their quads'.
+#[test]
+fn overlapping_spheres_intersect() {
+    let mut render = settings();
+    render.particle_radius = 2.5;
+    render.show_walls = true;
+    let c = Vec3::new(0.05, 0.04, 0.03);
+    render.camera.eye = Some([0.07, 0.075, 0.2]);
+    render.camera.target = Some(c.as_dvec3().to_array());
+    let spheres = [
+        particle(c + Vec3::new(-0.022, 0.0, 0.0), Vec3::ZERO, Kind::Fluid),
+        particle(c + Vec3::new(0.018, -0.004, 0.012), Vec3::ZERO, Kind::Wheel),
+        particle(c + Vec3::new(0.0, 0.024, -0.012), Vec3::ZERO, Kind::Wall),
+        particle(
+            c + Vec3::new(-0.004, -0.02, 0.016),
+            Vec3::new(1.5, 0.0, 0.0),
+            Kind::Fluid,
+        ),
+    ];
+    let image = draw_frame(&view_of(&render, [10.0, 8.0, 6.0]), &spheres, None);
+    assert_matches_golden("overlapping_spheres_intersect", &image, THRESHOLD);
+}
+
+const SMALL_TANK: [i32; 3] = [20, 10, 10];
+
+fn small_tank_scene(show_walls: bool) -> image::RgbaImage {
+    let render = Render {
+        show_walls,
+        ..settings()
+    };
+    let water = speed_gradient_block([10, 6, 10], 2.0);
+    let walls = tank_walls(SMALL_TANK, 2);
+    let tank = SMALL_TANK.map(f64::from);
+    draw_frame(&view_of(&render, tank), &water, Some(&walls))
+}
+
+#[test]
+fn tank_walls_shown() {
+    assert_matches_golden("tank_walls_shown", &small_tank_scene(true), THRESHOLD);
+}
+
+#[test]
+fn tank_walls_hidden_leave_the_outline() {
+    assert_matches_golden("tank_walls_hidden", &small_tank_scene(false), THRESHOLD);
+}
+
+/// Inactive particles are never drawn, nor walls in the simulation's buffers while walls
+/// are hidden.
+#[test]
+fn inactive_particles_and_hidden_walls_are_not_drawn() {
+    let render = settings();
+    let view = view_of(&render, [30.0, 20.0, 15.0]);
+    let water = speed_gradient_block([10, 4, 15], 2.0);
+    // A second block in the open, high above the water.
+    let with_block_of = |kind| {
+        let above = lattice([12, 12, 2], [28, 18, 13]).map(|p| particle(p, Vec3::ZERO, kind));
+        water.iter().copied().chain(above).collect::<Vec<_>>()
+    };
+    let drawn = |particles: &[Particle]| covered(&draw_frame(&view, particles, None), &view);
+    let alone = drawn(&water);
+    assert_eq!(
+        drawn(&with_block_of(Kind::Inactive)),
+        alone,
+        "inactive drawn"
+    );
+    assert_eq!(
+        drawn(&with_block_of(Kind::Wall)),
+        alone,
+        "hidden walls drawn"
+    );
+    let active = drawn(&with_block_of(Kind::Fluid));
+    assert!(
+        active > alone + 1000,
+        "the same particles as water cover {active} pixels, without them {alone}"
+    );
+}
+
+/// Rows come back unpadded: at a width whose rows need padding, a sphere straight ahead
+/// is centred on every row it covers (a wrong stride would shear it).
+#[test]
+fn rows_are_unpadded_at_any_width() {
+    let mut render = settings();
+    (render.width, render.height) = (250, 141);
+    render.particle_radius = 10.0;
+    render.show_walls = true;
+    render.camera.eye = Some([0.0, 0.0, 1.0]);
+    render.camera.target = Some([0.0; 3]);
+    let view = view_of(&render, [10.0; 3]);
+    let sphere = [particle(Vec3::ZERO, Vec3::ZERO, Kind::Fluid)];
+    let image = draw_frame(&view, &sphere, None);
+    assert_eq!(image.dimensions(), (250, 141));
+    let background = image.get_pixel(0, 0);
+    let mut rows = 0;
+    for y in 0..image.height() {
+        let xs: Vec<u32> = (0..image.width())
+            .filter(|&x| image.get_pixel(x, y) != background)
+            .collect();
+        if let (Some(first), Some(last)) = (xs.first(), xs.last()) {
+            let middle = (first + last) as f32 / 2.0;
+            assert!(
+                (middle - 124.5).abs() <= 1.0,
+                "row {y} spans {first}..={last}"
+            );
+            rows += 1;
+        }
+    }
+    assert!(rows > 30, "the sphere covers {rows} rows");
+}
