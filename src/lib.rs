@@ -8,6 +8,8 @@ pub mod output;
 pub mod particle;
 pub mod physics;
 pub mod reference;
+pub mod render;
+pub mod run;
 pub mod scenario;
 pub mod sim;
 pub mod video;

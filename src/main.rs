@@ -1,55 +1,73 @@
-fn main() {
-    let gpu = mps_wheel::gpu::Gpu::new().unwrap();
-    println!("{}", gpu.describe());
-    let (s, _) = mps_wheel::scenario::load(&std::env::args().nth(1).unwrap(), &[]).unwrap();
-    let init = mps_wheel::scenario::InitialState::build(&s);
-    println!(
-        "fluid {} wall {} wheel {}",
-        init.count(mps_wheel::particle::Kind::Fluid),
-        init.count(mps_wheel::particle::Kind::Wall),
-        init.count(mps_wheel::particle::Kind::Wheel)
-    );
-    let mut sim = mps_wheel::sim::Simulation::new(&gpu, &init, &s.physics).unwrap();
-    use mps_wheel::sim::Pass;
-    sim.set_dt(&gpu.queue, 5e-4);
-    if std::env::var("PROF").is_ok() {
-        for p in [
-            Pass::Predict,
-            Pass::Grid,
-            Pass::Collision,
-            Pass::Pressure,
-            Pass::PressureGradient,
-        ] {
-            let t = std::time::Instant::now();
-            let mut enc = gpu.device.create_command_encoder(&Default::default());
-            for _ in 0..20 {
-                sim.encode_pass(&mut enc, p);
+//! `render --scenario cross --frames 2000`: simulate and render a scenario.
+
+use clap::{Parser, Subcommand};
+use mps_wheel::run::{run, RunOptions};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Explicit-MPS simulation of water turning a water wheel, rendered on the GPU as PNG frames
+/// and a video.
+#[derive(Parser, Debug)]
+#[command(version, args_conflicts_with_subcommands = true)]
+struct Cli {
+    /// A scenario name (scenarios/NAME.toml) or a path to a scenario file.
+    #[arg(long, default_value = "cross")]
+    scenario: String,
+    /// Frames to render (default: the scenario's time.frames).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    frames: Option<u32>,
+    /// Output folder (default: out/NAME/).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Override a scenario value by its dotted TOML key, e.g. --set particles.spacing=0.015.
+    /// Repeatable.
+    #[arg(long = "set", value_name = "KEY=VALUE", value_parser = parse_override)]
+    overrides: Vec<(String, String)>,
+    /// Write the frames but do not assemble video.mp4.
+    #[arg(long)]
+    no_video: bool,
+    /// Replace the frames of an earlier run in the output folder.
+    #[arg(long)]
+    force: bool,
+    /// Also write the particles as VTK files (particles/*.vtu, particles.pvd) every K frames.
+    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u32).range(1..))]
+    export_every: Option<u32>,
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {}
+
+fn parse_override(text: &str) -> Result<(String, String), String> {
+    let (key, value) = text
+        .split_once('=')
+        .ok_or_else(|| format!("`{text}` is not KEY=VALUE, e.g. particles.spacing=0.015"))?;
+    Ok((key.trim().to_string(), value.trim().to_string()))
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let options = RunOptions {
+        scenario: cli.scenario,
+        frames: cli.frames,
+        out: cli.out,
+        overrides: cli.overrides,
+        no_video: cli.no_video,
+        force: cli.force,
+        export_every: cli.export_every,
+        quiet: false,
+    };
+    match cli.command {
+        None => match run(&options) {
+            Ok(summary) => {
+                println!("{summary}");
+                ExitCode::SUCCESS
             }
-            gpu.queue.submit([enc.finish()]);
-            gpu.device
-                .poll(wgpu::PollType::wait_indefinitely())
-                .unwrap();
-            println!("{p:?}: {:.2} ms", t.elapsed().as_secs_f64() * 1000.0 / 20.0);
-        }
-        return;
-    }
-    let mut max_speed = 0.0;
-    for frame in 0..s.time.frames {
-        let (n, dt) = mps_wheel::physics::frame_substeps(&s.time, &sim.constants, max_speed);
-        sim.set_dt(&gpu.queue, dt);
-        let t = std::time::Instant::now();
-        let mut enc = gpu.device.create_command_encoder(&Default::default());
-        for _ in 0..n {
-            sim.encode_step(&mut enc);
-        }
-        sim.encode_frame_stats(&mut enc);
-        gpu.queue.submit([enc.finish()]);
-        let st = sim.read_frame_stats(&gpu.device);
-        max_speed = st.max_speed as f64;
-        println!(
-            "frame {frame} n {n} dt {dt:.2e} {:?} {:.3}s",
-            st,
-            t.elapsed().as_secs_f64()
-        );
+            Err(error) => {
+                eprintln!("error: {error:#}");
+                ExitCode::FAILURE
+            }
+        },
     }
 }

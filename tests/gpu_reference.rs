@@ -86,7 +86,10 @@ fn predict_matches_the_reference() {
     run_pass(&mut sim, &gpu, Pass::Predict);
     reference.predict(DT, None);
     let (dr, du) = differences(&sim.snapshot(&gpu), &reference);
-    assert!(dr < 1e-5 && du < 1e-5, "position {dr} l0, velocity {du} m/s");
+    assert!(
+        dr < 1e-5 && du < 1e-5,
+        "position {dr} l0, velocity {du} m/s"
+    );
 }
 
 #[test]
@@ -106,10 +109,16 @@ fn collision_and_wheel_match_the_reference() {
     let impulses = reference.collide(DT);
     reference.move_wheel(&impulses, DT);
     let collided = impulses.iter().filter(|j| j.length() > 0.0).count();
-    assert!(collided > 0, "no wheel particle was hit: the test checks nothing");
+    assert!(
+        collided > 0,
+        "no wheel particle was hit: the test checks nothing"
+    );
     let s = sim.snapshot(&gpu);
     let (dr, du) = differences(&s, &reference);
-    assert!(dr < 1e-5 && du < 1e-4, "position {dr} l0, velocity {du} m/s");
+    assert!(
+        dr < 1e-5 && du < 1e-4,
+        "position {dr} l0, velocity {du} m/s"
+    );
     let wheel = reference.wheel.as_ref().unwrap();
     assert!(
         (s.wheel.omega as f64 - wheel.omega).abs() < 1e-4 * wheel.omega.abs().max(1e-3),
@@ -130,7 +139,10 @@ fn pressure_gradient_matches_the_reference() {
     reference.correct(DT);
     // u' = dt grad P / rho: with P ~ 1e3 Pa over l0, |u'| ~ 0.1 m/s, f32 relative 1e-5.
     let (dr, du) = differences(&sim.snapshot(&gpu), &reference);
-    assert!(dr < 1e-5 && du < 1e-5, "position {dr} l0, velocity {du} m/s");
+    assert!(
+        dr < 1e-5 && du < 1e-5,
+        "position {dr} l0, velocity {du} m/s"
+    );
 }
 
 #[test]
@@ -145,7 +157,10 @@ fn viscosity_matches_the_reference() {
     let laplacian = reference.viscosity_laplacian();
     reference.predict(DT, Some(&laplacian));
     let (dr, du) = differences(&sim.snapshot(&gpu), &reference);
-    assert!(dr < 1e-5 && du < 1e-5, "position {dr} l0, velocity {du} m/s");
+    assert!(
+        dr < 1e-5 && du < 1e-5,
+        "position {dr} l0, velocity {du} m/s"
+    );
 }
 
 /// Largest and RMS position differences (in l0) after `steps` whole steps on both.
@@ -174,20 +189,33 @@ fn run_both(steps: usize) -> (f64, f64, f64) {
         .sum();
     let wheel = reference.wheel.as_ref().unwrap();
     let angle = (s.wheel.angle as f64 - wheel.angle).abs();
-    (differences(&s, &reference).0, (squares / moving.len() as f64).sqrt(), angle)
+    (
+        differences(&s, &reference).0,
+        (squares / moving.len() as f64).sqrt(),
+        angle,
+    )
 }
 
 #[test]
 fn a_short_simulation_tracks_the_reference() {
     // Ten steps: rounding differences grow smoothly (measured 7e-6 l0 at most).
     let (largest, _, angle) = run_both(10);
-    assert!(largest < 1e-4, "positions differ by up to {largest} l0 after 10 steps");
+    assert!(
+        largest < 1e-4,
+        "positions differ by up to {largest} l0 after 10 steps"
+    );
     assert!(angle < 1e-5, "wheel angles differ by {angle} rad");
     // Twenty steps: a pair at the collision distance may collide in one solver and not the
     // other (a threshold), which moves that particle by up to ~0.01 l0 a step; the bulk
     // still agrees to rounding.
     let (largest, rms, angle) = run_both(20);
-    assert!(largest < 0.05, "positions differ by up to {largest} l0 after 20 steps");
-    assert!(rms < 1e-4, "RMS position difference {rms} l0 after 20 steps");
+    assert!(
+        largest < 0.05,
+        "positions differ by up to {largest} l0 after 20 steps"
+    );
+    assert!(
+        rms < 1e-4,
+        "RMS position difference {rms} l0 after 20 steps"
+    );
     assert!(angle < 1e-4, "wheel angles differ by {angle} rad");
 }

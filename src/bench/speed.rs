@@ -150,7 +150,9 @@ pub fn speed(options: &SpeedOptions) -> anyhow::Result<Vec<SpeedRecord>> {
             let before = sim.steps;
             let started = Instant::now();
             for _ in 0..options.frames {
-                stats = sim.advance_frame(&gpu, &scenario.time, stats.max_speed as f64).0;
+                stats = sim
+                    .advance_frame(&gpu, &scenario.time, stats.max_speed as f64)
+                    .0;
             }
             times.push(started.elapsed().as_secs_f64());
             steps = sim.steps - before;
@@ -195,7 +197,13 @@ fn table_row(r: &SpeedRecord) -> String {
     let total: f64 = r.passes.iter().map(|(_, ms)| ms).sum();
     let mut row = format!(
         "| {} | {} | {} | {} | {} | {:.3e} | {:.3e} |",
-        r.case, r.fluid, r.wheel, r.walls, r.steps, r.fluid_steps_per_second, r.particle_steps_per_second
+        r.case,
+        r.fluid,
+        r.wheel,
+        r.walls,
+        r.steps,
+        r.fluid_steps_per_second,
+        r.particle_steps_per_second
     );
     for (pass, ms) in &r.passes {
         let _ = write!(row, " {pass:?} {ms:.2} ms ({:.0}%),", 100.0 * ms / total);
@@ -220,7 +228,11 @@ fn to_csv(records: &[SpeedRecord]) -> String {
         "case,device,fluid,wheel,walls,steps,seconds,fluid_steps_per_s,particle_steps_per_s,timing,pass_ms\n",
     );
     for r in records {
-        let passes: Vec<String> = r.passes.iter().map(|(p, ms)| format!("{p:?}={ms:.4}")).collect();
+        let passes: Vec<String> = r
+            .passes
+            .iter()
+            .map(|(p, ms)| format!("{p:?}={ms:.4}"))
+            .collect();
         let _ = writeln!(
             text,
             "\"{}\",\"{}\",{},{},{},{},{:.4},{:.4e},{:.4e},{},{}",

@@ -15,7 +15,6 @@ pub enum Access {
 pub struct Kernel {
     pipeline: wgpu::ComputePipeline,
     bind_group: wgpu::BindGroup,
-    pub label: &'static str,
 }
 
 /// A shader module of a pass's WGSL, with `common.wgsl` in front when `with_common`.
@@ -99,7 +98,6 @@ impl Kernel {
         Kernel {
             pipeline,
             bind_group,
-            label,
         }
     }
 

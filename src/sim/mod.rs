@@ -281,7 +281,12 @@ impl Simulation {
     /// Run one frame of `time.frame_interval` in equal sub-steps chosen from the fluid's
     /// |u|max at its start (`physics::frame_substeps`) and read back its statistics, without
     /// drawing. Returns the statistics, the sub-steps and dt.
-    pub fn advance_frame(&mut self, gpu: &Gpu, time: &Time, max_speed: f64) -> (FrameStats, u32, f64) {
+    pub fn advance_frame(
+        &mut self,
+        gpu: &Gpu,
+        time: &Time,
+        max_speed: f64,
+    ) -> (FrameStats, u32, f64) {
         let (substeps, dt) = frame_substeps(time, &self.constants, max_speed);
         self.set_dt(&gpu.queue, dt);
         let mut encoder = gpu.device.create_command_encoder(&Default::default());

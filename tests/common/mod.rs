@@ -1,5 +1,8 @@
-//! Shared by the integration tests: the device and small random particle sets.
+//! Shared by the integration tests: the device, small random particle sets and the golden
+//! image comparison. Each test binary uses a part of it.
 #![allow(dead_code)]
+
+pub mod golden;
 
 use mps_wheel::gpu::Gpu;
 use mps_wheel::particle::Kind;

@@ -1,0 +1,58 @@
+//! The same scenario on the same device gives bit-identical frames and logs every run: the
+//! grid's counting sort is made stable, and every reduction sums in a fixed order.
+
+use mps_wheel::run::{run, RunOptions};
+use std::path::{Path, PathBuf};
+
+fn render_tiny(out: &Path) {
+    let options = RunOptions {
+        scenario: concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/tests/scenarios/tiny-wheel.toml"
+        )
+        .into(),
+        frames: Some(4),
+        out: Some(out.to_path_buf()),
+        no_video: true,
+        force: true,
+        quiet: true,
+        ..Default::default()
+    };
+    run(&options).unwrap_or_else(|e| panic!("{e:#}"));
+}
+
+fn files(dir: &Path) -> Vec<PathBuf> {
+    let mut frames: Vec<PathBuf> = std::fs::read_dir(dir.join("frames"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    frames.sort();
+    frames.push(dir.join("stats.csv"));
+    frames.push(dir.join("wheel.csv"));
+    frames
+}
+
+#[test]
+fn two_runs_give_identical_frames_and_logs() {
+    let base = std::env::temp_dir().join(format!("mps-wheel-determinism-{}", std::process::id()));
+    let (first, second) = (base.join("a"), base.join("b"));
+    render_tiny(&first);
+    render_tiny(&second);
+    let (a, b) = (files(&first), files(&second));
+    assert_eq!(a.len(), 4 + 2);
+    for (x, y) in a.iter().zip(&b) {
+        let (bx, by) = (std::fs::read(x).unwrap(), std::fs::read(y).unwrap());
+        assert!(bx == by, "{} and {} differ", x.display(), y.display());
+    }
+    // The wheel turned, so the frames are not trivially equal stills.
+    let wheel = std::fs::read_to_string(first.join("wheel.csv")).unwrap();
+    let last: Vec<f64> = wheel
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    assert!(last[1].abs() > 1e-3, "the wheel did not turn: {wheel}");
+    std::fs::remove_dir_all(&base).ok();
+}
