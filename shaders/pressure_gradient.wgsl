@@ -1,13 +1,37 @@
 // Step 6: pressure gradient (eq. 9) and the correction of velocity and position:
 // grad P_i = d / n0 sum_j (P_j - Pmin_i) r_ij / |r_ij|^2 w(r_ij), with Pmin_i the smallest
 // pressure among i and its neighbours; u' = -dt grad P / rho; u += u'; r += dt u'.
-// Written into the scratch buffer, since neighbours still read the old positions.
+// The neighbours come from the list step 5 made (positions have not moved since), or from
+// the grid when the list overflowed. Written into the scratch buffer, since neighbours still
+// read the old positions.
+
+const NEIGHBOUR_SLOTS: u32 = 64u;
+const WALL_BIT: u32 = 0x80000000u;
 
 @group(0) @binding(2) var<storage, read> position: array<vec4<f32>>;
 @group(0) @binding(3) var<storage, read> velocity: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read> wall_position: array<vec4<f32>>;
-@group(0) @binding(5) var<storage, read> wall_pressure: array<f32>;
-@group(0) @binding(6) var<storage, read_write> scratch: array<vec4<f32>>;
+@group(0) @binding(5) var<storage, read> wall_state: array<vec2<f32>>;
+@group(0) @binding(6) var<storage, read> neighbours: array<u32>;
+@group(0) @binding(7) var<storage, read_write> scratch: array<vec4<f32>>;
+
+// sum P_j x w / r^2, sum x w / r^2 and min P_j, so that sum (P_j - Pmin) x w / r^2 needs
+// one pass over the neighbours.
+struct GradientSums {
+    weighted_pressure: vec3<f32>,
+    weighted: vec3<f32>,
+    smallest: f32,
+}
+
+fn add_neighbour(sums: ptr<function, GradientSums>, x: vec3<f32>, pressure: f32) {
+    let r2 = dot(x, x);
+    if r2 < scene.re_gradient * scene.re_gradient && r2 > 0.0 {
+        let term = x * (gradient_weight(sqrt(r2)) / r2);
+        (*sums).weighted_pressure += pressure * term;
+        (*sums).weighted += term;
+        (*sums).smallest = min((*sums).smallest, pressure);
+    }
+}
 
 @compute @workgroup_size(128)
 fn correct(@builtin(global_invocation_id) gid: vec3<u32>) {
@@ -22,42 +46,35 @@ fn correct(@builtin(global_invocation_id) gid: vec3<u32>) {
     if kind_of(p) != FLUID {
         return;
     }
-    // sum P_j x w / r^2 and sum x w / r^2, so that sum (P_j - Pmin) x w / r^2 needs one loop.
-    var weighted_pressure = vec3<f32>(0.0);
-    var weighted = vec3<f32>(0.0);
-    var smallest = u.w;
-    let reach2 = scene.re_gradient * scene.re_gradient;
-    let box = search_box(p.xyz, scene.re_gradient);
-    for (var z = box.lo.z; z <= box.hi.z; z++) {
-        for (var y = box.lo.y; y <= box.hi.y; y++) {
-            let moving = row_span(box, y, z, 0u);
-            for (var j = moving.x; j < moving.y; j++) {
-                let q = position[j];
-                let x = q.xyz - p.xyz;
-                let r2 = dot(x, x);
-                if r2 < reach2 && r2 > 0.0 {
-                    let term = x * (gradient_weight(sqrt(r2)) / r2);
-                    let pj = velocity[j].w;
-                    weighted_pressure += pj * term;
-                    weighted += term;
-                    smallest = min(smallest, pj);
-                }
+    var sums = GradientSums(vec3<f32>(0.0), vec3<f32>(0.0), u.w);
+    let list = i * NEIGHBOUR_SLOTS;
+    let listed = neighbours[list];
+    if listed < NEIGHBOUR_SLOTS {
+        for (var k = 1u; k <= listed; k++) {
+            let j = neighbours[list + k];
+            if (j & WALL_BIT) != 0u {
+                let w = j & ~WALL_BIT;
+                add_neighbour(&sums, wall_position[w].xyz - p.xyz, wall_state[w].y);
+            } else {
+                add_neighbour(&sums, position[j].xyz - p.xyz, velocity[j].w);
             }
-            let walls = row_span(box, y, z, 1u);
-            for (var j = walls.x; j < walls.y; j++) {
-                let x = wall_position[j].xyz - p.xyz;
-                let r2 = dot(x, x);
-                if r2 < reach2 && r2 > 0.0 {
-                    let term = x * (gradient_weight(sqrt(r2)) / r2);
-                    let pj = wall_pressure[j];
-                    weighted_pressure += pj * term;
-                    weighted += term;
-                    smallest = min(smallest, pj);
+        }
+    } else {
+        let box = search_box(p.xyz, scene.re_gradient);
+        for (var z = box.lo.z; z <= box.hi.z; z++) {
+            for (var y = box.lo.y; y <= box.hi.y; y++) {
+                let moving = row_span(box, y, z, 0u);
+                for (var j = moving.x; j < moving.y; j++) {
+                    add_neighbour(&sums, position[j].xyz - p.xyz, velocity[j].w);
+                }
+                let walls = row_span(box, y, z, 1u);
+                for (var j = walls.x; j < walls.y; j++) {
+                    add_neighbour(&sums, wall_position[j].xyz - p.xyz, wall_state[j].y);
                 }
             }
         }
     }
-    let gradient = 3.0 / scene.n0_gradient * (weighted_pressure - smallest * weighted);
+    let gradient = 3.0 / scene.n0_gradient * (sums.weighted_pressure - sums.smallest * sums.weighted);
     let correction = -scene.dt / scene.density * gradient;
     scratch[i] = vec4<f32>(p.xyz + scene.dt * correction, p.w);
     scratch[scene.dynamic_count + i] = vec4<f32>(u.xyz + correction, u.w);

@@ -57,6 +57,9 @@ pub struct ScanParams {
 
 pub const SCAN_BLOCK: u32 = 512;
 
+/// Slots per fluid particle in the neighbour list of steps 5-6 (`shaders/pressure.wgsl`).
+pub const NEIGHBOUR_SLOTS: u64 = 64;
+
 pub struct Buffers {
     pub scene: wgpu::Buffer,
     pub scan_params: wgpu::Buffer,
@@ -79,9 +82,12 @@ pub struct Buffers {
     pub wall_position: wgpu::Buffer,
     /// Zero, for drawing walls with the same vertex layout as moving particles.
     pub wall_velocity: wgpu::Buffer,
-    pub wall_pressure: wgpu::Buffer,
-    /// The part of each wall particle's number density due to the other walls.
-    pub wall_density: wgpu::Buffer,
+    /// Per wall particle: (number density due to the other walls, pressure).
+    pub wall_state: wgpu::Buffer,
+    /// Set by fluid particles within re of a wall particle, cleared by the wall's pressure.
+    pub wall_near_fluid: wgpu::Buffer,
+    /// Per moving particle, NEIGHBOUR_SLOTS u32: a count, then neighbours within re_gradient.
+    pub neighbours: wgpu::Buffer,
     pub wheel_rest: wgpu::Buffer,
     pub wheel_torque: wgpu::Buffer,
     pub wheel_state: wgpu::Buffer,
@@ -113,7 +119,10 @@ fn zeroed(device: &wgpu::Device, label: &str, bytes: u64, extra: U) -> wgpu::Buf
 
 /// Bytes of GPU memory `Buffers::new` allocates for these counts.
 pub fn bytes_needed(dynamic: u64, walls: u64, cells: u64, wheel: u64) -> u64 {
-    dynamic * (16 * 4 + 4 * 5) + walls * (16 * 2 + 4) + cells * 4 * 3 + wheel * 20
+    dynamic * (16 * 4 + 4 * 5 + 4 * NEIGHBOUR_SLOTS)
+        + walls * (16 * 2 + 12)
+        + cells * 4 * 3
+        + wheel * 20
 }
 
 impl Buffers {
@@ -234,8 +243,14 @@ impl Buffers {
                 U::VERTEX,
             ),
             wall_velocity: zeroed(device, "wall velocity", 16 * walls.len() as u64, U::VERTEX),
-            wall_pressure: zeroed(device, "wall pressure", 4 * walls.len() as u64, U::empty()),
-            wall_density: zeroed(device, "wall density", 4 * walls.len() as u64, U::empty()),
+            wall_state: zeroed(device, "wall state", 8 * walls.len() as u64, U::empty()),
+            wall_near_fluid: zeroed(
+                device,
+                "wall near fluid",
+                4 * walls.len() as u64,
+                U::empty(),
+            ),
+            neighbours: zeroed(device, "neighbours", 4 * NEIGHBOUR_SLOTS * n, U::empty()),
             wheel_rest: storage(
                 device,
                 "wheel rest",

@@ -126,6 +126,7 @@ impl Simulation {
             .max_storage_buffer_binding_size
             .min(limits.max_buffer_size);
         let largest = (32 * moving as u64)
+            .max(4 * buffers::NEIGHBOUR_SLOTS * moving as u64)
             .max(16 * walls as u64)
             .max(8 * (grid.cell_count() as u64 + 1));
         if largest > limit || moving > u32::MAX as usize / 2 {
@@ -323,8 +324,8 @@ impl Simulation {
         let w = b.wall_count as usize;
         let walls: Vec<[f32; 4]> =
             bytemuck::pod_collect_to_vec(&read(&b.wall_position, 16 * w)[..16 * w]);
-        let wall_pressure: Vec<f32> =
-            bytemuck::pod_collect_to_vec(&read(&b.wall_pressure, 4 * w)[..4 * w]);
+        let wall_state: Vec<[f32; 2]> =
+            bytemuck::pod_collect_to_vec(&read(&b.wall_state, 8 * w)[..8 * w]);
         let wheel: WheelState = bytemuck::pod_read_unaligned(&read(&b.wheel_state, 16)[..16]);
         let total = n + w;
         let mut snapshot = Snapshot {
@@ -346,7 +347,7 @@ impl Simulation {
         for (k, &i) in b.wall_ids.iter().enumerate() {
             snapshot.position[i] = [walls[k][0], walls[k][1], walls[k][2]];
             snapshot.kind[i] = Kind::Wall;
-            snapshot.pressure[i] = wall_pressure[k];
+            snapshot.pressure[i] = wall_state[k][1];
         }
         snapshot
     }

@@ -27,8 +27,9 @@ impl Pressure {
             (&b.velocity, ReadWrite),
             (&b.number_density, ReadWrite),
             (&b.wall_position, Read),
-            (&b.wall_pressure, ReadWrite),
-            (&b.wall_density, ReadWrite),
+            (&b.wall_state, ReadWrite),
+            (&b.wall_near_fluid, ReadWrite),
+            (&b.neighbours, ReadWrite),
         ];
         let weight = [("SMOOTH_WEIGHT", smooth_weight as u8 as f64)];
         Pressure {
