@@ -148,13 +148,28 @@ pub fn parse(source: &Source) -> Result<Scenario, ScenarioError> {
                 message,
                 fix,
             },
-            None => ScenarioError {
-                file: file.clone(),
-                line: locate_key(&source.text, &key),
-                key: Some(key),
-                message,
-                fix,
-            },
+            None => {
+                // An override elsewhere in the same table may be the cause: say so.
+                let table = key.split('.').next().unwrap_or_default();
+                let nearby: Vec<String> = source
+                    .overrides
+                    .iter()
+                    .filter(|(k, _)| k.split('.').next() == Some(table))
+                    .map(|(k, v)| format!("--set {k}={v}"))
+                    .collect();
+                let message = if nearby.is_empty() {
+                    message
+                } else {
+                    format!("{message} (with {})", nearby.join(", "))
+                };
+                ScenarioError {
+                    file: file.clone(),
+                    line: locate_key(&source.text, &key),
+                    key: Some(key),
+                    message,
+                    fix,
+                }
+            }
         }
     };
     if let Some(key) = first_non_finite(&table, "") {

@@ -1,0 +1,158 @@
+//! The `render` binary as a user meets it: help, bad input, a refused output folder, and a
+//! short run's outputs. Every error is one message and a non-zero exit, never a panic.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn render(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_render"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("the render binary runs")
+}
+
+fn scratch(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("mps-wheel-cli-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn stderr(output: &Output) -> String {
+    String::from_utf8_lossy(&output.stderr).into_owned()
+}
+
+fn assert_clean_failure(output: &Output, words: &[&str]) {
+    let text = stderr(output);
+    assert!(!output.status.success(), "succeeded: {text}");
+    assert!(
+        !text.contains("panicked") && !text.contains("RUST_BACKTRACE"),
+        "panic: {text}"
+    );
+    for word in words {
+        assert!(text.contains(word), "`{word}` missing from: {text}");
+    }
+}
+
+const TINY: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/tests/scenarios/tiny-wheel.toml"
+);
+
+#[test]
+fn help_explains_every_option() {
+    let output = render(&["--help"], &scratch("help"));
+    let text = String::from_utf8_lossy(&output.stdout);
+    for option in [
+        "--scenario",
+        "--frames",
+        "--out",
+        "--set",
+        "--no-video",
+        "--force",
+        "--export-every",
+    ] {
+        assert!(text.contains(option), "{option} missing from --help");
+    }
+}
+
+#[test]
+fn bad_input_fails_with_a_located_message() {
+    let dir = scratch("bad");
+    std::fs::write(
+        dir.join("broken.toml"),
+        "[particles]\nspacing = -1\n[tank]\nsize = [1, 1, 1]\n",
+    )
+    .unwrap();
+    assert_clean_failure(
+        &render(&["--scenario", "broken.toml"], &dir),
+        &["broken.toml", "line 2", "Fix:"],
+    );
+    assert_clean_failure(
+        &render(&["--scenario", "nowhere"], &dir),
+        &["scenarios/nowhere.toml", "cannot read"],
+    );
+    assert_clean_failure(
+        &render(&["--scenario", TINY, "--frames", "0"], &dir),
+        &["--frames"],
+    );
+    assert_clean_failure(
+        &render(&["--scenario", TINY, "--set", "wheel.radius=5"], &dir),
+        &["--set wheel.radius=5", "outside the tank"],
+    );
+    assert_clean_failure(
+        &render(&["--scenario", TINY, "--set", "nokey"], &dir),
+        &["KEY=VALUE"],
+    );
+}
+
+#[test]
+fn a_run_writes_every_output_and_refuses_to_overwrite() {
+    let dir = scratch("run");
+    let out = dir.join("out");
+    let out = out.to_str().unwrap();
+    let first = render(
+        &[
+            "--scenario",
+            TINY,
+            "--frames",
+            "3",
+            "--out",
+            out,
+            "--export-every",
+            "2",
+        ],
+        &dir,
+    );
+    assert!(first.status.success(), "{}", stderr(&first));
+    let summary = String::from_utf8_lossy(&first.stdout);
+    for word in ["fluid", "wheel", "steps", "particle-steps/s", out] {
+        assert!(
+            summary.contains(word),
+            "`{word}` missing from the summary: {summary}"
+        );
+    }
+    let root = Path::new(out);
+    for file in [
+        "frames/frame_00000.png",
+        "frames/frame_00002.png",
+        "wheel.csv",
+        "stats.csv",
+        "scenario.toml",
+        "particles.pvd",
+        "particles/particles_00002.vtu",
+        "video.mp4",
+    ] {
+        assert!(root.join(file).is_file(), "{file} missing");
+    }
+    assert_eq!(
+        std::fs::read_to_string(root.join("wheel.csv"))
+            .unwrap()
+            .lines()
+            .count(),
+        1 + 3
+    );
+    let stats = std::fs::read_to_string(root.join("stats.csv")).unwrap();
+    assert!(stats
+        .starts_with("frame,time_s,steps,dt_s,max_speed_m_s,fluid_particles,mean_density_ratio"));
+    // The resolved scenario runs again as it is.
+    let again = render(
+        &[
+            "--scenario",
+            root.join("scenario.toml").to_str().unwrap(),
+            "--frames",
+            "1",
+            "--out",
+            dir.join("again").to_str().unwrap(),
+            "--no-video",
+        ],
+        &dir,
+    );
+    assert!(again.status.success(), "{}", stderr(&again));
+    // Without --force the folder with frames is refused, and its frames are kept.
+    assert_clean_failure(
+        &render(&["--scenario", TINY, "--frames", "1", "--out", out], &dir),
+        &["--force"],
+    );
+    assert!(root.join("frames/frame_00002.png").is_file());
+}
