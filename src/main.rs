@@ -1,6 +1,7 @@
 //! `render --scenario cross --frames 2000`: simulate and render a scenario.
 
 use clap::{Parser, Subcommand};
+use mps_wheel::bench::speed::{default_cases, speed, to_markdown, SpeedOptions};
 use mps_wheel::run::{run, RunOptions};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -37,7 +38,30 @@ struct Cli {
 }
 
 #[derive(Subcommand, Debug)]
-enum Command {}
+enum Command {
+    /// Benchmarks; each writes a CSV (and charts) and prints a Markdown table.
+    #[command(subcommand)]
+    Bench(Bench),
+}
+
+#[derive(Subcommand, Debug)]
+enum Bench {
+    /// Particle-steps per second of each scenario and the time per pass of a step.
+    Speed {
+        /// Cases: scenario names or paths, NAME@KEY=VALUE,KEY=VALUE for overrides
+        /// (default: every shipped scenario and the dam break at ~30k fluid particles).
+        #[arg(long = "case")]
+        cases: Vec<String>,
+        /// Frames per timed run.
+        #[arg(long, default_value_t = 5)]
+        frames: u32,
+        /// Timed runs per case; the median is reported.
+        #[arg(long, default_value_t = 3)]
+        repeats: u32,
+        #[arg(long, default_value = "out/bench")]
+        out: PathBuf,
+    },
+}
 
 fn parse_override(text: &str) -> Result<(String, String), String> {
     let (key, value) = text
@@ -58,16 +82,31 @@ fn main() -> ExitCode {
         export_every: cli.export_every,
         quiet: false,
     };
-    match cli.command {
-        None => match run(&options) {
-            Ok(summary) => {
-                println!("{summary}");
-                ExitCode::SUCCESS
-            }
-            Err(error) => {
-                eprintln!("error: {error:#}");
-                ExitCode::FAILURE
-            }
-        },
+    let outcome = match cli.command {
+        None => run(&options).map(|summary| summary.to_string()),
+        Some(Command::Bench(Bench::Speed {
+            cases,
+            frames,
+            repeats,
+            out,
+        })) => {
+            let options = SpeedOptions {
+                scenarios: if cases.is_empty() { default_cases() } else { cases },
+                frames,
+                repeats: repeats.max(1),
+                out,
+            };
+            speed(&options).map(|records| to_markdown(&records))
+        }
+    };
+    match outcome {
+        Ok(text) => {
+            println!("{text}");
+            ExitCode::SUCCESS
+        }
+        Err(error) => {
+            eprintln!("error: {error:#}");
+            ExitCode::FAILURE
+        }
     }
 }
