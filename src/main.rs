@@ -30,6 +30,11 @@ struct Cli {
     /// Replace the frames of an earlier run in the output folder.
     #[arg(long)]
     force: bool,
+    /// Continue an interrupted run (Ctrl-C, kill, power loss) in the output folder from its
+    /// last checkpoint, with the scenario.toml it started with; the frames come out
+    /// bit-identical to an uninterrupted run's.
+    #[arg(long)]
+    resume: bool,
     /// Also write the particles as VTK files (particles/*.vtu, particles.pvd) every K frames.
     #[arg(long, value_name = "K", value_parser = clap::value_parser!(u32).range(1..))]
     export_every: Option<u32>,
@@ -80,6 +85,8 @@ fn main() -> ExitCode {
         no_video: cli.no_video,
         force: cli.force,
         export_every: cli.export_every,
+        resume: cli.resume,
+        checkpoint_every: None,
         quiet: false,
     };
     let outcome = match cli.command {
@@ -91,7 +98,11 @@ fn main() -> ExitCode {
             out,
         })) => {
             let options = SpeedOptions {
-                scenarios: if cases.is_empty() { default_cases() } else { cases },
+                scenarios: if cases.is_empty() {
+                    default_cases()
+                } else {
+                    cases
+                },
                 frames,
                 repeats: repeats.max(1),
                 out,

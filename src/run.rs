@@ -10,13 +10,15 @@ use crate::output::OutputFolder;
 use crate::particle::Kind;
 use crate::physics::frame_substeps;
 use crate::render::{FrameRenderer, ParticleBuffers, PngWriter, View};
-use crate::scenario::{self, InitialState};
-use crate::sim::{FrameStats, Simulation, Snapshot};
+use crate::scenario::{self, InitialState, Scenario};
+use crate::sim::{Checkpoint, FrameStats, Simulation, Snapshot};
 use crate::video::{self, VideoError};
 use anyhow::{bail, Context};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::OnceLock;
 use std::time::Instant;
 
 #[derive(Debug, Clone, Default)]
@@ -28,6 +30,10 @@ pub struct RunOptions {
     pub no_video: bool,
     pub force: bool,
     pub export_every: Option<u32>,
+    /// Continue the interrupted run in the output folder from its last checkpoint.
+    pub resume: bool,
+    /// Frames between checkpoints; `CHECKPOINT_EVERY` when not given.
+    pub checkpoint_every: Option<u32>,
     /// Print nothing but errors (tests).
     pub quiet: bool,
 }
@@ -139,42 +145,127 @@ fn export(
     write(&vtk_snapshot(&snapshot, time, &ratio, &kind))
 }
 
-pub fn run(options: &RunOptions) -> anyhow::Result<Summary> {
-    let (mut scenario, source) = scenario::load(&options.scenario, &options.overrides)?;
-    if let Some(frames) = options.frames {
-        if frames == 0 {
-            bail!("--frames 0: there is nothing to render. Fix: ask for one frame or more");
-        }
-        scenario.time.frames = frames;
-    }
-    let name = scenario_name(&source.path);
+/// Frames between checkpoints (`checkpoint.bin`, for `--resume`).
+pub const CHECKPOINT_EVERY: u32 = 50;
+
+const CHECKPOINT_FILE: &str = "checkpoint.bin";
+
+/// Set by Ctrl-C: the frame loop stops cleanly after the current frame.
+fn interrupted() -> &'static AtomicBool {
+    static FLAG: OnceLock<&'static AtomicBool> = OnceLock::new();
+    FLAG.get_or_init(|| {
+        let flag: &'static AtomicBool = Box::leak(Box::new(AtomicBool::new(false)));
+        // A second handler cannot be set (another run in this process set it): keep going.
+        let _ = ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst));
+        flag
+    })
+}
+
+/// The scenario, its output folder and where the frame loop starts.
+struct Start {
+    scenario: Scenario,
+    source: PathBuf,
+    folder: OutputFolder,
+    checkpoint: Option<Checkpoint>,
+}
+
+fn start(options: &RunOptions) -> anyhow::Result<Start> {
+    let name = scenario_name(&scenario::resolve_path(&options.scenario));
     let out = options
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("out").join(&name));
+    if options.resume {
+        // The run continues with the scenario it started with (overrides on top).
+        let saved = out.join("scenario.toml");
+        let (mut scenario, _) =
+            scenario::load(saved.to_str().unwrap_or_default(), &options.overrides)
+                .context("--resume needs the scenario.toml of the interrupted run")?;
+        if let Some(frames) = options.frames {
+            scenario.time.frames = frames;
+        }
+        let folder = OutputFolder::reopen(&out)?;
+        let checkpoint = Checkpoint::read(&out.join(CHECKPOINT_FILE)).with_context(|| {
+            format!(
+                "nothing to resume in {}: start the run again without --resume",
+                out.display()
+            )
+        })?;
+        return Ok(Start {
+            scenario,
+            source: saved,
+            folder,
+            checkpoint: Some(checkpoint),
+        });
+    }
+    let (mut scenario, source) = scenario::load(&options.scenario, &options.overrides)?;
+    if let Some(frames) = options.frames {
+        scenario.time.frames = frames;
+    }
     let folder = OutputFolder::prepare(&out, options.force)?;
+    std::fs::remove_file(out.join(CHECKPOINT_FILE)).ok();
     folder.write_scenario(&scenario)?;
+    Ok(Start {
+        scenario,
+        source: source.path,
+        folder,
+        checkpoint: None,
+    })
+}
+
+pub fn run(options: &RunOptions) -> anyhow::Result<Summary> {
+    if options.frames == Some(0) {
+        bail!("--frames 0: there is nothing to render. Fix: ask for one frame or more");
+    }
+    let Start {
+        scenario,
+        source,
+        folder,
+        checkpoint,
+    } = start(options)?;
+    let out = folder.root().to_path_buf();
+    let resume_hint = format!("render --resume --out {}", out.display());
 
     let initial = InitialState::build(&scenario);
     let gpu = Gpu::new()?;
-    let mut sim = Simulation::new(&gpu, &initial, &scenario.physics).with_context(|| {
-        format!(
-            "{}: the scene does not fit the device",
-            source.path.display()
-        )
-    })?;
+    let mut sim = Simulation::new(&gpu, &initial, &scenario.physics)
+        .with_context(|| format!("{}: the scene does not fit the device", source.display()))?;
+    let first_frame = match &checkpoint {
+        Some(c) => {
+            sim.restore(&gpu, c)?;
+            c.next_frame
+        }
+        None => 0,
+    };
     let bounds = Bounds::for_scene(&scenario, &initial, &sim.constants);
     let view = View::new(&scenario.render, initial.spacing, initial.tank_size);
     let renderer = FrameRenderer::new(&gpu.device, &view);
     let workers = std::thread::available_parallelism()
         .map_or(2, |n| n.get())
         .max(2);
-    let pngs = PngWriter::new(workers);
-    let mut wheel_log = CsvLog::<WheelRow>::create(folder.root())?;
-    let mut stats_log = CsvLog::<StatsRow>::create(folder.root())?;
+    let mut pngs = PngWriter::new(workers);
+    let rows = first_frame as usize;
+    let (mut wheel_log, mut stats_log) = if checkpoint.is_some() {
+        (
+            CsvLog::<WheelRow>::resume(&out, rows)?,
+            CsvLog::<StatsRow>::resume(&out, rows)?,
+        )
+    } else {
+        (
+            CsvLog::<WheelRow>::create(&out)?,
+            CsvLog::<StatsRow>::create(&out)?,
+        )
+    };
+    let interval = scenario.time.frame_interval;
     let mut series = match options.export_every {
         Some(0) => bail!("--export-every 0: give a number of frames, 1 or more"),
-        Some(_) => Some(PvdSeries::create(folder.root())?),
+        Some(every) if checkpoint.is_some() => Some(PvdSeries::resume(
+            &out,
+            (0..first_frame)
+                .step_by(every as usize)
+                .map(|f| (f, f as f64 * interval)),
+        )?),
+        Some(_) => Some(PvdSeries::create(&out)?),
         None => None,
     };
 
@@ -182,15 +273,25 @@ pub fn run(options: &RunOptions) -> anyhow::Result<Summary> {
     let walls = initial.count(Kind::Wall);
     let wheel = initial.count(Kind::Wheel);
     let frames = scenario.time.frames;
-    let interval = scenario.time.frame_interval;
+    if first_frame >= frames {
+        bail!(
+            "the run in {} already has {first_frame} of {frames} frames: ask for more with --frames",
+            out.display()
+        );
+    }
     let bar = progress(frames, options.quiet);
+    bar.set_position(first_frame as u64);
     let report_every = (frames / 20).max(1);
     let started = Instant::now();
+    let steps_at_start = sim.steps;
+    let time_at_start = sim.time;
     let mut fluid_steps = 0.0;
     let mut particle_steps = 0.0;
-    let mut last: Option<FrameStats> = None;
+    let mut last: Option<FrameStats> = checkpoint.as_ref().map(|c| c.stats);
+    let stop = interrupted();
+    let checkpoint_every = options.checkpoint_every.unwrap_or(CHECKPOINT_EVERY).max(1);
 
-    for frame in 0..frames {
+    for frame in first_frame..frames {
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
         let (substeps, dt) = match &last {
             Some(stats) => frame_substeps(&scenario.time, &sim.constants, stats.max_speed as f64),
@@ -223,17 +324,21 @@ pub fn run(options: &RunOptions) -> anyhow::Result<Summary> {
                 vtk::write_vtu(&failure, s)?;
                 Ok(failure.clone())
             });
-            let kept = pngs.finish().unwrap_or(frame as usize);
+            let kept = pngs.finish().map_or(String::new(), |_| {
+                format!(
+                    "all {frame} frames before it are in {}",
+                    folder.frames_dir().display()
+                )
+            });
             bar.abandon();
             bail!(
                 "the simulation failed its {} check at frame {frame} (step {}, t = {time:.4} s): {}. \
-                 Fix: {}. The {kept} frames before it are kept in {}; the particle state at \
-                 the failure is {}",
+                 Fix: {}, then continue from the last checkpoint with `{resume_hint} --set KEY=VALUE` \
+                 or start again. {kept}; the particle state at the failure is {}",
                 trouble.check,
                 sim.steps,
                 trouble.detail,
                 trouble.advice,
-                folder.frames_dir().display(),
                 match written {
                     Ok(path) => format!("in {}", path.display()),
                     Err(e) => format!("not written ({e:#})"),
@@ -247,7 +352,7 @@ pub fn run(options: &RunOptions) -> anyhow::Result<Summary> {
                 time_s: time,
                 angle_rad: angle,
                 omega_rad_s: stats.wheel_omega as f64,
-                torque_n_m: if frame == 0 {
+                torque_n_m: if substeps == 0 {
                     0.0
                 } else {
                     stats.wheel_impulse as f64 / interval
@@ -284,6 +389,22 @@ pub fn run(options: &RunOptions) -> anyhow::Result<Summary> {
             );
         }
         last = Some(stats);
+        let stopping = stop.load(Ordering::SeqCst);
+        if (frame + 1) % checkpoint_every == 0 || stopping {
+            // Every frame before the checkpoint is on disk before the checkpoint is.
+            pngs.finish()?;
+            pngs = PngWriter::new(workers);
+            let checkpoint = sim.checkpoint(&gpu, frame + 1, stats);
+            crate::output::write_atomic(&out.join(CHECKPOINT_FILE), &checkpoint.to_bytes())?;
+        }
+        if stopping {
+            bar.abandon();
+            bail!(
+                "interrupted after frame {frame} of {frames}: the frames so far are in {}. \
+                 Continue with `{resume_hint}`",
+                folder.frames_dir().display()
+            );
+        }
     }
     pngs.finish()?;
     bar.finish_and_clear();
@@ -305,13 +426,13 @@ pub fn run(options: &RunOptions) -> anyhow::Result<Summary> {
     };
     Ok(Summary {
         out,
-        frames,
-        steps: sim.steps,
+        frames: frames - first_frame,
+        steps: sim.steps - steps_at_start,
         fluid,
         walls,
         wheel,
         wall_seconds,
-        simulated_seconds: sim.time,
+        simulated_seconds: sim.time - time_at_start,
         fluid_steps_per_second: fluid_steps / wall_seconds,
         particle_steps_per_second: particle_steps / wall_seconds,
         video,

@@ -120,6 +120,24 @@ impl<R: Row> CsvLog<R> {
         })
     }
 
+    /// Continue the log of an interrupted run: keep the header and its first `rows` rows,
+    /// drop the rest (rows the resumed run writes again).
+    pub fn resume(dir: &Path, rows: usize) -> Result<CsvLog<R>, OutputError> {
+        let path = dir.join(R::FILE_NAME);
+        let text = std::fs::read_to_string(&path).map_err(io_error("read", &path))?;
+        let kept: Vec<&str> = text.lines().take(1 + rows).collect();
+        write_atomic(&path, format!("{}\n", kept.join("\n")).as_bytes())?;
+        let file = OpenOptions::new()
+            .append(true)
+            .open(&path)
+            .map_err(io_error("open", &path))?;
+        Ok(CsvLog {
+            path,
+            file,
+            row: PhantomData,
+        })
+    }
+
     /// Append one row with a single unbuffered write.
     pub fn append(&mut self, row: &R) -> Result<(), OutputError> {
         let line = format!("{}\n", row.fields().join(","));

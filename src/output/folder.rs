@@ -140,6 +140,15 @@ impl OutputFolder {
         })
     }
 
+    /// The folder of an interrupted run, to continue it: nothing is removed.
+    pub fn reopen(dir: &Path) -> Result<OutputFolder, OutputError> {
+        let frames_dir = dir.join(FRAMES_DIR);
+        fs::read_dir(&frames_dir).map_err(io_error("read", &frames_dir))?;
+        Ok(OutputFolder {
+            root: dir.to_path_buf(),
+        })
+    }
+
     pub fn root(&self) -> &Path {
         &self.root
     }

@@ -154,6 +154,22 @@ impl PvdSeries {
         })
     }
 
+    /// Continue the series of an interrupted run with the snapshots of the frames given as
+    /// (frame, time) whose files are on disk.
+    pub fn resume(
+        root: &Path,
+        frames: impl IntoIterator<Item = (u32, f64)>,
+    ) -> Result<PvdSeries, OutputError> {
+        let mut series = PvdSeries::create(root)?;
+        for (frame, time) in frames {
+            let file = format!("{PARTICLES_DIR}/particles_{frame:05}.vtu");
+            if root.join(&file).is_file() {
+                series.datasets.push((time, file));
+            }
+        }
+        Ok(series)
+    }
+
     /// Write frame `frame`'s snapshot as `particles/particles_NNNNN.vtu`, then rewrite
     /// `particles.pvd` to list it; returns the `.vtu`'s path.
     pub fn write(&mut self, frame: u32, snapshot: &Snapshot) -> Result<PathBuf, OutputError> {

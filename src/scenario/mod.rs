@@ -7,7 +7,7 @@ mod generate;
 mod load;
 
 pub use generate::{InitialState, WheelBody};
-pub use load::{load, locate_key, shipped_names, ScenarioError, Source};
+pub use load::{load, locate_key, resolve_path, shipped_names, ScenarioError, Source};
 
 use serde::{Deserialize, Serialize};
 

@@ -2,6 +2,7 @@
 //! records many steps into one command buffer (docs/METHOD.md, steps 1-6).
 
 mod buffers;
+mod checkpoint;
 mod collision;
 mod frame_stats;
 mod grid;
@@ -14,6 +15,7 @@ mod viscosity;
 mod wheel;
 
 pub use buffers::{bytes_needed, FrameStats, WheelState};
+pub use checkpoint::{Checkpoint, CheckpointError};
 
 /// Copy the first `bytes` of a buffer to the CPU (blocking; not for every step).
 pub fn read_back(gpu: &Gpu, buffer: &wgpu::Buffer, bytes: u64) -> Vec<u8> {
