@@ -12,6 +12,9 @@ pub struct Bounds {
     /// m/s.
     pub max_speed: f64,
     pub max_density_ratio: f64,
+    /// Particles allowed to leave the domain (a splash over the rim is normal; many
+    /// escaping through the walls is not).
+    pub max_escaped: u32,
 }
 
 /// What failed, for a message that says what to change.
@@ -25,7 +28,8 @@ pub struct Trouble {
 impl Bounds {
     /// Speed: ten times the largest of the free-fall speed from the top of the domain, the
     /// virtual sound speed, the initial water speeds and the wheel's initial tip speed.
-    /// Density: n/n0 above 2 means particles sit on top of each other.
+    /// Density: n/n0 above 2 means particles sit on top of each other. Escape: 2% of the
+    /// fluid (at least 10 particles).
     pub fn for_scene(scenario: &Scenario, initial: &InitialState, constants: &Constants) -> Bounds {
         let height = initial.domain_max.y - initial.domain_min.y;
         let fall = (2.0 * constants.gravity.length() * height).sqrt();
@@ -38,9 +42,11 @@ impl Bounds {
             .wheel
             .as_ref()
             .map_or(0.0, |w| (w.omega * w.radius).abs());
+        let fluid = initial.count(crate::particle::Kind::Fluid) as u32;
         Bounds {
             max_speed: 10.0 * fall.max(constants.sound_speed).max(water).max(tip),
             max_density_ratio: 2.0,
+            max_escaped: (fluid / 50).max(10),
         }
     }
 
@@ -60,6 +66,17 @@ impl Bounds {
                     stats.max_speed, self.max_speed
                 ),
                 advice: "lower time.courant_flow and time.courant_acoustic, or start particles further apart",
+            });
+        }
+        let escaped = stats.inactive.saturating_sub(stats.non_finite);
+        if escaped > self.max_escaped {
+            return Err(Trouble {
+                check: "escape bound",
+                detail: format!(
+                    "{escaped} particles have left the domain, more than the {} allowed",
+                    self.max_escaped
+                ),
+                advice: "lower time.courant_flow and time.courant_acoustic, or give the tank more tank.headroom",
             });
         }
         if stats.max_density_ratio as f64 > self.max_density_ratio {

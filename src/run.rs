@@ -226,8 +226,15 @@ pub fn run(options: &RunOptions) -> anyhow::Result<Summary> {
     let out = folder.root().to_path_buf();
     let resume_hint = format!("render --resume --out {}", out.display());
 
-    let initial = InitialState::build(&scenario);
     let gpu = Gpu::new()?;
+    let (moving, walls) = scenario::estimate_counts(&scenario);
+    crate::sim::check_capacity(&gpu, moving, walls, 0).with_context(|| {
+        format!(
+            "{}: too many particles for the device's memory",
+            source.display()
+        )
+    })?;
+    let initial = InitialState::build(&scenario);
     let mut sim = Simulation::new(&gpu, &initial, &scenario.physics)
         .with_context(|| format!("{}: the scene does not fit the device", source.display()))?;
     let first_frame = match &checkpoint {

@@ -49,6 +49,31 @@ pub struct InitialState {
     pub tank_size: DVec3,
 }
 
+/// About how many moving (fluid and wheel) and wall particles `InitialState::build` makes,
+/// without making them: to refuse a scene too large for the device before allocating it.
+pub fn estimate_counts(s: &Scenario) -> (u64, u64) {
+    let l0 = s.particles.spacing;
+    let n = s.tank.size.map(|x| (x / l0).round().max(1.0));
+    let fluid: f64 = s
+        .water
+        .iter()
+        .map(|b| {
+            (0..3)
+                .map(|a| ((b.max[a] - b.min[a]) / l0).ceil())
+                .product::<f64>()
+        })
+        .sum();
+    let wheel = s.wheel.as_ref().map_or(0.0, |w| {
+        (w.blades * w.blade_width * w.blade_thickness) as f64 * (w.radius / l0 + 1.0)
+    });
+    let layers = s.tank.wall_layers as f64;
+    let outer = (n[0] + 2.0 * layers) * (n[1] + layers) * (n[2] + 2.0 * layers);
+    (
+        (fluid + wheel) as u64,
+        (outer - n[0] * n[1] * n[2]).max(0.0) as u64,
+    )
+}
+
 impl InitialState {
     pub fn count(&self, kind: Kind) -> usize {
         self.kind.iter().filter(|&&k| k == kind).count()

@@ -6,7 +6,7 @@
 mod generate;
 mod load;
 
-pub use generate::{InitialState, WheelBody};
+pub use generate::{estimate_counts, InitialState, WheelBody};
 pub use load::{load, locate_key, resolve_path, shipped_names, ScenarioError, Source};
 
 use serde::{Deserialize, Serialize};

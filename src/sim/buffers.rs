@@ -58,7 +58,7 @@ pub struct ScanParams {
 pub const SCAN_BLOCK: u32 = 512;
 
 /// Slots per fluid particle in the neighbour list of steps 5-6 (`shaders/pressure.wgsl`).
-pub const NEIGHBOUR_SLOTS: u64 = 64;
+pub const NEIGHBOUR_SLOTS: u64 = 48;
 
 pub struct Buffers {
     pub scene: wgpu::Buffer,

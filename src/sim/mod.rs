@@ -51,6 +51,27 @@ pub enum SimError {
     },
 }
 
+/// Whether the largest buffer of a scene with these counts fits the device.
+pub fn check_capacity(gpu: &Gpu, moving: u64, walls: u64, cells: u64) -> Result<(), SimError> {
+    let limits = gpu.device.limits();
+    let limit = limits
+        .max_storage_buffer_binding_size
+        .min(limits.max_buffer_size);
+    let largest = (32 * moving)
+        .max(4 * buffers::NEIGHBOUR_SLOTS * moving)
+        .max(16 * walls)
+        .max(8 * (cells + 1));
+    if largest > limit || moving > u32::MAX as u64 / 2 {
+        return Err(SimError::TooLarge {
+            particles: (moving + walls) as usize,
+            needed: largest,
+            limit,
+            device: gpu.describe(),
+        });
+    }
+    Ok(())
+}
+
 /// One pass of a step, for tests and profiles that run passes one at a time.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Pass {
@@ -123,22 +144,7 @@ impl Simulation {
         let grid = Grid::new(initial, &constants);
         let walls = initial.count(Kind::Wall);
         let moving = initial.position.len() - walls;
-        let limits = gpu.device.limits();
-        let limit = limits
-            .max_storage_buffer_binding_size
-            .min(limits.max_buffer_size);
-        let largest = (32 * moving as u64)
-            .max(4 * buffers::NEIGHBOUR_SLOTS * moving as u64)
-            .max(16 * walls as u64)
-            .max(8 * (grid.cell_count() as u64 + 1));
-        if largest > limit || moving > u32::MAX as usize / 2 {
-            return Err(SimError::TooLarge {
-                particles: initial.position.len(),
-                needed: largest,
-                limit,
-                device: gpu.describe(),
-            });
-        }
+        check_capacity(gpu, moving as u64, walls as u64, grid.cell_count() as u64)?;
         let scene = Scene::new(initial, &constants, &grid, moving as u32, walls as u32);
         let device = &gpu.device;
         let buffers = Buffers::new(device, initial, &scene, &grid);
