@@ -31,6 +31,10 @@ struct Scene {
     wheel_inertia: f32,
     wheel_fixed: u32,
     search_margin: f32,
+    wheel_friction: f32,
+    wheel_load: f32,
+    wheel_load_coefficient: f32,
+    _pad: f32,
 }
 
 const FLUID: u32 = 0u;

@@ -4,8 +4,12 @@
 struct WheelState {
     angle: f32,
     omega: f32,
-    frame_impulse: f32,
+    impact_impulse: f32,
     turns: i32,
+    pressure_impulse: f32,
+    friction_impulse: f32,
+    load_impulse: f32,
+    _pad: f32,
 }
 
 struct FrameStats {
@@ -17,10 +21,14 @@ struct FrameStats {
     non_finite: u32,
     wheel_angle: f32,
     wheel_omega: f32,
-    wheel_impulse: f32,
+    wheel_impact_impulse: f32,
     wheel_turns: i32,
+    wheel_pressure_impulse: f32,
+    wheel_friction_impulse: f32,
+    wheel_load_impulse: f32,
     _pad0: u32,
     _pad1: u32,
+    _pad2: u32,
 }
 
 @group(0) @binding(2) var<storage, read> position: array<vec4<f32>>;
@@ -84,8 +92,12 @@ fn frame_stats(@builtin(local_invocation_id) lid: vec3<u32>) {
     if lid.x == 0u {
         var state = wheel_state;
         stats = FrameStats(max_speed[0], ratio_sum[0], max_ratio[0], counts[0].x, counts[0].y, counts[0].z,
-            state.angle, state.omega, state.frame_impulse, state.turns, 0u, 0u);
-        state.frame_impulse = 0.0;
+            state.angle, state.omega, state.impact_impulse, state.turns, state.pressure_impulse,
+            state.friction_impulse, state.load_impulse, 0u, 0u, 0u);
+        state.impact_impulse = 0.0;
+        state.pressure_impulse = 0.0;
+        state.friction_impulse = 0.0;
+        state.load_impulse = 0.0;
         wheel_state = state;
     }
 }

@@ -1,18 +1,25 @@
 // Step 4: the wheel as a rigid body on a fixed axle (seed eqs. 10-12). `turn` sums the
-// angular impulses of the collision step in a fixed order and advances omega and the angle;
-// `place` puts every wheel particle at its rotated rest position with the rigid velocity.
+// angular impulses of the collision step (and, with pressure coupling, those of the water's
+// pressure in the previous step) in a fixed order, applies bearing friction and the load,
+// and advances omega and the angle; `place` puts every wheel particle at its rotated rest
+// position with the rigid velocity.
 
 struct WheelState {
     // Angle wrapped to [-pi, pi); the full angle is angle + 2 pi turns.
     angle: f32,
     omega: f32,
-    // Sum of the angular impulses since the last frame statistics (torque * time).
-    frame_impulse: f32,
+    // Angular impulses (torque * time) since the last frame statistics, by cause.
+    impact_impulse: f32,
     turns: i32,
+    pressure_impulse: f32,
+    friction_impulse: f32,
+    load_impulse: f32,
+    _pad: f32,
 }
 
 const PI: f32 = 3.14159265358979;
 
+// Per wheel particle: collision torques [0, count), then pressure torques [count, 2 count).
 @group(0) @binding(2) var<storage, read> wheel_torque: array<f32>;
 @group(0) @binding(3) var<storage, read_write> wheel_state: WheelState;
 @group(0) @binding(4) var<storage, read_write> position: array<vec4<f32>>;
@@ -20,13 +27,13 @@ const PI: f32 = 3.14159265358979;
 @group(0) @binding(6) var<storage, read> id: array<u32>;
 @group(0) @binding(7) var<storage, read> wheel_rest: array<vec4<f32>>;
 
-var<workgroup> partial: array<f32, 256>;
+var<workgroup> partial: array<vec2<f32>, 256>;
 
 @compute @workgroup_size(256)
 fn turn(@builtin(local_invocation_id) lid: vec3<u32>) {
-    var sum = 0.0;
+    var sum = vec2<f32>(0.0);
     for (var k = lid.x; k < scene.wheel_count; k += 256u) {
-        sum += wheel_torque[k];
+        sum += vec2<f32>(wheel_torque[k], wheel_torque[scene.wheel_count + k]);
     }
     partial[lid.x] = sum;
     workgroupBarrier();
@@ -37,10 +44,15 @@ fn turn(@builtin(local_invocation_id) lid: vec3<u32>) {
         workgroupBarrier();
     }
     if lid.x == 0u {
-        let impulse = partial[0];
+        let impact = partial[0].x;
+        let pressure = partial[0].y;
         var state = wheel_state;
         if scene.wheel_fixed == 0u {
-            state.omega += impulse / scene.wheel_inertia; // eq. 12
+            let omega = state.omega + (impact + pressure) / scene.wheel_inertia; // eq. 12
+            let resisting = resisting_impulses(omega);
+            state.omega = omega + (resisting.x + resisting.y) / scene.wheel_inertia;
+            state.friction_impulse += resisting.x;
+            state.load_impulse += resisting.y;
         }
         state.angle += state.omega * scene.dt;
         if state.angle >= PI {
@@ -50,9 +62,24 @@ fn turn(@builtin(local_invocation_id) lid: vec3<u32>) {
             state.angle += 2.0 * PI;
             state.turns -= 1;
         }
-        state.frame_impulse += impulse;
+        state.impact_impulse += impact;
+        state.pressure_impulse += pressure;
         wheel_state = state;
     }
+}
+
+// Friction and load angular impulses of a step, opposing omega; they may stop the wheel
+// but never turn it backwards (as `scenario::resisting_impulses`).
+fn resisting_impulses(omega: f32) -> vec2<f32> {
+    let direction = sign(omega);
+    let friction = -scene.wheel_friction * direction * scene.dt;
+    let load = -(scene.wheel_load * direction + scene.wheel_load_coefficient * omega) * scene.dt;
+    let stopping = scene.wheel_inertia * abs(omega);
+    let total = abs(friction + load);
+    if total > stopping {
+        return vec2<f32>(friction, load) * (stopping / total);
+    }
+    return vec2<f32>(friction, load);
 }
 
 // Rodrigues' rotation of r about the unit axis by the angle.

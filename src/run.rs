@@ -355,15 +355,32 @@ pub fn run(options: &RunOptions) -> anyhow::Result<Summary> {
         pngs.submit(folder.frame_path(frame), renderer.read_image(&gpu.device));
         let angle = stats.wheel_total_angle();
         if scenario.wheel.is_some() {
+            // Frame 0 is drawn before any step: no torque acted yet.
+            let torque = |impulse: f32| {
+                if substeps == 0 {
+                    0.0
+                } else {
+                    impulse as f64 / interval
+                }
+            };
+            let omega = stats.wheel_omega as f64;
+            let load = torque(stats.wheel_load_impulse);
+            let parts = [
+                torque(stats.wheel_impact_impulse),
+                torque(stats.wheel_pressure_impulse),
+                torque(stats.wheel_friction_impulse),
+                load,
+            ];
             wheel_log.append(&WheelRow {
                 time_s: time,
                 angle_rad: angle,
-                omega_rad_s: stats.wheel_omega as f64,
-                torque_n_m: if substeps == 0 {
-                    0.0
-                } else {
-                    stats.wheel_impulse as f64 / interval
-                },
+                omega_rad_s: omega,
+                torque_n_m: parts.iter().sum(),
+                torque_impact_n_m: parts[0],
+                torque_pressure_n_m: parts[1],
+                torque_friction_n_m: parts[2],
+                torque_load_n_m: load,
+                shaft_power_w: -load * omega,
             })?;
         }
         stats_log.append(&StatsRow {

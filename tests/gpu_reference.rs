@@ -219,3 +219,61 @@ fn a_short_simulation_tracks_the_reference() {
     );
     assert!(angle < 1e-4, "wheel angles differ by {angle} rad");
 }
+
+#[test]
+fn pressure_coupling_friction_and_load_match_the_reference() {
+    let gpu = gpu();
+    let (mut initial, physics) = random_state(7, true);
+    let wheel = initial.wheel.as_mut().unwrap();
+    wheel.coupling = mps_wheel::scenario::Coupling::ImpulsePressure;
+    wheel.friction_torque = 2e-4;
+    wheel.load_coefficient = 1e-4;
+    // Squeeze the water towards the axle by 5 %, so that the blades are under pressure.
+    let centre = wheel.centre;
+    for i in 0..initial.position.len() {
+        if initial.kind[i] == Kind::Fluid {
+            initial.position[i] = centre + (initial.position[i] - centre) * 0.95;
+        }
+    }
+    let mut sim = Simulation::new(&gpu, &initial, &physics).unwrap();
+    let mut reference = Reference::new(&initial, &physics);
+    let steps = 10;
+    sim.set_dt(&gpu.queue, DT);
+    let mut encoder = gpu.device.create_command_encoder(&Default::default());
+    for _ in 0..steps {
+        sim.encode_step(&mut encoder);
+    }
+    gpu.queue.submit([encoder.finish()]);
+    let mut pressure = 0.0;
+    for _ in 0..steps {
+        reference.step(DT);
+        pressure += reference.pressure_angular_impulse;
+    }
+    assert!(
+        pressure.abs() > 1e-7,
+        "no pressure impulse on the wheel: the test checks nothing"
+    );
+    let stats = sim.current_stats(&gpu);
+    let wheel = reference.wheel.as_ref().unwrap();
+    // omega ~ 2 rad/s; the impulses are sums of ~100 f32 terms (relative 1e-5).
+    assert!(
+        (stats.wheel_omega as f64 - wheel.omega).abs() < 1e-4,
+        "omega {} vs {}",
+        stats.wheel_omega,
+        wheel.omega
+    );
+    assert!(
+        (stats.wheel_angle as f64 - wheel.angle).abs() < 1e-5,
+        "angle {} vs {}",
+        stats.wheel_angle,
+        wheel.angle
+    );
+    // The GPU's frame sum holds the pressure impulses of steps 0..9 applied in steps 1..10
+    // (the first applied one is zero); the reference's sum covers steps 0..9 as computed.
+    let applied = pressure - reference.pressure_angular_impulse;
+    assert!(
+        (stats.wheel_pressure_impulse as f64 - applied).abs() < 1e-3 * applied.abs() + 1e-9,
+        "pressure impulse {} vs {applied}",
+        stats.wheel_pressure_impulse
+    );
+}

@@ -22,13 +22,20 @@ pub struct WheelRow {
     pub time_s: f64,
     pub angle_rad: f64,
     pub omega_rad_s: f64,
-    /// Torque about the axle from the fluid, averaged over the frame.
+    /// The torque that turned the wheel over the frame: the sum of the four below.
     pub torque_n_m: f64,
+    pub torque_impact_n_m: f64,
+    pub torque_pressure_n_m: f64,
+    pub torque_friction_n_m: f64,
+    pub torque_load_n_m: f64,
+    /// Power delivered to the load, -torque_load omega.
+    pub shaft_power_w: f64,
 }
 
 impl Row for WheelRow {
     const FILE_NAME: &'static str = "wheel.csv";
-    const HEADER: &'static str = "time_s,angle_rad,omega_rad_s,torque_n_m";
+    const HEADER: &'static str = "time_s,angle_rad,omega_rad_s,torque_n_m,torque_impact_n_m,\
+        torque_pressure_n_m,torque_friction_n_m,torque_load_n_m,shaft_power_w";
 
     fn fields(&self) -> Vec<String> {
         [
@@ -36,6 +43,11 @@ impl Row for WheelRow {
             self.angle_rad,
             self.omega_rad_s,
             self.torque_n_m,
+            self.torque_impact_n_m,
+            self.torque_pressure_n_m,
+            self.torque_friction_n_m,
+            self.torque_load_n_m,
+            self.shaft_power_w,
         ]
         .map(number)
         .to_vec()
@@ -174,22 +186,29 @@ mod tests {
         let scratch = Scratch::new("wheel-csv");
         let mut log = WheelLog::create(scratch.path()).unwrap();
         assert_eq!(log.path(), scratch.path().join("wheel.csv"));
-        assert_eq!(
-            lines(log.path()),
-            ["time_s,angle_rad,omega_rad_s,torque_n_m"]
-        );
+        assert_eq!(lines(log.path()), [WheelRow::HEADER]);
         let rows = [
             WheelRow {
                 time_s: 1.0 / 60.0,
                 angle_rad: -0.1,
                 omega_rad_s: 2.5e-12,
                 torque_n_m: 0.0,
+                torque_impact_n_m: 0.0,
+                torque_pressure_n_m: 0.0,
+                torque_friction_n_m: 0.0,
+                torque_load_n_m: 0.0,
+                shaft_power_w: 0.0,
             },
             WheelRow {
                 time_s: 2.0 / 60.0,
                 angle_rad: std::f64::consts::PI,
                 omega_rad_s: -3.0e20,
                 torque_n_m: 1.0e-5,
+                torque_impact_n_m: 2.0e-5,
+                torque_pressure_n_m: -1.0e-5,
+                torque_friction_n_m: 0.0,
+                torque_load_n_m: 0.0,
+                shaft_power_w: 0.0,
             },
         ];
         for (n, row) in rows.iter().enumerate() {
@@ -201,10 +220,23 @@ mod tests {
             let v = parse(line);
             assert_eq!(
                 v,
-                [row.time_s, row.angle_rad, row.omega_rad_s, row.torque_n_m]
+                [
+                    row.time_s,
+                    row.angle_rad,
+                    row.omega_rad_s,
+                    row.torque_n_m,
+                    row.torque_impact_n_m,
+                    row.torque_pressure_n_m,
+                    row.torque_friction_n_m,
+                    row.torque_load_n_m,
+                    row.shaft_power_w
+                ]
             );
         }
-        assert_eq!(lines[2], "0.03333333333333333,3.141592653589793,-3e20,1e-5");
+        assert_eq!(
+            lines[2],
+            "0.03333333333333333,3.141592653589793,-3e20,1e-5,2e-5,-1e-5,0,0,0"
+        );
     }
 
     #[test]

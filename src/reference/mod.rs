@@ -31,6 +31,9 @@ pub struct Reference {
     /// Sum of the wheel's angular impulse L (step 4) over the steps since the caller last
     /// set it to zero; accumulated also while the wheel is fixed.
     pub angular_impulse: f64,
+    /// With pressure coupling: the angular impulse of the water's pressure on the wheel in
+    /// the last step, which turns it in the next (docs/WHEEL.md).
+    pub pressure_angular_impulse: f64,
     pub domain_min: DVec3,
     pub domain_max: DVec3,
     pub time: f64,
@@ -50,6 +53,7 @@ impl Reference {
             pressure: vec![0.0; count],
             wheel: initial.wheel.clone(),
             angular_impulse: 0.0,
+            pressure_angular_impulse: 0.0,
             domain_min: initial.domain_min,
             domain_max: initial.domain_max,
             time: 0.0,

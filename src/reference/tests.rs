@@ -131,7 +131,7 @@ fn lattice_interior_has_reference_density_and_no_pressure_gradient() {
         r.number_density[centre] > r.constants.n0_density && p > 1000.0,
         "{p}"
     );
-    let gradient = r.pressure_gradient()[centre];
+    let gradient = r.pressure_gradient().0[centre];
     assert!(gradient.length() < 1e-9 * p / L0, "{gradient}");
     r.correct(1e-4);
     assert!(r.velocity[centre].length() < 1e-12);
@@ -237,6 +237,10 @@ fn blade_and_drop(fixed: bool) -> Reference {
         inertia,
         rest: rest.clone(),
         first: 1,
+        coupling: Default::default(),
+        friction_torque: 0.0,
+        load_torque: 0.0,
+        load_coefficient: 0.0,
     };
     let drop = (
         DVec3::new(3.0 * L0, 0.5 * L0, 0.0),

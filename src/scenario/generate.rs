@@ -23,6 +23,36 @@ pub struct WheelBody {
     pub rest: Vec<DVec3>,
     /// Index of the first wheel particle in the particle arrays.
     pub first: usize,
+    pub coupling: super::Coupling,
+    /// N m, opposing the rotation.
+    pub friction_torque: f64,
+    /// N m, opposing the rotation.
+    pub load_torque: f64,
+    /// N m s: a load torque of -load_coefficient omega.
+    pub load_coefficient: f64,
+}
+
+/// Angular impulses (N m s) of a step that resist the rotation: (friction, load).
+/// `omega` is the angular velocity the driving impulses gave; the resisting ones may stop
+/// the wheel but never turn it backwards.
+pub fn resisting_impulses(body: &WheelBody, omega: f64, dt: f64) -> (f64, f64) {
+    let sign = if omega > 0.0 {
+        1.0
+    } else if omega < 0.0 {
+        -1.0
+    } else {
+        0.0
+    };
+    let friction = -body.friction_torque * sign * dt;
+    let load = -(body.load_torque * sign + body.load_coefficient * omega) * dt;
+    let stopping = body.inertia * omega.abs();
+    let total = (friction + load).abs();
+    if total > stopping {
+        let scale = stopping / total;
+        (friction * scale, load * scale)
+    } else {
+        (friction, load)
+    }
 }
 
 impl WheelBody {
@@ -108,6 +138,10 @@ impl InitialState {
                     inertia,
                     rest: rest.clone(),
                     first: 0,
+                    coupling: spec.coupling,
+                    friction_torque: spec.friction_torque,
+                    load_torque: spec.load_torque,
+                    load_coefficient: spec.load_coefficient,
                 };
                 (rest.into_iter().map(|r| r + centre).collect(), Some(body))
             }

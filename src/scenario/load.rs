@@ -389,6 +389,18 @@ fn validate(s: &Scenario) -> Result<(), Invalid> {
             "blade width must be at least 1 particle and thickness 1 to 8".into(),
             "give them in particles",
         )?;
+        for (key, value) in [
+            ("wheel.friction_torque", w.friction_torque),
+            ("wheel.load_torque", w.load_torque),
+            ("wheel.load_coefficient", w.load_coefficient),
+        ] {
+            check(
+                value >= 0.0,
+                key,
+                format!("{key} must not be negative, got {value}"),
+                "give the magnitude; it always opposes the rotation",
+            )?;
+        }
         check(
             w.density > 0.0,
             "wheel.density",

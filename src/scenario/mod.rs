@@ -6,7 +6,7 @@
 mod generate;
 mod load;
 
-pub use generate::{estimate_counts, InitialState, WheelBody};
+pub use generate::{estimate_counts, resisting_impulses, InitialState, WheelBody};
 pub use load::{load, locate_key, resolve_path, shipped_names, ScenarioError, Source};
 
 use serde::{Deserialize, Serialize};
@@ -120,6 +120,31 @@ pub struct WheelSpec {
     /// Hold the wheel still (it still records the torque it receives).
     #[serde(default)]
     pub fixed: bool,
+    /// What turns the wheel: the collision impulses alone (the seed) or also the pressure of
+    /// the water on its particles.
+    #[serde(default)]
+    pub coupling: Coupling,
+    /// Bearing friction (N m), opposing the rotation.
+    #[serde(default)]
+    pub friction_torque: f64,
+    /// A constant load torque (N m), opposing the rotation; its power is the shaft power.
+    #[serde(default)]
+    pub load_torque: f64,
+    /// A load proportional to omega, like a generator (N m s).
+    #[serde(default)]
+    pub load_coefficient: f64,
+}
+
+#[derive(Debug, Clone, Copy, Default, Serialize, Deserialize, PartialEq, Eq)]
+pub enum Coupling {
+    /// Collision impulses only (seed sec. 4).
+    #[default]
+    #[serde(rename = "impulse")]
+    Impulse,
+    /// Collision impulses and the reaction to the pressure gradient the fluid feels from
+    /// the wheel (docs/WHEEL.md).
+    #[serde(rename = "impulse+pressure")]
+    ImpulsePressure,
 }
 
 impl WheelSpec {

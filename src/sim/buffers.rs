@@ -15,8 +15,14 @@ use wgpu::BufferUsages as U;
 pub struct WheelState {
     pub angle: f32,
     pub omega: f32,
-    pub frame_impulse: f32,
+    /// Angular impulses (N m s) since the last frame statistics: collisions, pressure,
+    /// bearing friction, load.
+    pub impact_impulse: f32,
     pub turns: i32,
+    pub pressure_impulse: f32,
+    pub friction_impulse: f32,
+    pub load_impulse: f32,
+    pub _pad: f32,
 }
 
 /// Mirrors `struct FrameStats` in `shaders/frame_stats.wgsl`.
@@ -31,9 +37,12 @@ pub struct FrameStats {
     pub non_finite: u32,
     pub wheel_angle: f32,
     pub wheel_omega: f32,
-    pub wheel_impulse: f32,
+    pub wheel_impact_impulse: f32,
     pub wheel_turns: i32,
-    pub _pad: [u32; 2],
+    pub wheel_pressure_impulse: f32,
+    pub wheel_friction_impulse: f32,
+    pub wheel_load_impulse: f32,
+    pub _pad: [u32; 3],
 }
 
 impl FrameStats {
@@ -90,6 +99,8 @@ pub struct Buffers {
     pub neighbours: wgpu::Buffer,
     pub wheel_rest: wgpu::Buffer,
     pub wheel_torque: wgpu::Buffer,
+    /// Pmin_i of eq. 9 of each moving particle, for the wheel's pressure coupling.
+    pub minimum_pressure: wgpu::Buffer,
     pub wheel_state: wgpu::Buffer,
     pub stats: wgpu::Buffer,
     pub stats_readback: wgpu::Buffer,
@@ -182,8 +193,7 @@ impl Buffers {
             .map_or(WheelState::default(), |w| WheelState {
                 angle: w.angle as f32,
                 omega: w.omega as f32,
-                frame_impulse: 0.0,
-                turns: 0,
+                ..WheelState::default()
             });
         let n = moving.len() as u64;
         let padded = |mut bytes: Vec<u8>| {
@@ -257,7 +267,9 @@ impl Buffers {
                 &padded(bytemuck::cast_slice(&rest).to_vec()),
                 U::empty(),
             ),
-            wheel_torque: zeroed(device, "wheel torque", 4 * rest.len() as u64, U::empty()),
+            // Collision torques, then pressure torques, one per wheel particle.
+            wheel_torque: zeroed(device, "wheel torque", 8 * rest.len() as u64, U::empty()),
+            minimum_pressure: zeroed(device, "minimum pressure", 4 * n, U::empty()),
             wheel_state: storage(
                 device,
                 "wheel state",

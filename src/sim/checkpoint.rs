@@ -136,7 +136,7 @@ impl Simulation {
                 read(&b.velocity, 16 * n),
                 read(&b.id, 4 * n),
                 read(&b.cell_start, 4 * (b.cell_count as u64 + 1)),
-                read(&b.wheel_state, 16),
+                read(&b.wheel_state, 32),
             ],
         }
     }

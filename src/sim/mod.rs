@@ -13,6 +13,7 @@ mod pressure_gradient;
 mod scene;
 mod viscosity;
 mod wheel;
+mod wheel_pressure;
 
 pub use buffers::{bytes_needed, FrameStats, WheelState};
 pub use checkpoint::{Checkpoint, CheckpointError};
@@ -26,7 +27,7 @@ pub use scene::{Grid, Scene, CELL_FRACTION, SEARCH_MARGIN};
 use crate::gpu::Gpu;
 use crate::particle::Kind;
 use crate::physics::{frame_substeps, Constants};
-use crate::scenario::{DensityWeight, InitialState, Physics, Time};
+use crate::scenario::{Coupling, DensityWeight, InitialState, Physics, Time};
 use buffers::{map_blocking, read_buffer, Buffers};
 use collision::Collision;
 use frame_stats::FrameStatsPass;
@@ -36,6 +37,7 @@ use pressure::Pressure;
 use pressure_gradient::PressureGradient;
 use viscosity::Viscosity;
 use wheel::Wheel;
+use wheel_pressure::WheelPressure;
 
 #[derive(Debug, thiserror::Error)]
 pub enum SimError {
@@ -118,6 +120,7 @@ pub struct Simulation {
     neighbour_grid: NeighbourGrid,
     collision: Collision,
     wheel: Option<Wheel>,
+    wheel_pressure: Option<WheelPressure>,
     pressure: Pressure,
     pressure_gradient: PressureGradient,
     frame_stats: FrameStatsPass,
@@ -156,6 +159,11 @@ impl Simulation {
             neighbour_grid: NeighbourGrid::new(device, &buffers),
             collision: Collision::new(device, &buffers),
             wheel: initial.wheel.as_ref().map(|_| Wheel::new(device, &buffers)),
+            wheel_pressure: initial
+                .wheel
+                .as_ref()
+                .filter(|w| w.coupling == Coupling::ImpulsePressure)
+                .map(|_| WheelPressure::new(device, &buffers)),
             pressure: Pressure::new(device, &buffers, smooth),
             pressure_gradient: PressureGradient::new(device, &buffers),
             frame_stats: FrameStatsPass::new(device, &buffers),
@@ -222,7 +230,12 @@ impl Simulation {
                     }
                 }
                 Pass::Pressure => self.pressure.record(&mut pass),
-                Pass::PressureGradient => self.pressure_gradient.record(&mut pass),
+                Pass::PressureGradient => {
+                    self.pressure_gradient.record(&mut pass);
+                    if let Some(w) = &self.wheel_pressure {
+                        w.record(&mut pass);
+                    }
+                }
             }
         }
         match which {
@@ -259,6 +272,9 @@ impl Simulation {
             }
             self.pressure.record(&mut pass);
             self.pressure_gradient.record(&mut pass);
+            if let Some(w) = &self.wheel_pressure {
+                w.record(&mut pass);
+            }
         }
         copy_scratch_back(encoder, b);
         self.time += self.dt;
@@ -334,7 +350,7 @@ impl Simulation {
             bytemuck::pod_collect_to_vec(&read(&b.wall_position, 16 * w)[..16 * w]);
         let wall_state: Vec<[f32; 2]> =
             bytemuck::pod_collect_to_vec(&read(&b.wall_state, 8 * w)[..8 * w]);
-        let wheel: WheelState = bytemuck::pod_read_unaligned(&read(&b.wheel_state, 16)[..16]);
+        let wheel: WheelState = bytemuck::pod_read_unaligned(&read(&b.wheel_state, 32)[..32]);
         let total = n + w;
         let mut snapshot = Snapshot {
             position: vec![[0.0; 3]; total],

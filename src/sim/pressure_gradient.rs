@@ -29,6 +29,7 @@ impl PressureGradient {
                 (&b.wall_state, Read),
                 (&b.neighbours, Read),
                 (&b.scratch, ReadWrite),
+                (&b.minimum_pressure, ReadWrite),
             ],
             &[],
         );

@@ -46,6 +46,10 @@ pub struct Scene {
     pub wheel_inertia: f32,
     pub wheel_fixed: u32,
     pub search_margin: f32,
+    pub wheel_friction: f32,
+    pub wheel_load: f32,
+    pub wheel_load_coefficient: f32,
+    pub _pad: f32,
 }
 
 /// The uniform grid of cells over the domain.
@@ -124,6 +128,10 @@ impl Scene {
             wheel_inertia: wheel.map_or(1.0, |w| w.inertia as f32),
             wheel_fixed: wheel.is_some_and(|w| w.fixed) as u32,
             search_margin: (SEARCH_MARGIN * constants.spacing) as f32,
+            wheel_friction: wheel.map_or(0.0, |w| w.friction_torque as f32),
+            wheel_load: wheel.map_or(0.0, |w| w.load_torque as f32),
+            wheel_load_coefficient: wheel.map_or(0.0, |w| w.load_coefficient as f32),
+            _pad: 0.0,
         }
     }
 }
