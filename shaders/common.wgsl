@@ -37,6 +37,25 @@ struct Scene {
     _pad: f32,
 }
 
+// The rigid wheel's state (`wheel.wgsl` advances it, `frame_stats.wgsl` reports it).
+struct WheelState {
+    // Angle wrapped to [-pi, pi); the full angle is angle + 2 pi turns.
+    angle: f32,
+    omega: f32,
+    // Angular impulses (torque * time) since the last frame statistics, by cause.
+    impact_impulse: f32,
+    turns: i32,
+    pressure_impulse: f32,
+    friction_impulse: f32,
+    load_impulse: f32,
+    _pad: f32,
+}
+
+// Per fluid particle, the neighbours within re_gradient that step 5 lists for step 6: a
+// count, then the indices, walls flagged by WALL_BIT (`NEIGHBOUR_SLOTS` in buffers.rs).
+const NEIGHBOUR_SLOTS: u32 = 48u;
+const WALL_BIT: u32 = 0x80000000u;
+
 const FLUID: u32 = 0u;
 const WALL: u32 = 1u;
 const WHEEL: u32 = 2u;

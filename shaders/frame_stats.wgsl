@@ -1,17 +1,6 @@
 // Once per frame: reduce the health of the run in a fixed order (one workgroup), copy the
 // wheel's state and restart its impulse sum.
 
-struct WheelState {
-    angle: f32,
-    omega: f32,
-    impact_impulse: f32,
-    turns: i32,
-    pressure_impulse: f32,
-    friction_impulse: f32,
-    load_impulse: f32,
-    _pad: f32,
-}
-
 struct FrameStats {
     max_speed: f32,
     density_ratio_sum: f32,

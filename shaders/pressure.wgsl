@@ -8,9 +8,6 @@
 // While summing, each fluid particle also lists its neighbours within the gradient's radius
 // for step 6 (`neighbours`: a count, then the indices; walls flagged by WALL_BIT).
 
-const NEIGHBOUR_SLOTS: u32 = 48u;
-const WALL_BIT: u32 = 0x80000000u;
-
 @group(0) @binding(2) var<storage, read> position: array<vec4<f32>>;
 @group(0) @binding(3) var<storage, read_write> velocity: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read_write> number_density: array<f32>;

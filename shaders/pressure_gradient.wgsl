@@ -5,9 +5,6 @@
 // the grid when the list overflowed. Written into the scratch buffer, since neighbours still
 // read the old positions.
 
-const NEIGHBOUR_SLOTS: u32 = 48u;
-const WALL_BIT: u32 = 0x80000000u;
-
 @group(0) @binding(2) var<storage, read> position: array<vec4<f32>>;
 @group(0) @binding(3) var<storage, read> velocity: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read> wall_position: array<vec4<f32>>;

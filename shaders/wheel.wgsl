@@ -4,19 +4,6 @@
 // and advances omega and the angle; `place` puts every wheel particle at its rotated rest
 // position with the rigid velocity.
 
-struct WheelState {
-    // Angle wrapped to [-pi, pi); the full angle is angle + 2 pi turns.
-    angle: f32,
-    omega: f32,
-    // Angular impulses (torque * time) since the last frame statistics, by cause.
-    impact_impulse: f32,
-    turns: i32,
-    pressure_impulse: f32,
-    friction_impulse: f32,
-    load_impulse: f32,
-    _pad: f32,
-}
-
 const PI: f32 = 3.14159265358979;
 
 // Per wheel particle: collision torques [0, count), then pressure torques [count, 2 count).

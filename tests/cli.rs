@@ -1,6 +1,9 @@
 //! The `render` binary as a user meets it: help, bad input, a refused output folder, and a
 //! short run's outputs. Every error is one message and a non-zero exit, never a panic.
 
+mod common;
+
+use common::TINY;
 use std::path::Path;
 use std::process::{Command, Output};
 
@@ -33,11 +36,6 @@ fn assert_clean_failure(output: &Output, words: &[&str]) {
         assert!(text.contains(word), "`{word}` missing from: {text}");
     }
 }
-
-const TINY: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/tests/scenarios/tiny-wheel.toml"
-);
 
 #[test]
 fn help_explains_every_option() {

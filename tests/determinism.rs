@@ -1,24 +1,14 @@
 //! The same scenario on the same device gives bit-identical frames and logs every run: the
 //! grid's counting sort is made stable, and every reduction sums in a fixed order.
 
-use mps_wheel::run::{run, RunOptions};
+mod common;
+
+use common::tiny_options;
+use mps_wheel::run::run;
 use std::path::{Path, PathBuf};
 
 fn render_tiny(out: &Path) {
-    let options = RunOptions {
-        scenario: concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/tests/scenarios/tiny-wheel.toml"
-        )
-        .into(),
-        frames: Some(4),
-        out: Some(out.to_path_buf()),
-        no_video: true,
-        force: true,
-        quiet: true,
-        ..Default::default()
-    };
-    run(&options).unwrap_or_else(|e| panic!("{e:#}"));
+    run(&tiny_options(out, 4)).unwrap_or_else(|e| panic!("{e:#}"));
 }
 
 fn files(dir: &Path) -> Vec<PathBuf> {

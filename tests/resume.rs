@@ -1,14 +1,12 @@
 //! An interrupted run continues from its last checkpoint with `--resume`, and the resumed
 //! frames and logs are bit-identical to those of an uninterrupted run on the same device.
 
+mod common;
+
+use common::{tiny_options, TINY};
 use mps_wheel::run::{run, RunOptions};
 use std::path::{Path, PathBuf};
 use std::process::Command;
-
-const TINY: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/tests/scenarios/tiny-wheel.toml"
-);
 
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("mps-wheel-resume-{name}-{}", std::process::id()));
@@ -16,14 +14,11 @@ fn scratch(name: &str) -> PathBuf {
     dir
 }
 
+/// The tiny run's options without --force: a resume must not need it.
 fn options(out: &Path, frames: u32) -> RunOptions {
     RunOptions {
-        scenario: TINY.into(),
-        frames: Some(frames),
-        out: Some(out.to_path_buf()),
-        no_video: true,
-        quiet: true,
-        ..Default::default()
+        force: false,
+        ..tiny_options(out, frames)
     }
 }
 

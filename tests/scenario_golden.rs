@@ -10,7 +10,8 @@
 mod common;
 
 use common::golden::assert_matches_golden;
-use mps_wheel::run::{run, RunOptions};
+use common::tiny_options;
+use mps_wheel::run::run;
 
 /// Mean FLIP error accepted: the 0.01 of `render_golden.rs` (device rasterisation
 /// differences), plus room for f32 rounding of the simulated positions on another device,
@@ -20,20 +21,7 @@ const THRESHOLD: f32 = 0.015;
 #[test]
 fn tiny_wheel_frames_match_their_goldens() {
     let out = std::env::temp_dir().join(format!("mps-wheel-golden-{}", std::process::id()));
-    let options = RunOptions {
-        scenario: concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/tests/scenarios/tiny-wheel.toml"
-        )
-        .into(),
-        frames: Some(4),
-        out: Some(out.clone()),
-        no_video: true,
-        force: true,
-        quiet: true,
-        ..Default::default()
-    };
-    run(&options).unwrap_or_else(|e| panic!("{e:#}"));
+    run(&tiny_options(&out, 4)).unwrap_or_else(|e| panic!("{e:#}"));
     for frame in [0, 3] {
         let path = out.join(format!("frames/frame_{frame:05}.png"));
         let image = image::open(&path).unwrap().into_rgba8();

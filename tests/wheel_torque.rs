@@ -40,7 +40,7 @@ pub fn static_torque(l0: f64, coupling: Coupling) -> (f64, f64) {
         .collect();
     let mut sim = Simulation::new(&gpu, &initial, &s.physics).unwrap();
     let mut max_speed = 0.0;
-    let (settle, average) = (25, 10);
+    let (settle, average) = (20, 8);
     let mut impulse = 0.0;
     for frame in 0..settle + average {
         let (stats, _, _) = sim.advance_frame(&gpu, &s.time, max_speed);

@@ -121,15 +121,7 @@ impl<R: Row> CsvLog<R> {
     pub fn create(dir: &Path) -> Result<CsvLog<R>, OutputError> {
         let path = dir.join(R::FILE_NAME);
         write_atomic(&path, format!("{}\n", R::HEADER).as_bytes())?;
-        let file = OpenOptions::new()
-            .append(true)
-            .open(&path)
-            .map_err(io_error("open", &path))?;
-        Ok(CsvLog {
-            path,
-            file,
-            row: PhantomData,
-        })
+        CsvLog::append_to(path)
     }
 
     /// Continue the log of an interrupted run: keep the header and its first `rows` rows,
@@ -139,6 +131,10 @@ impl<R: Row> CsvLog<R> {
         let text = std::fs::read_to_string(&path).map_err(io_error("read", &path))?;
         let kept: Vec<&str> = text.lines().take(1 + rows).collect();
         write_atomic(&path, format!("{}\n", kept.join("\n")).as_bytes())?;
+        CsvLog::append_to(path)
+    }
+
+    fn append_to(path: PathBuf) -> Result<CsvLog<R>, OutputError> {
         let file = OpenOptions::new()
             .append(true)
             .open(&path)

@@ -13,6 +13,25 @@ pub fn gpu() -> Gpu {
     Gpu::new().unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// The tiny wheel scenario of the fast end-to-end tests.
+pub const TINY: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/tests/scenarios/tiny-wheel.toml"
+);
+
+/// Options that render `frames` frames of the tiny scenario into `out`, quietly, no video.
+pub fn tiny_options(out: &std::path::Path, frames: u32) -> mps_wheel::run::RunOptions {
+    mps_wheel::run::RunOptions {
+        scenario: TINY.into(),
+        frames: Some(frames),
+        out: Some(out.to_path_buf()),
+        no_video: true,
+        force: true,
+        quiet: true,
+        ..Default::default()
+    }
+}
+
 /// A scenario from TOML text.
 pub fn scenario(text: &str) -> Scenario {
     toml::from_str(text).unwrap_or_else(|e| panic!("{e}"))
