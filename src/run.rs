@@ -316,7 +316,7 @@ pub fn run(options: &RunOptions) -> anyhow::Result<Summary> {
             velocity: &sim.buffers.velocity,
             count: sim.buffers.dynamic_count,
         };
-        let drawn_walls = view.show_walls.then(|| ParticleBuffers {
+        let drawn_walls = view.show_walls.then_some(ParticleBuffers {
             position: &sim.buffers.wall_position,
             velocity: &sim.buffers.wall_velocity,
             count: sim.buffers.wall_count,
