@@ -85,6 +85,26 @@ fn bad_input_fails_with_a_located_message() {
 }
 
 #[test]
+fn no_adapter_says_which_driver_to_install() {
+    let dir = scratch("no-adapter");
+    let output = Command::new(env!("CARGO_BIN_EXE_render"))
+        .args([
+            "--scenario",
+            TINY,
+            "--frames",
+            "1",
+            "--out",
+            dir.join("out").to_str().unwrap(),
+        ])
+        .env("VK_ICD_FILENAMES", "/nonexistent/icd.json")
+        .env("VK_DRIVER_FILES", "/nonexistent/icd.json")
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert_clean_failure(&output, &["no GPU adapter", "mesa-vulkan-drivers"]);
+}
+
+#[test]
 fn a_run_writes_every_output_and_refuses_to_overwrite() {
     let dir = scratch("run");
     let out = dir.join("out");
