@@ -1,0 +1,144 @@
+//! A long run of a scene at its default settings, recording per frame the fluid's largest
+//! speed, its mean number-density ratio, the escaped particles and the wheel's kinetic energy
+//! 0.5 I omega^2; written as a CSV and a chart.
+
+use super::chart::{self, Panel, Scale};
+use super::run::{run, Outcome};
+use super::{scene, write_table};
+use crate::gpu::Gpu;
+use crate::scenario::InitialState;
+use std::ops::ControlFlow;
+use std::path::{Path, PathBuf};
+
+/// One frame of the record.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    pub frame: u32,
+    pub time: f64,
+    pub substeps: u32,
+    pub max_speed: f64,
+    pub mean_density_ratio: f64,
+    pub max_density_ratio: f64,
+    pub escaped: u32,
+    pub wheel_omega: f64,
+    pub wheel_energy: f64,
+}
+
+const HEADER: &str = "frame,time_s,substeps,max_speed_m_s,mean_density_ratio,\
+    max_density_ratio,escaped_particles,wheel_omega_rad_s,wheel_kinetic_energy_j";
+
+impl Sample {
+    fn row(&self) -> String {
+        format!(
+            "{},{:.6},{},{:.6},{:.6},{:.6},{},{:.6},{:.6e}",
+            self.frame,
+            self.time,
+            self.substeps,
+            self.max_speed,
+            self.mean_density_ratio,
+            self.max_density_ratio,
+            self.escaped,
+            self.wheel_omega,
+            self.wheel_energy
+        )
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct LongRun {
+    pub scenario: String,
+    pub spacing: f64,
+    pub frames_asked: u32,
+    pub outcome: Outcome,
+    pub samples: Vec<Sample>,
+    pub csv: PathBuf,
+    pub chart: PathBuf,
+    /// The chart's time axis and its panels' scales, top to bottom: max speed (m/s), mean
+    /// density ratio, escaped particles, wheel kinetic energy (J).
+    pub time_scale: Scale,
+    pub scales: [Scale; 4],
+}
+
+impl LongRun {
+    pub fn peak_wheel_energy(&self) -> f64 {
+        self.samples
+            .iter()
+            .map(|s| s.wheel_energy)
+            .fold(0.0, f64::max)
+    }
+
+    /// Mean density ratio of the first and last frame.
+    pub fn density_drift(&self) -> (f64, f64) {
+        let ratio = |s: Option<&Sample>| s.map_or(f64::NAN, |s| s.mean_density_ratio);
+        (ratio(self.samples.first()), ratio(self.samples.last()))
+    }
+}
+
+/// Run `frames` frames of `name` (spacing times `coarsening`) and write
+/// `long-run-NAME.csv` and `long-run-NAME.png` under `out`.
+pub fn long_run(
+    gpu: &Gpu,
+    name: &str,
+    coarsening: f64,
+    frames: u32,
+    out: &Path,
+) -> anyhow::Result<LongRun> {
+    let scenario = scene::load(name, coarsening, &[])?;
+    let initial = InitialState::build(&scenario);
+    let inertia = initial.wheel.as_ref().map_or(0.0, |w| w.inertia);
+    let mut samples = Vec::with_capacity(frames as usize);
+    let outcome = run(gpu, &scenario, &initial, frames, |f| {
+        let omega = f.stats.wheel_omega as f64;
+        samples.push(Sample {
+            frame: f.index,
+            time: f.time,
+            substeps: f.substeps,
+            max_speed: f.stats.max_speed as f64,
+            mean_density_ratio: f.stats.mean_density_ratio(),
+            max_density_ratio: f.stats.max_density_ratio as f64,
+            escaped: f.stats.inactive,
+            wheel_omega: omega,
+            wheel_energy: 0.5 * inertia * omega * omega,
+        });
+        ControlFlow::Continue(())
+    })?;
+    let csv = out.join(format!("long-run-{name}.csv"));
+    write_table(&csv, HEADER, samples.iter().map(Sample::row))?;
+
+    let series = |value: fn(&Sample) -> f64| -> Vec<(f64, f64)> {
+        samples.iter().map(|s| (s.time, value(s))).collect()
+    };
+    let largest = |points: &[(f64, f64)]| points.iter().map(|p| p.1).fold(0.0, f64::max);
+    let speed = series(|s| s.max_speed);
+    let density = series(|s| s.mean_density_ratio);
+    let escaped = series(|s| s.escaped as f64);
+    let energy = series(|s| s.wheel_energy);
+    let (low, high) = density
+        .iter()
+        .fold((1.0f64, 1.0f64), |(l, h), p| (l.min(p.1), h.max(p.1)));
+    let scales = [
+        Scale::covering(0.0, largest(&speed), 1.0),
+        Scale::covering(low, high, 0.02),
+        Scale::covering(0.0, largest(&escaped), 10.0),
+        Scale::covering(0.0, largest(&energy), 1e-6),
+    ];
+    let time_scale = Scale::time(frames as f64 * scenario.time.frame_interval);
+    let panels: Vec<Panel> = [speed, density, escaped, energy]
+        .into_iter()
+        .zip(scales)
+        .map(|(points, scale)| Panel { points, scale })
+        .collect();
+    let chart_path = out.join(format!("long-run-{name}.png"));
+    chart::draw(&chart_path, time_scale, &panels)?;
+    Ok(LongRun {
+        scenario: name.to_string(),
+        spacing: initial.spacing,
+        frames_asked: frames,
+        outcome,
+        samples,
+        csv,
+        chart: chart_path,
+        time_scale,
+        scales,
+    })
+}

@@ -1,0 +1,131 @@
+//! A run of a scene checked on every frame: `health::Bounds` on the frame's statistics, the
+//! particles that escaped, and the Courant numbers the run actually stepped at.
+
+use crate::gpu::Gpu;
+use crate::health::{Bounds, Trouble};
+use crate::physics::frame_substeps;
+use crate::scenario::{InitialState, Scenario, Time};
+use crate::sim::{FrameStats, Simulation};
+use std::ops::ControlFlow;
+use std::time::Instant;
+
+/// One frame as the run saw it.
+pub struct Frame<'a> {
+    pub index: u32,
+    /// Simulated time at the frame's end (s).
+    pub time: f64,
+    pub stats: &'a FrameStats,
+    pub substeps: u32,
+    pub dt: f64,
+}
+
+/// How a checked run went.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Outcome {
+    pub frames: u32,
+    pub steps: u64,
+    /// The first health failure and the frame it came on; the run stops there.
+    pub trouble: Option<(u32, Trouble)>,
+    /// Fluid particles at the start.
+    pub fluid: u32,
+    /// Fluid particles that have left the domain, at the end.
+    pub escaped: u32,
+    /// Largest over the frames' ends.
+    pub max_speed: f64,
+    pub max_density_ratio: f64,
+    /// Largest dt c / l0 and dt |u|max / l0 stepped at (|u|max at either end of the frame).
+    pub acoustic_number: f64,
+    pub flow_number: f64,
+    /// Frames in which that limit alone asked for more sub-steps than the other: raising a
+    /// number that never did leaves the run unchanged.
+    pub acoustic_limited: u32,
+    pub flow_limited: u32,
+    /// Wall-clock seconds.
+    pub seconds: f64,
+}
+
+impl Outcome {
+    /// The health failure in a few words, or "-".
+    pub fn health(&self) -> String {
+        self.trouble.as_ref().map_or("-".into(), |(frame, t)| {
+            format!("{} at frame {frame}", t.check)
+        })
+    }
+}
+
+/// Run `frames` frames of the scene from `initial`, checking each frame's statistics against
+/// `Bounds::for_scene`. `each` sees every frame, the failing one too; the run stops after a
+/// failure, or when `each` breaks.
+pub fn run(
+    gpu: &Gpu,
+    scenario: &Scenario,
+    initial: &InitialState,
+    frames: u32,
+    mut each: impl FnMut(&Frame) -> ControlFlow<()>,
+) -> anyhow::Result<Outcome> {
+    let started = Instant::now();
+    let mut sim = Simulation::new(gpu, initial, &scenario.physics)?;
+    let bounds = Bounds::for_scene(scenario, initial, &sim.constants);
+    let time = &scenario.time;
+    let flow_only = Time {
+        courant_acoustic: f64::INFINITY,
+        ..time.clone()
+    };
+    let acoustic_only = Time {
+        courant_flow: f64::INFINITY,
+        ..time.clone()
+    };
+    let start = sim.current_stats(gpu);
+    let l0 = initial.spacing;
+    let c = sim.constants.sound_speed;
+    let mut outcome = Outcome {
+        frames: 0,
+        steps: 0,
+        trouble: None,
+        fluid: start.fluid + start.inactive,
+        escaped: start.inactive,
+        max_speed: start.max_speed as f64,
+        max_density_ratio: start.max_density_ratio as f64,
+        acoustic_number: 0.0,
+        flow_number: 0.0,
+        acoustic_limited: 0,
+        flow_limited: 0,
+        seconds: 0.0,
+    };
+    let mut speed = start.max_speed as f64;
+    for index in 0..frames {
+        let (flow_substeps, _) = frame_substeps(&flow_only, &sim.constants, speed);
+        let (acoustic_substeps, _) = frame_substeps(&acoustic_only, &sim.constants, speed);
+        let (stats, substeps, dt) = sim.advance_frame(gpu, time, speed);
+        outcome.frames += 1;
+        outcome.steps += substeps as u64;
+        outcome.escaped = stats.inactive;
+        outcome.max_speed = outcome.max_speed.max(stats.max_speed as f64);
+        outcome.max_density_ratio = outcome
+            .max_density_ratio
+            .max(stats.max_density_ratio as f64);
+        outcome.acoustic_number = outcome.acoustic_number.max(dt * c / l0);
+        let fastest = speed.max(stats.max_speed as f64);
+        outcome.flow_number = outcome.flow_number.max(dt * fastest / l0);
+        outcome.acoustic_limited += (acoustic_substeps > flow_substeps) as u32;
+        outcome.flow_limited += (flow_substeps > acoustic_substeps) as u32;
+        let trouble = bounds.check(&stats).err();
+        let flow = each(&Frame {
+            index,
+            time: sim.time,
+            stats: &stats,
+            substeps,
+            dt,
+        });
+        if let Some(trouble) = trouble {
+            outcome.trouble = Some((index, trouble));
+            break;
+        }
+        if flow.is_break() {
+            break;
+        }
+        speed = stats.max_speed as f64;
+    }
+    outcome.seconds = started.elapsed().as_secs_f64();
+    Ok(outcome)
+}
