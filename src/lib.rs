@@ -12,4 +12,5 @@ pub mod render;
 pub mod run;
 pub mod scenario;
 pub mod sim;
+pub mod stability;
 pub mod video;
