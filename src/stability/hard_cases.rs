@@ -136,6 +136,10 @@ fn wheel(omega: f64) -> WheelSpec {
         density: 500.0,
         omega,
         fixed: false,
+        coupling: Default::default(),
+        friction_torque: 0.0,
+        load_torque: 0.0,
+        load_coefficient: 0.0,
     }
 }
 
