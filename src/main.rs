@@ -3,6 +3,7 @@
 use clap::{Parser, Subcommand};
 use mps_wheel::bench::speed::{default_cases, speed, to_markdown, SpeedOptions};
 use mps_wheel::run::{run, RunOptions};
+use mps_wheel::stability::{stability, StabilityOptions};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -66,6 +67,14 @@ enum Bench {
         #[arg(long, default_value = "out/bench")]
         out: PathBuf,
     },
+    /// Largest stable Courant numbers, long runs, hard cases and detection (docs/STABILITY.md).
+    Stability {
+        /// The full plan, for a GPU (default: the reduced plan, minutes on a CPU).
+        #[arg(long)]
+        full: bool,
+        #[arg(long, default_value = "out/stability")]
+        out: PathBuf,
+    },
 }
 
 fn parse_override(text: &str) -> Result<(String, String), String> {
@@ -108,6 +117,16 @@ fn main() -> ExitCode {
                 out,
             };
             speed(&options).map(|records| to_markdown(&records))
+        }
+        Some(Command::Bench(Bench::Stability { full, out })) => {
+            stability(&StabilityOptions { full, out }).map(|report| {
+                format!(
+                    "stability report ({:.0} s on {}): {}",
+                    report.seconds,
+                    report.device,
+                    report.summary.display()
+                )
+            })
         }
     };
     match outcome {
