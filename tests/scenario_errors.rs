@@ -233,6 +233,29 @@ fn overrides_apply_and_their_errors_name_the_override() {
 }
 
 #[test]
+fn overrides_reach_an_entry_of_an_array_of_tables_by_index() {
+    let path = write("array-overrides", GOOD);
+    let set = |k: &str, v: &str| vec![(k.to_string(), v.to_string())];
+    let (s, _) = load(
+        path.to_str().unwrap(),
+        &set("water.0.max", "[0.1, 0.1, 0.1]"),
+    )
+    .unwrap();
+    assert_eq!(s.water[0].max, [0.1, 0.1, 0.1]);
+    let e = load(
+        path.to_str().unwrap(),
+        &set("water.3.max", "[0.1, 0.1, 0.1]"),
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("`water` is a list"), "{e}");
+    let e = load(path.to_str().unwrap(), &set("particles.spacing.x", "0.1")).unwrap_err();
+    assert!(
+        e.to_string().contains("`particles.spacing` is a value"),
+        "{e}"
+    );
+}
+
+#[test]
 fn shipped_scenarios_load() {
     for entry in std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios")).unwrap() {
         let path = entry.unwrap().path();

@@ -191,15 +191,35 @@ fn apply_override(table: &mut toml::Table, key: &str, value: &str) -> Result<(),
     }
     let (last, path) = parts.split_last().expect("split gives at least one part");
     let mut node = table;
-    for (depth, part) in path.iter().enumerate() {
+    let mut depth = 0;
+    while depth < path.len() {
         let here = parts[..=depth].join(".");
         let entry = node
-            .entry(part.to_string())
+            .entry(path[depth].to_string())
             .or_insert_with(|| toml::Value::Table(toml::Table::new()));
         node = match entry {
             toml::Value::Table(t) => t,
-            _ => return Err(format!("`{here}` is a value or a list, not a table")),
+            // An entry of an array of tables by its index: `water.0.min`.
+            toml::Value::Array(items) => {
+                let count = items.len();
+                let index = path.get(depth + 1).and_then(|i| i.parse::<usize>().ok());
+                match index.and_then(|i| items.get_mut(i)) {
+                    Some(toml::Value::Table(t)) => {
+                        depth += 1;
+                        t
+                    }
+                    _ => {
+                        return Err(format!(
+                            "`{here}` is a list: name one of its {} entries by index, \
+                             e.g. `{here}.0.KEY`",
+                            count
+                        ))
+                    }
+                }
+            }
+            _ => return Err(format!("`{here}` is a value, not a table")),
         };
+        depth += 1;
     }
     node.insert(last.to_string(), parsed);
     Ok(())
