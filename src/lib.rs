@@ -9,4 +9,5 @@ pub mod physics;
 pub mod reference;
 pub mod scenario;
 pub mod sim;
+pub mod validation;
 pub mod video;

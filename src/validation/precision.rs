@@ -1,0 +1,92 @@
+//! The floor of f32: the same short run on the GPU (f32) and on the f64 CPU reference, from
+//! the same initial state with the same dt, compared every few steps. The scene is the scaled
+//! cross wheel (`wheel::scaled_cross`) at l0 = 0.02 with water 0.12 deep around its lower
+//! blade and the wheel turning at 3 rad/s, so that collisions, pressure and the wheel all act
+//! from the first step.
+
+use super::{set, wheel, Overrides};
+use crate::gpu::Gpu;
+use crate::particle::Kind;
+use crate::physics::frame_substeps;
+use crate::reference::Reference;
+use crate::scenario::{load, InitialState};
+use crate::sim::Simulation;
+use anyhow::anyhow;
+
+/// Differences after `step` steps.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Divergence {
+    pub step: u64,
+    pub time: f64,
+    /// RMS and largest distance between the two solvers' fluid positions, in l0.
+    pub position_rms: f64,
+    pub position_max: f64,
+    /// RMS difference of fluid pressure (Pa), and rho g h of the water's depth for scale.
+    pub pressure_rms: f64,
+    pub pressure_scale: f64,
+    /// Wheel angle (rad) and angular velocity (rad/s) differences.
+    pub wheel_angle: f64,
+    pub wheel_omega: f64,
+}
+
+pub const SPACING: f64 = 0.02;
+
+/// `steps` steps in checkpoints of `every` steps; dt is the frame rule's (`frame_substeps`)
+/// for the initial state, held fixed.
+pub fn run(
+    gpu: &Gpu,
+    steps: u64,
+    every: u64,
+    overrides: &Overrides,
+) -> anyhow::Result<Vec<Divergence>> {
+    let mut all = wheel::scaled_cross(SPACING);
+    all.extend([
+        set("water.0.min", "[0.0, 0.0, 0.0]"),
+        set("water.0.max", "[0.48, 0.12, 0.12]"),
+        set("wheel.omega", 3.0),
+    ]);
+    all.extend_from_slice(overrides);
+    let (scenario, _) = load("cross", &all).map_err(|e| anyhow!("{e}"))?;
+    let initial = InitialState::build(&scenario);
+    let mut simulation = Simulation::new(gpu, &initial, &scenario.physics)?;
+    let mut reference = Reference::new(&initial, &scenario.physics);
+    let c = &reference.constants;
+    let (_, dt) = frame_substeps(&scenario.time, c, reference.max_fluid_speed());
+    let pressure_scale = c.density * c.gravity.length() * 0.12;
+    simulation.set_dt(&gpu.queue, dt);
+    let mut checkpoints = Vec::new();
+    while reference.steps < steps {
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        for _ in 0..every {
+            simulation.encode_step(&mut encoder);
+            reference.step(dt);
+        }
+        gpu.queue.submit([encoder.finish()]);
+        let snapshot = simulation.snapshot(gpu);
+        let (mut position_square, mut position_max, mut pressure_square, mut count) =
+            (0.0, 0.0f64, 0.0, 0);
+        for i in (0..initial.position.len()).filter(|&i| reference.kind[i] == Kind::Fluid) {
+            let gpu_position = glam::DVec3::from(snapshot.position[i].map(f64::from));
+            let distance = (gpu_position - reference.position[i]).length() / SPACING;
+            position_square += distance * distance;
+            position_max = position_max.max(distance);
+            pressure_square += (snapshot.pressure[i] as f64 - reference.pressure[i]).powi(2);
+            count += 1;
+        }
+        let count = count.max(1) as f64;
+        let wheel = reference.wheel.as_ref().expect("the scene has a wheel");
+        let gpu_angle =
+            snapshot.wheel.angle as f64 + std::f64::consts::TAU * snapshot.wheel.turns as f64;
+        checkpoints.push(Divergence {
+            step: reference.steps,
+            time: reference.time,
+            position_rms: (position_square / count).sqrt(),
+            position_max,
+            pressure_rms: (pressure_square / count).sqrt(),
+            pressure_scale,
+            wheel_angle: gpu_angle - wheel.angle,
+            wheel_omega: snapshot.wheel.omega as f64 - wheel.omega,
+        });
+    }
+    Ok(checkpoints)
+}

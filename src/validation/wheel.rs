@@ -1,0 +1,136 @@
+//! Self-convergence of the cross wheel: omega(t) of the same scene at successively finer
+//! spacing. The scene is `scenarios/cross.toml` scaled so that every length is a multiple of
+//! 0.04 m, and so a whole number of spacings at l0 = 0.02, 0.04/3, 0.01, 0.008, 0.04/6, 0.005:
+//! tank 0.48 x 0.40 x 0.12, axle at (0.24, 0.16), blades 0.12 long and 0.08 wide, a block
+//! 0.12 x 0.08 x 0.12 that falls 0.16 onto the blade on the +x side.
+
+use super::{set, Cost, Overrides, Run};
+use crate::gpu::Gpu;
+
+/// Frames (omega samples) are this far apart (s).
+pub const FRAME_INTERVAL: f64 = 0.01;
+
+/// Simulated time of one run (s): the fall (0.18 s) and the wheel's spin-up after impact.
+pub const DURATION: f64 = 0.6;
+
+/// The overrides that turn `cross.toml` into the scaled scene at spacing l0.
+pub fn scaled_cross(spacing: f64) -> Vec<(String, String)> {
+    vec![
+        set("particles.spacing", spacing),
+        set("tank.size", "[0.48, 0.40, 0.12]"),
+        set("water.0.min", "[0.28, 0.32, 0.0]"),
+        set("water.0.max", "[0.40, 0.40, 0.12]"),
+        set("wheel.centre", "[0.24, 0.16, 0.06]"),
+        set("wheel.radius", 0.12),
+        set("wheel.blade_width", (0.08 / spacing).round()),
+        set("time.frame_interval", FRAME_INTERVAL),
+    ]
+}
+
+#[derive(Debug, Clone)]
+pub struct WheelRun {
+    pub spacing: f64,
+    /// (t, omega in rad/s) at every frame, t = 0 included.
+    pub omega: Vec<(f64, f64)>,
+    pub cost: Cost,
+}
+
+/// The scaled cross wheel at spacing l0 for `duration` seconds.
+pub fn run(
+    gpu: &Gpu,
+    spacing: f64,
+    duration: f64,
+    overrides: &Overrides,
+) -> anyhow::Result<WheelRun> {
+    let mut all = scaled_cross(spacing);
+    all.extend_from_slice(overrides);
+    let mut run = Run::start(gpu, "cross", &all)?;
+    let mut omega = vec![(0.0, run.stats.wheel_omega as f64)];
+    while run.simulation.time < duration - 0.5 * FRAME_INTERVAL {
+        let stats = run.frame(gpu)?;
+        omega.push((run.simulation.time, stats.wheel_omega as f64));
+    }
+    Ok(WheelRun {
+        spacing,
+        omega,
+        cost: run.cost(),
+    })
+}
+
+/// RMS over the common frames of omega_a - omega_b (rad/s).
+pub fn rms_difference(a: &WheelRun, b: &WheelRun) -> f64 {
+    let n = a.omega.len().min(b.omega.len());
+    let square: f64 = (0..n).map(|k| (a.omega[k].1 - b.omega[k].1).powi(2)).sum();
+    (square / n.max(1) as f64).sqrt()
+}
+
+/// RMS of omega over a run's frames (rad/s): the scale that differences are compared with.
+pub fn rms_omega(run: &WheelRun) -> f64 {
+    let square: f64 = run.omega.iter().map(|w| w.1 * w.1).sum();
+    (square / run.omega.len().max(1) as f64).sqrt()
+}
+
+#[derive(Debug, Clone)]
+pub struct Convergence {
+    /// Coarsest first.
+    pub runs: Vec<WheelRun>,
+    /// `rms_difference` of each run and the next finer one.
+    pub differences: Vec<f64>,
+    /// Observed order p of each three successive runs: e = C h^p fitted to two differences.
+    pub observed_order: Vec<f64>,
+}
+
+/// Runs at each spacing (coarsest first) and the differences between neighbours.
+pub fn convergence(
+    gpu: &Gpu,
+    spacings: &[f64],
+    duration: f64,
+    overrides: &Overrides,
+) -> anyhow::Result<Convergence> {
+    let runs = spacings
+        .iter()
+        .map(|&h| run(gpu, h, duration, overrides))
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    let differences: Vec<f64> = runs
+        .windows(2)
+        .map(|pair| rms_difference(&pair[0], &pair[1]))
+        .collect();
+    let observed_order = (0..differences.len().saturating_sub(1))
+        .map(|k| {
+            order(
+                spacings[k..k + 3].try_into().unwrap(),
+                differences[k] / differences[k + 1],
+            )
+        })
+        .collect();
+    Ok(Convergence {
+        runs,
+        differences,
+        observed_order,
+    })
+}
+
+/// p with (h1^p - h2^p) / (h2^p - h3^p) = ratio (the differences of omega = omega* + C h^p),
+/// found by bisection on [-4, 8]; NaN where no such p lies there (no convergence seen).
+fn order(h: [f64; 3], ratio: f64) -> f64 {
+    let f = |p: f64| {
+        if p.abs() < 1e-9 {
+            (h[0] / h[1]).ln() / (h[1] / h[2]).ln() - ratio
+        } else {
+            (h[0].powf(p) - h[1].powf(p)) / (h[1].powf(p) - h[2].powf(p)) - ratio
+        }
+    };
+    let (mut low, mut high) = (-4.0, 8.0);
+    if f(low).signum() == f(high).signum() {
+        return f64::NAN;
+    }
+    for _ in 0..100 {
+        let mid = 0.5 * (low + high);
+        if f(mid).signum() == f(low).signum() {
+            low = mid;
+        } else {
+            high = mid;
+        }
+    }
+    0.5 * (low + high)
+}

@@ -1,0 +1,86 @@
+//! Fast versions of the validation cases (docs/ACCURACY.md) at coarse resolution. Each
+//! tolerance is the figure measured on lavapipe plus a margin for other devices (f32 sums in
+//! another order, then the flow's own sensitivity), and says what it guards against.
+
+mod common;
+
+use common::gpu;
+use mps_wheel::validation::{dam_break, hydrostatic, precision, wheel};
+
+#[test]
+fn dam_break_front_follows_the_experiment_at_ten_particles_across() {
+    let gpu = gpu();
+    let run = dam_break::run(&gpu, 10, &[]).unwrap();
+    // Measured 0.073 (the simulated front leads the experiment by up to 12% at T = 2.7, as
+    // MPS does without the gate's opening time). A front that does not move, runs away or is
+    // taken from splashes ends far above 0.10.
+    assert!(
+        run.rms_relative_error < 0.10,
+        "RMS relative error {:.4}: {:?}",
+        run.rms_relative_error,
+        run.comparison
+    );
+    let (t, z, _) = run.comparison[run.comparison.len() - 1];
+    assert!(
+        z > 3.0 && z <= 4.05,
+        "Z({t}) = {z}: the front must near the far wall at Z = 4"
+    );
+}
+
+#[test]
+fn still_tank_carries_its_weight_at_four_centimetre_spacing() {
+    let gpu = gpu();
+    let h = hydrostatic::run(&gpu, 0.04, hydrostatic::Window::default(), &[]).unwrap();
+    // Measured: bottom pressure 3.3% below rho g h (the top layer, short of neighbours, carries
+    // no pressure: the profile starts about 0.6 l0 below the surface), slope 4.9% above
+    // rho g. 5% and 10% catch a wrong pressure scale (eq. 8), gradient (eq. 9) or wall.
+    assert!(
+        h.bottom_pressure_error.abs() < 0.05,
+        "bottom pressure {:.1} Pa, {:+.4} of rho g h; bins {:?}",
+        h.bottom_pressure,
+        h.bottom_pressure_error,
+        h.bins
+    );
+    let slope = h.slope / h.weight_gradient;
+    assert!((slope - 1.0).abs() < 0.10, "dP/d(depth) = {slope:.4} rho g");
+    // The tank keeps moving (lattice collapse, DESIGN.md): measured mean |u| 0.09 m/s and a
+    // surface 0.22 l0 rough. The bounds catch a tank that boils harder or sloshes.
+    assert!(h.mean_speed < 0.15, "mean |u| {:.4} m/s", h.mean_speed);
+    assert!(
+        h.surface_roughness < 0.5 * h.spacing,
+        "surface roughness {:.4} m",
+        h.surface_roughness
+    );
+}
+
+#[test]
+fn gpu_f32_follows_the_f64_reference_for_fifty_steps() {
+    let gpu = gpu();
+    let checkpoints = precision::run(&gpu, 50, 10, &[]).unwrap();
+    assert_eq!(checkpoints.len(), 5);
+    for d in &checkpoints {
+        // Measured at 50 steps: positions 3.5e-6 l0 RMS, 1.5e-5 l0 at most; pressure 3e-5 of
+        // rho g h; wheel angle 1.1e-7 rad. f32 rounding explains 1e-6..1e-5; any difference
+        // in a pass's algorithm moves particles by far more than 1e-4 l0 in 50 steps.
+        assert!(d.position_rms < 2e-5, "{d:?}");
+        assert!(d.position_max < 1e-4, "{d:?}");
+        assert!(d.pressure_rms < 2e-4 * d.pressure_scale, "{d:?}");
+        assert!(d.wheel_angle.abs() < 1e-6, "{d:?}");
+    }
+}
+
+#[test]
+fn falling_block_turns_the_wheel_alike_at_two_coarse_resolutions() {
+    let gpu = gpu();
+    let c = wheel::convergence(&gpu, &[0.02, 0.04 / 3.0], wheel::DURATION, &[]).unwrap();
+    let [coarse, fine] = [&c.runs[0], &c.runs[1]].map(|r| r.omega.last().unwrap().1);
+    // Measured: omega ends at -13.3 and -14.6 rad/s (clockwise from +z: the block falls on the
+    // +x blade), RMS difference 0.12 of RMS omega. The bounds catch a wheel that turns the
+    // wrong way, misses the impulse or depends on resolution much more than now.
+    assert!(
+        coarse < -5.0 && fine < -5.0,
+        "final omega {coarse}, {fine} rad/s"
+    );
+    let relative = c.differences[0] / wheel::rms_omega(&c.runs[1]);
+    assert!(relative < 0.25, "RMS difference {relative:.3} of RMS omega");
+}
