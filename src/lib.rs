@@ -1,6 +1,7 @@
 //! Explicit MPS (Moving Particle Semi-implicit) simulation of water turning a water wheel,
 //! on one wgpu device, rendered off-screen as point sprites.
 
+pub mod bench;
 pub mod gpu;
 pub mod health;
 pub mod output;

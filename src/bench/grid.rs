@@ -1,0 +1,169 @@
+//! What the accuracy benchmark runs: for each validation case, resolutions and variants of
+//! the method's settings that trade run time for error (`reduced` for a CPU-only machine in
+//! minutes, `full` for a real GPU).
+
+use crate::validation::{dam_break, set};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Case {
+    DamBreak,
+    Hydrostatic,
+    Wheel,
+}
+
+impl Case {
+    pub const ALL: [Case; 3] = [Case::DamBreak, Case::Hydrostatic, Case::Wheel];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Case::DamBreak => "dam-break",
+            Case::Hydrostatic => "hydrostatic",
+            Case::Wheel => "wheel",
+        }
+    }
+
+    /// The shipped scenario the case starts from.
+    pub fn scenario(self) -> &'static str {
+        match self {
+            Case::DamBreak => "dam-break",
+            Case::Hydrostatic => "hydrostatic",
+            Case::Wheel => "cross",
+        }
+    }
+
+    /// What its error measures.
+    pub fn error_measure(self) -> &'static str {
+        match self {
+            Case::DamBreak => "RMS relative error of the surge front Z(T) against the experiment",
+            Case::Hydrostatic => "RMS of P - rho g (h - y) over depth bins, relative to rho g h",
+            Case::Wheel => "RMS of omega(t) - omega_finest(t), relative to RMS omega_finest",
+        }
+    }
+}
+
+/// Settings beyond the resolution, as `--set` overrides of the shipped defaults.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Variant {
+    pub name: &'static str,
+    pub overrides: &'static [(&'static str, &'static str)],
+}
+
+impl Variant {
+    pub fn overrides(&self) -> Vec<(String, String)> {
+        self.overrides.iter().map(|&(k, v)| set(k, v)).collect()
+    }
+
+    pub fn is_default(&self) -> bool {
+        self.overrides.is_empty()
+    }
+}
+
+pub const DEFAULTS: Variant = Variant {
+    name: "defaults",
+    overrides: &[],
+};
+
+/// One setting changed at a time from the defaults (METHOD.md: re 2.1/3.1 l0, smooth
+/// weight, c = 12 m/s, Courant numbers 0.2 flow and 0.5 acoustic), and one cheap combination.
+pub const VARIANTS: [Variant; 9] = [
+    DEFAULTS,
+    Variant {
+        name: "re_density 2.1",
+        overrides: &[("physics.re_density", "2.1")],
+    },
+    Variant {
+        name: "standard weight",
+        overrides: &[("physics.density_weight", "standard")],
+    },
+    Variant {
+        name: "acoustic 0.25",
+        overrides: &[("time.courant_acoustic", "0.25")],
+    },
+    Variant {
+        name: "acoustic 1.0",
+        overrides: &[("time.courant_acoustic", "1.0")],
+    },
+    Variant {
+        name: "c 20",
+        overrides: &[("physics.sound_speed", "20.0")],
+    },
+    Variant {
+        name: "c 8",
+        overrides: &[("physics.sound_speed", "8.0")],
+    },
+    Variant {
+        name: "flow 0.1",
+        overrides: &[("time.courant_flow", "0.1")],
+    },
+    Variant {
+        name: "2.1/2.1 + acoustic 1.0",
+        overrides: &[
+            ("physics.re_density", "2.1"),
+            ("time.courant_acoustic", "1.0"),
+        ],
+    },
+];
+
+/// One run of the grid.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Point {
+    pub case: Case,
+    /// l0 (m).
+    pub spacing: f64,
+    pub variant: Variant,
+    /// 0 for the first run of these settings, 1.. for timing repeats.
+    pub repeat: u32,
+}
+
+/// Dam-break resolutions as particles across the column (l0 = L / n; even n, see
+/// `dam_break::run`).
+fn columns(n: &[u32]) -> Vec<f64> {
+    n.iter()
+        .map(|&n| dam_break::COLUMN_WIDTH / n as f64)
+        .collect()
+}
+
+/// Every variant at the resolutions before `all_variants_below`, the defaults alone at the
+/// others (the wheel's error is measured against its finest run with the defaults). The
+/// defaults at the coarsest resolution run three times, for a median of the timing.
+fn case_points(case: Case, spacings: &[f64], all_variants_below: usize) -> Vec<Point> {
+    let mut points = Vec::new();
+    for (k, &spacing) in spacings.iter().enumerate() {
+        let variants: &[Variant] = if k < all_variants_below {
+            &VARIANTS
+        } else {
+            &[DEFAULTS]
+        };
+        for &variant in variants {
+            let repeats = if k == 0 && variant.is_default() { 3 } else { 1 };
+            points.extend((0..repeats).map(|repeat| Point {
+                case,
+                spacing,
+                variant,
+                repeat,
+            }));
+        }
+    }
+    points
+}
+
+/// The runs of the benchmark, coarsest first within each case.
+pub fn grid(full: bool) -> Vec<Point> {
+    let wheel_full = [0.02, 0.04 / 3.0, 0.01, 0.008, 0.04 / 6.0, 0.005];
+    let hydrostatic_full = [0.04, 0.04 / 1.4, 0.02, 0.02 / 1.4, 0.01];
+    if full {
+        [
+            case_points(Case::DamBreak, &columns(&[10, 14, 20, 28, 40]), 5),
+            case_points(Case::Hydrostatic, &hydrostatic_full, 5),
+            case_points(Case::Wheel, &wheel_full, 5),
+        ]
+        .concat()
+    } else {
+        [
+            case_points(Case::DamBreak, &columns(&[10, 14, 20]), 2),
+            case_points(Case::Hydrostatic, &hydrostatic_full[..3], 1),
+            case_points(Case::Wheel, &wheel_full[..3], 2),
+        ]
+        .concat()
+    }
+}
