@@ -1,0 +1,108 @@
+//! Prints every measurement of the validation cases at the shipped resolutions, for
+//! docs/ACCURACY.md: `cargo run --release --example validate -- [dam-break] [hydrostatic]
+//! [wheel] [precision]` (all four without arguments).
+
+use mps_wheel::gpu::Gpu;
+use mps_wheel::validation::{dam_break, hydrostatic, precision, wheel};
+
+fn main() -> anyhow::Result<()> {
+    let gpu = Gpu::new()?;
+    let mut cases: Vec<String> = std::env::args().skip(1).collect();
+    if cases.is_empty() {
+        cases = ["dam-break", "hydrostatic", "wheel", "precision"]
+            .map(String::from)
+            .to_vec();
+    }
+    for case in &cases {
+        match case.as_str() {
+            "dam-break" => {
+                // 20 particles across: the shipped scenarios/dam-break.toml (l0 = 7.3 mm).
+                let d = dam_break::run(&gpu, 20, &[])?;
+                println!(
+                    "dam break, l0 = {} m: RMS relative error {:.4}",
+                    d.spacing, d.rms_relative_error
+                );
+                for (t, sim, exp) in &d.comparison {
+                    println!("  T = {t:.3}: Z = {sim:.3} (experiment {exp:.3})");
+                }
+                println!("  {:?}", d.cost);
+            }
+            "hydrostatic" => {
+                for damped in [0.0, 0.5] {
+                    let window = hydrostatic::Window {
+                        damped,
+                        ..Default::default()
+                    };
+                    let h = hydrostatic::run(&gpu, 0.02, window, &[])?;
+                    println!(
+                        "hydrostatic, l0 = {} m, damped for the first {damped} s: h = {:.4} m, \
+                         slope {:.4} rho g, offset {:.1} Pa, fit residual {:.1} Pa, bottom {:.1} Pa \
+                         ({:+.4} of rho g h), profile error {:.4}, surface roughness {:.3} l0, \
+                         mean |u| {:.4} m/s, max |u| {:.4} m/s",
+                        h.spacing,
+                        h.depth,
+                        h.slope / h.weight_gradient,
+                        h.offset,
+                        h.fit_residual,
+                        h.bottom_pressure,
+                        h.bottom_pressure_error,
+                        h.profile_error,
+                        h.surface_roughness / h.spacing,
+                        h.mean_speed,
+                        h.max_speed
+                    );
+                    for (y, p, _) in &h.bins {
+                        println!(
+                            "  y = {y:.4} m: P = {p:.1} Pa (rho g (h - y) = {:.1})",
+                            h.weight_gradient * (h.depth - y)
+                        );
+                    }
+                    let history: Vec<String> = h
+                        .speed_history
+                        .iter()
+                        .step_by(6)
+                        .map(|(t, u)| format!("{t:.2}:{u:.4}"))
+                        .collect();
+                    println!("  mean |u| (t s: m/s) {}", history.join(" "));
+                }
+            }
+            "wheel" => {
+                let c = wheel::convergence(&gpu, &[0.02, 0.04 / 3.0, 0.01], wheel::DURATION, &[])?;
+                for r in &c.runs {
+                    let omega: Vec<String> = r
+                        .omega
+                        .iter()
+                        .step_by(5)
+                        .map(|(t, w)| format!("{t:.2}:{w:.2}"))
+                        .collect();
+                    println!(
+                        "wheel, l0 = {:.5} m: RMS omega {:.3} rad/s; omega (t s: rad/s) {}",
+                        r.spacing,
+                        wheel::rms_omega(r),
+                        omega.join(" ")
+                    );
+                    println!("  {:?}", r.cost);
+                }
+                println!(
+                    "  RMS differences of successive resolutions {:?} rad/s",
+                    c.differences
+                );
+                println!("  observed order {:?}", c.observed_order);
+            }
+            "precision" => {
+                for d in precision::run(&gpu, 300, 25, &[])? {
+                    println!(
+                        "step {:3}: positions {:.2e} l0 RMS, {:.2e} l0 max; pressure {:.2e} Pa RMS \
+                         ({:.1e} of rho g h); wheel angle {:+.2e} rad, omega {:+.2e} rad/s",
+                        d.step, d.position_rms, d.position_max, d.pressure_rms,
+                        d.pressure_rms / d.pressure_scale, d.wheel_angle, d.wheel_omega
+                    );
+                }
+            }
+            other => {
+                anyhow::bail!("unknown case {other}: dam-break, hydrostatic, wheel or precision")
+            }
+        }
+    }
+    Ok(())
+}
