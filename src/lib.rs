@@ -13,4 +13,5 @@ pub mod run;
 pub mod scenario;
 pub mod sim;
 pub mod stability;
+pub mod validation;
 pub mod video;

@@ -2,6 +2,7 @@
 
 use clap::{Parser, Subcommand};
 use mps_wheel::bench::speed::{default_cases, speed, to_markdown, SpeedOptions};
+use mps_wheel::bench::{accuracy, AccuracyOptions};
 use mps_wheel::run::{run, RunOptions};
 use mps_wheel::stability::{stability, StabilityOptions};
 use std::path::PathBuf;
@@ -67,6 +68,14 @@ enum Bench {
         #[arg(long, default_value = "out/bench")]
         out: PathBuf,
     },
+    /// Run time against error: the validation cases over a grid of settings (docs/ACCURACY.md).
+    Accuracy {
+        /// The full grid, for a GPU (default: the reduced grid, minutes on a CPU).
+        #[arg(long)]
+        full: bool,
+        #[arg(long, default_value = "out/accuracy")]
+        out: PathBuf,
+    },
     /// Largest stable Courant numbers, long runs, hard cases and detection (docs/STABILITY.md).
     Stability {
         /// The full plan, for a GPU (default: the reduced plan, minutes on a CPU).
@@ -117,6 +126,16 @@ fn main() -> ExitCode {
                 out,
             };
             speed(&options).map(|records| to_markdown(&records))
+        }
+        Some(Command::Bench(Bench::Accuracy { full, out })) => {
+            let folder = out.clone();
+            accuracy(&AccuracyOptions { full, out }).map(|records| {
+                format!(
+                    "{} runs; accuracy.csv and accuracy.png in {}",
+                    records.len(),
+                    folder.display()
+                )
+            })
         }
         Some(Command::Bench(Bench::Stability { full, out })) => {
             stability(&StabilityOptions { full, out }).map(|report| {

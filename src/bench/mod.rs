@@ -1,1 +1,9 @@
+//! Benchmarks: speed per scenario and per pass (`speed`), and run time against error over
+//! settings of the method (`accuracy`).
+
+pub mod accuracy;
+mod chart;
+pub mod grid;
 pub mod speed;
+
+pub use accuracy::{accuracy, AccuracyOptions, Record};
