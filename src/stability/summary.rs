@@ -216,8 +216,8 @@ pub fn write(report: &StabilityReport, out: &Path) -> anyhow::Result<()> {
         md,
         "\n## Detection of unstable settings (small dam break)\n"
     )?;
-    writeln!(md, "| courant_acoustic | c (m/s) | expected | health check | frames | max speed (m/s) | max n/n0 |")?;
-    writeln!(md, "|---|---|---|---|---|---|---|")?;
+    writeln!(md, "| courant_acoustic | c (m/s) | expected | health check | frames | max speed (m/s) | max n/n0 | escaped |")?;
+    writeln!(md, "|---|---|---|---|---|---|---|---|")?;
     for d in &report.detections {
         let o = &d.outcome;
         let detail = o.trouble.as_ref().map_or("-".into(), |(frame, t)| {
@@ -225,7 +225,7 @@ pub fn write(report: &StabilityReport, out: &Path) -> anyhow::Result<()> {
         });
         writeln!(
             md,
-            "| {} | {} | {} | {} | {} | {:.3} | {:.3} |",
+            "| {} | {} | {} | {} | {} | {:.3} | {:.3} | {} |",
             d.setting.courant_acoustic,
             d.setting.sound_speed,
             if d.setting.unstable {
@@ -236,7 +236,8 @@ pub fn write(report: &StabilityReport, out: &Path) -> anyhow::Result<()> {
             detail,
             o.frames,
             o.max_speed,
-            o.max_density_ratio
+            o.max_density_ratio,
+            o.escaped
         )?;
     }
     let problems = report.problems();
