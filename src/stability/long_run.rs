@@ -16,6 +16,8 @@ pub struct Sample {
     pub frame: u32,
     pub time: f64,
     pub substeps: u32,
+    /// s.
+    pub dt: f64,
     pub max_speed: f64,
     pub mean_density_ratio: f64,
     pub max_density_ratio: f64,
@@ -24,16 +26,17 @@ pub struct Sample {
     pub wheel_energy: f64,
 }
 
-const HEADER: &str = "frame,time_s,substeps,max_speed_m_s,mean_density_ratio,\
+const HEADER: &str = "frame,time_s,substeps,dt_s,max_speed_m_s,mean_density_ratio,\
     max_density_ratio,escaped_particles,wheel_omega_rad_s,wheel_kinetic_energy_j";
 
 impl Sample {
     fn row(&self) -> String {
         format!(
-            "{},{:.6},{},{:.6},{:.6},{:.6},{},{:.6},{:.6e}",
+            "{},{:.6},{},{:.4e},{:.6},{:.6},{:.6},{},{:.6},{:.6e}",
             self.frame,
             self.time,
             self.substeps,
+            self.dt,
             self.max_speed,
             self.mean_density_ratio,
             self.max_density_ratio,
@@ -93,6 +96,7 @@ pub fn long_run(
             frame: f.index,
             time: f.time,
             substeps: f.substeps,
+            dt: f.dt,
             max_speed: f.stats.max_speed as f64,
             mean_density_ratio: f.stats.mean_density_ratio(),
             max_density_ratio: f.stats.max_density_ratio as f64,

@@ -141,10 +141,9 @@ impl StabilityReport {
             let t = l.default_trial();
             if !t.stable {
                 problems.push(format!(
-                    "{} at {} l0 x {}, c = {}: the default {} Courant number {} is unstable ({})",
+                    "{} (l0 = {} m), c = {}: the default {} Courant number {} is unstable ({})",
                     l.case.scenario,
                     l.spacing,
-                    l.case.coarsening,
                     l.case.sound_speed,
                     l.case.courant.name(),
                     t.value,
