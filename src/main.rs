@@ -139,12 +139,16 @@ fn main() -> ExitCode {
         }
         Some(Command::Bench(Bench::Stability { full, out })) => {
             stability(&StabilityOptions { full, out }).map(|report| {
-                format!(
+                let mut text = format!(
                     "stability report ({:.0} s on {}): {}",
                     report.seconds,
                     report.device,
                     report.summary.display()
-                )
+                );
+                for problem in report.problems() {
+                    text.push_str(&format!("\nproblem: {problem}"));
+                }
+                text
             })
         }
     };

@@ -6,7 +6,9 @@ mod common;
 
 use common::gpu;
 use mps_wheel::physics::Constants;
-use mps_wheel::stability::detection::{self, DEFAULTS, LOW_SOUND_SPEED, PAST_ACOUSTIC_LIMIT};
+use mps_wheel::stability::detection::{
+    self, DEFAULTS, LOW_SOUND_SPEED, PAST_ACOUSTIC_LIMIT, PAST_ACOUSTIC_LIMIT_AT_C40,
+};
 use mps_wheel::stability::hard_cases::{run_case, HardCase, HardResult};
 use mps_wheel::stability::limits::{find_limit, Bisection, Courant, LimitCase, RunCache};
 use mps_wheel::stability::long_run::long_run;
@@ -132,7 +134,11 @@ fn detection_fires_for_unstable_settings_and_not_for_the_default() {
         "false alarm: {:?}",
         control.outcome.trouble
     );
-    for setting in [PAST_ACOUSTIC_LIMIT, LOW_SOUND_SPEED] {
+    for setting in [
+        PAST_ACOUSTIC_LIMIT,
+        LOW_SOUND_SPEED,
+        PAST_ACOUSTIC_LIMIT_AT_C40,
+    ] {
         let d = detection::detect(&gpu, &setting, 15).unwrap();
         let (frame, trouble) =
             d.outcome.trouble.as_ref().unwrap_or_else(|| {
