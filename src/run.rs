@@ -301,7 +301,9 @@ pub fn run(options: &RunOptions) -> anyhow::Result<Summary> {
     for frame in first_frame..frames {
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
         let (substeps, dt) = match &last {
-            Some(stats) => frame_substeps(&scenario.time, &sim.constants, stats.max_speed as f64),
+            Some(stats) => {
+                frame_substeps(&scenario.time, &sim.constants, sim.planning_speed(stats))
+            }
             None => (0, 0.0),
         };
         if substeps > 0 {

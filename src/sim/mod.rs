@@ -128,6 +128,8 @@ pub struct Simulation {
     pub time: f64,
     pub steps: u64,
     dt: f64,
+    /// The wheel's largest distance from its axle (0 without a wheel).
+    wheel_reach: f64,
 }
 
 /// Take the positions and velocities a pass wrote into the scratch buffer.
@@ -174,6 +176,12 @@ impl Simulation {
             time: 0.0,
             steps: 0,
             dt: 0.0,
+            wheel_reach: initial.wheel.as_ref().map_or(0.0, |w| {
+                w.rest
+                    .iter()
+                    .map(|r| (*r - w.axis * w.axis.dot(*r)).length())
+                    .fold(0.0, f64::max)
+            }),
         };
         // The viscosity pass of the first step searches the grid of the initial positions.
         let mut encoder = device.create_command_encoder(&Default::default());
@@ -301,6 +309,12 @@ impl Simulation {
     pub fn read_frame_stats(&self, device: &wgpu::Device) -> FrameStats {
         let bytes = map_blocking(device, &self.buffers.stats_readback);
         bytemuck::pod_read_unaligned(&bytes[..std::mem::size_of::<FrameStats>()])
+    }
+
+    /// The speed the next frame's dt must respect: the fluid's |u|max, or the wheel's tip
+    /// speed if that is larger (a spinning blade must not skip through the water either).
+    pub fn planning_speed(&self, stats: &FrameStats) -> f64 {
+        (stats.max_speed as f64).max((stats.wheel_omega as f64 * self.wheel_reach).abs())
     }
 
     /// Run one frame of `time.frame_interval` in equal sub-steps chosen from the fluid's
