@@ -27,7 +27,9 @@ pub struct Trouble {
 
 impl Bounds {
     /// Speed: ten times the largest of the free-fall speed from the top of the domain, the
-    /// virtual sound speed, the initial water speeds and the wheel's initial tip speed.
+    /// initial water speeds and the wheel's initial tip speed. Not the virtual sound speed:
+    /// no particle moves at c, and a bound of 10 c let unstable runs through
+    /// (docs/STABILITY.md).
     /// Density: n/n0 above 2 means particles sit on top of each other. Escape: 2% of the
     /// fluid (at least 10 particles).
     pub fn for_scene(scenario: &Scenario, initial: &InitialState, constants: &Constants) -> Bounds {
@@ -44,7 +46,7 @@ impl Bounds {
             .map_or(0.0, |w| (w.omega * w.radius).abs());
         let fluid = initial.count(crate::particle::Kind::Fluid) as u32;
         Bounds {
-            max_speed: 10.0 * fall.max(constants.sound_speed).max(water).max(tip),
+            max_speed: 10.0 * fall.max(water).max(tip),
             max_density_ratio: 2.0,
             max_escaped: (fluid / 50).max(10),
         }
