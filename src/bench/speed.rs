@@ -164,11 +164,7 @@ pub fn speed(options: &SpeedOptions) -> anyhow::Result<Vec<SpeedRecord>> {
         let walls = initial.count(Kind::Wall);
         let passes = passes
             .into_iter()
-            .filter(|(pass, _)| match pass {
-                Pass::Viscosity => scenario.physics.viscosity > 0.0,
-                Pass::Wheel => wheel > 0,
-                _ => true,
-            })
+            .filter(|(pass, _)| sim.has(*pass))
             .collect();
         let record = SpeedRecord {
             case: case.clone(),

@@ -255,38 +255,22 @@ impl Simulation {
 
     /// Record one whole step of length `dt` as set by `set_dt`.
     pub fn encode_step(&mut self, encoder: &mut wgpu::CommandEncoder) {
-        if self.buffers.dynamic_count == 0 {
-            return;
-        }
-        let b = &self.buffers;
-        {
-            let mut pass = encoder.begin_compute_pass(&Default::default());
-            if let Some(v) = &self.viscosity {
-                v.record(&mut pass);
-            }
-            self.predict.record(&mut pass);
-            self.neighbour_grid.record(&mut pass);
-        }
-        self.neighbour_grid.finish(encoder, b);
-        {
-            let mut pass = encoder.begin_compute_pass(&Default::default());
-            self.collision.record(&mut pass);
-        }
-        copy_scratch_back(encoder, b);
-        {
-            let mut pass = encoder.begin_compute_pass(&Default::default());
-            if let Some(w) = &self.wheel {
-                w.record(&mut pass);
-            }
-            self.pressure.record(&mut pass);
-            self.pressure_gradient.record(&mut pass);
-            if let Some(w) = &self.wheel_pressure {
-                w.record(&mut pass);
+        for pass in Pass::STEP {
+            if self.has(pass) {
+                self.encode_pass(encoder, pass);
             }
         }
-        copy_scratch_back(encoder, b);
         self.time += self.dt;
         self.steps += 1;
+    }
+
+    /// Whether the scene has this pass (viscosity only when nu > 0, the wheel's with a wheel).
+    pub fn has(&self, pass: Pass) -> bool {
+        match pass {
+            Pass::Viscosity => self.viscosity.is_some(),
+            Pass::Wheel => self.wheel.is_some(),
+            _ => true,
+        }
     }
 
     /// Record the frame statistics and their copy to the readback buffer.

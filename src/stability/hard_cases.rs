@@ -110,10 +110,8 @@ impl HardCase {
                         }
                     }
                 }
-                HardCase::ClosePairs => {
-                    if (p.x / l0).floor() as i64 % 2 == 0 {
-                        p.x += 0.5 * l0;
-                    }
+                HardCase::ClosePairs if (p.x / l0).floor() as i64 % 2 == 0 => {
+                    p.x += 0.5 * l0;
                 }
                 _ => {}
             }

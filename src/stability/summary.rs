@@ -41,7 +41,7 @@ pub fn write(report: &StabilityReport, out: &Path) -> anyhow::Result<()> {
             let at = l.at_limit().map(|t| &t.outcome);
             let past = l.past_limit().map_or("-".into(), |t| l.criteria.failure(&t.outcome).unwrap_or_default());
             format!(
-                "{},{},{},{},{},{},{},{},{},{:.3},{:.4},{:.4},{},{},{:.1}",
+                "{},{},{},{},{},{},{},{:.4},{},{:.3},{:.4},{:.4},{},{},{:.1}",
                 l.case.scenario,
                 l.spacing,
                 l.fluid,
@@ -49,7 +49,7 @@ pub fn write(report: &StabilityReport, out: &Path) -> anyhow::Result<()> {
                 l.case.courant.name(),
                 l.case.courant.default_value(),
                 l.default_trial().stable,
-                format!("{:.4}", l.stable),
+                l.stable,
                 l.unstable.map_or("".into(), |u| format!("{u:.4}")),
                 l.margin(),
                 at.map_or(0.0, |o| o.acoustic_number),
