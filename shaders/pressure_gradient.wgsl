@@ -11,8 +11,6 @@
 @group(0) @binding(5) var<storage, read> wall_state: array<vec2<f32>>;
 @group(0) @binding(6) var<storage, read> neighbours: array<u32>;
 @group(0) @binding(7) var<storage, read_write> scratch: array<vec4<f32>>;
-// Pmin_i, for the reaction on the wheel (`wheel_pressure.wgsl`).
-@group(0) @binding(8) var<storage, read_write> minimum_pressure: array<f32>;
 
 // sum P_j x w / r^2, sum x w / r^2 and min P_j, so that sum (P_j - Pmin) x w / r^2 needs
 // one pass over the neighbours.
@@ -73,7 +71,6 @@ fn correct(@builtin(global_invocation_id) gid: vec3<u32>) {
             }
         }
     }
-    minimum_pressure[i] = sums.smallest;
     let gradient = 3.0 / scene.n0_gradient * (sums.weighted_pressure - sums.smallest * sums.weighted);
     let correction = -scene.dt / scene.density * gradient;
     scratch[i] = vec4<f32>(p.xyz + scene.dt * correction, p.w);

@@ -1,11 +1,14 @@
 //! `render --scenario cross --frames 2000`: simulate and render a scenario.
 
+use anyhow::Context;
 use clap::{Parser, Subcommand};
 use mps_wheel::bench::speed::{default_cases, speed, to_markdown, SpeedOptions};
 use mps_wheel::bench::{accuracy, AccuracyOptions};
+use mps_wheel::gpu::Gpu;
 use mps_wheel::run::{run, RunOptions};
+use mps_wheel::stability::long_run::long_run;
 use mps_wheel::stability::{stability, StabilityOptions};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 /// Explicit-MPS simulation of water turning a water wheel, rendered on the GPU as PNG frames
@@ -84,6 +87,17 @@ enum Bench {
         #[arg(long, default_value = "out/stability")]
         out: PathBuf,
     },
+    /// One scenario at its default settings for many frames: max speed, density ratio,
+    /// escaped particles and wheel energy per frame, as long-run-NAME.csv and .png.
+    LongRun {
+        /// A scenario name (scenarios/NAME.toml) or a path to a scenario file.
+        #[arg(long)]
+        scenario: String,
+        #[arg(long, default_value_t = 2000, value_parser = clap::value_parser!(u32).range(1..))]
+        frames: u32,
+        #[arg(long, default_value = "out/stability")]
+        out: PathBuf,
+    },
 }
 
 fn parse_override(text: &str) -> Result<(String, String), String> {
@@ -91,6 +105,26 @@ fn parse_override(text: &str) -> Result<(String, String), String> {
         .split_once('=')
         .ok_or_else(|| format!("`{text}` is not KEY=VALUE, e.g. particles.spacing=0.015"))?;
     Ok((key.trim().to_string(), value.trim().to_string()))
+}
+
+fn long_run_command(scenario: &str, frames: u32, out: &Path) -> anyhow::Result<String> {
+    std::fs::create_dir_all(out)
+        .with_context(|| format!("cannot create the output folder {}", out.display()))?;
+    let gpu = Gpu::new()?;
+    let record = long_run(&gpu, scenario, 1.0, frames, out)?;
+    Ok(format!(
+        "{}: {} of {} frames, {}; {} and {}",
+        record.scenario,
+        record.samples.len().saturating_sub(1),
+        frames,
+        if record.outcome.trouble.is_none() {
+            "healthy".to_string()
+        } else {
+            record.outcome.health()
+        },
+        record.csv.display(),
+        record.chart.display()
+    ))
 }
 
 fn main() -> ExitCode {
@@ -151,6 +185,11 @@ fn main() -> ExitCode {
                 text
             })
         }
+        Some(Command::Bench(Bench::LongRun {
+            scenario,
+            frames,
+            out,
+        })) => long_run_command(&scenario, frames, &out),
     };
     match outcome {
         Ok(text) => {

@@ -276,4 +276,7 @@ fn pressure_coupling_friction_and_load_match_the_reference() {
         "pressure impulse {} vs {applied}",
         stats.wheel_pressure_impulse
     );
+    // The water feels the wheel's extrapolated pressure in step 6.
+    let (largest, _) = differences(&sim.snapshot(&gpu), &reference);
+    assert!(largest < 1e-4, "positions differ by up to {largest} l0");
 }

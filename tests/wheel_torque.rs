@@ -1,8 +1,8 @@
-//! Water resting on the wheel (the seed's open problem): a fixed wheel with one thick
-//! horizontal blade that spans the tank, water resting on it. All of the water's weight
-//! stands on the blade, so the torque on the axle should be rho g V times the lever arm of
-//! the water's centre of mass. The seed's impulse model gives none of it; the pressure
-//! coupling gives about half (docs/WHEEL.md says why and what would close the gap).
+//! Water resting on the wheel (the seed's open problem): a fixed wheel with one horizontal
+//! blade that spans the tank, water resting on it. All of the water's weight stands on the
+//! blade, so the torque on the axle should be rho g V times the lever arm of the water's
+//! centre of mass. The seed's impulse model gives none of it; the pressure coupling gives
+//! it within the errors docs/WHEEL.md reports.
 
 mod common;
 
@@ -12,10 +12,10 @@ use mps_wheel::scenario::{Coupling, InitialState};
 use mps_wheel::sim::Simulation;
 
 /// (measured torque, expected torque) in N m, after settling, for spacing l0.
-pub fn static_torque(l0: f64, coupling: Coupling) -> (f64, f64) {
+pub fn static_torque(l0: f64, thickness: u32, coupling: Coupling) -> (f64, f64) {
     let gpu = gpu();
     let (width, depth) = (0.16, 0.04);
-    // The axle half a spacing from the left wall; the blade (3 particles thick) runs to half
+    // The axle half a spacing from the left wall; the blade runs to half
     // a spacing from the right wall and across the whole depth: one spacing of gap to every
     // wall, too narrow for water to pass.
     // On the fluid lattice, so that the water above sits one spacing from the blade's top.
@@ -24,7 +24,7 @@ pub fn static_torque(l0: f64, coupling: Coupling) -> (f64, f64) {
         "[particles]\nspacing = {l0}\n[tank]\nsize = [{width}, 0.2, {depth}]\n\
          [[water]]\nmin = [0.0, {}, 0.0]\nmax = [{width}, {}, {depth}]\n\
          [wheel]\nshape = \"cross\"\nblades = 1\ncentre = [{}, {centre_y}, {}]\n\
-         radius = {}\nblade_width = {}\nblade_thickness = 3\nfixed = true\n\
+         radius = {}\nblade_width = {}\nblade_thickness = {thickness}\nfixed = true\n\
          [time]\nframe_interval = 0.02\n",
         centre_y + 1.5 * l0,
         centre_y + 1.5 * l0 + 0.05,
@@ -63,24 +63,33 @@ pub fn static_torque(l0: f64, coupling: Coupling) -> (f64, f64) {
     (measured, expected)
 }
 
+/// The pressure coupling's torque over the expected one.
+fn pressure_ratio(l0: f64, thickness: u32) -> f64 {
+    let (pressure, expected) = static_torque(l0, thickness, Coupling::ImpulsePressure);
+    println!("l0 {l0}, {thickness} thick: expected {expected:.4} N m, got {pressure:.4} N m");
+    pressure / expected
+}
+
 #[test]
-fn resting_water_turns_the_wheel_only_through_pressure() {
-    let (impulse, expected) = static_torque(0.01, Coupling::Impulse);
-    let (pressure, _) = static_torque(0.01, Coupling::ImpulsePressure);
-    println!(
-        "expected {expected:.4} N m; impulse {impulse:.4} N m; impulse+pressure {pressure:.4} N m"
-    );
+fn resting_water_does_not_turn_the_seeds_wheel() {
+    let (impulse, expected) = static_torque(0.01, 3, Coupling::Impulse);
     // Settled water does not approach the blade, so no collision impulse carries its
     // weight (the seed's open problem): under 5 % of it.
     assert!(
         impulse.abs() < 0.05 * expected.abs(),
         "impulse model: {impulse} of {expected}"
     );
-    // The pressure coupling turns the wheel the right way by a good part of the weight's
-    // torque; it measured 50 % at this spacing (the rest is carried by MPS's non-symmetric
-    // gradient inside the water). This guards against losing or reversing it.
-    assert!(
-        pressure / expected > 0.35 && pressure / expected < 1.1,
-        "pressure coupling: {pressure} of {expected}"
-    );
+}
+
+// docs/WHEEL.md: 0.86 (3 thick) and 1.06 (1 thick) at this spacing, 0.93 and 1.12 at 5 mm.
+#[test]
+fn resting_water_presses_a_thick_blade_with_its_weight() {
+    let ratio = pressure_ratio(0.01, 3);
+    assert!((ratio - 1.0).abs() < 0.2, "torque ratio {ratio}");
+}
+
+#[test]
+fn resting_water_presses_a_thin_blade_with_its_weight() {
+    let ratio = pressure_ratio(0.01, 1);
+    assert!((ratio - 1.0).abs() < 0.2, "torque ratio {ratio}");
 }

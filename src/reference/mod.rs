@@ -10,10 +10,11 @@ mod pressure_gradient;
 mod tests;
 mod viscosity;
 mod wheel;
+mod wheel_pressure;
 
 use crate::particle::Kind;
 use crate::physics::{frame_substeps, Constants};
-use crate::scenario::{InitialState, Physics, Time, WheelBody};
+use crate::scenario::{Coupling, InitialState, Physics, Time, WheelBody};
 use glam::DVec3;
 use neighbours::Grid;
 
@@ -68,6 +69,13 @@ impl Reference {
         let impulses = self.collide(dt);
         self.move_wheel(&impulses, dt);
         self.update_pressure();
+        if self
+            .wheel
+            .as_ref()
+            .is_some_and(|w| w.coupling == Coupling::ImpulsePressure)
+        {
+            self.press_wheel(dt);
+        }
         self.correct(dt);
         self.time += dt;
         self.steps += 1;

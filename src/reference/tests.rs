@@ -131,7 +131,7 @@ fn lattice_interior_has_reference_density_and_no_pressure_gradient() {
         r.number_density[centre] > r.constants.n0_density && p > 1000.0,
         "{p}"
     );
-    let gradient = r.pressure_gradient().0[centre];
+    let gradient = r.pressure_gradient()[centre];
     assert!(gradient.length() < 1e-9 * p / L0, "{gradient}");
     r.correct(1e-4);
     assert!(r.velocity[centre].length() < 1e-12);

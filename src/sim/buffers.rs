@@ -99,8 +99,6 @@ pub struct Buffers {
     pub neighbours: wgpu::Buffer,
     pub wheel_rest: wgpu::Buffer,
     pub wheel_torque: wgpu::Buffer,
-    /// Pmin_i of eq. 9 of each moving particle, for the wheel's pressure coupling.
-    pub minimum_pressure: wgpu::Buffer,
     pub wheel_state: wgpu::Buffer,
     pub stats: wgpu::Buffer,
     pub stats_readback: wgpu::Buffer,
@@ -269,7 +267,6 @@ impl Buffers {
             ),
             // Collision torques, then pressure torques, one per wheel particle.
             wheel_torque: zeroed(device, "wheel torque", 8 * rest.len() as u64, U::empty()),
-            minimum_pressure: zeroed(device, "minimum pressure", 4 * n, U::empty()),
             wheel_state: storage(
                 device,
                 "wheel state",

@@ -83,18 +83,20 @@ pub enum Pass {
     Collision,
     Wheel,
     Pressure,
+    WheelPressure,
     PressureGradient,
 }
 
 impl Pass {
     /// The passes of one step, in order (`encode_step` records the same).
-    pub const STEP: [Pass; 7] = [
+    pub const STEP: [Pass; 8] = [
         Pass::Viscosity,
         Pass::Predict,
         Pass::Grid,
         Pass::Collision,
         Pass::Wheel,
         Pass::Pressure,
+        Pass::WheelPressure,
         Pass::PressureGradient,
     ];
 }
@@ -238,12 +240,12 @@ impl Simulation {
                     }
                 }
                 Pass::Pressure => self.pressure.record(&mut pass),
-                Pass::PressureGradient => {
-                    self.pressure_gradient.record(&mut pass);
+                Pass::WheelPressure => {
                     if let Some(w) = &self.wheel_pressure {
-                        w.record(&mut pass);
+                        w.record(&mut pass)
                     }
                 }
+                Pass::PressureGradient => self.pressure_gradient.record(&mut pass),
             }
         }
         match which {
@@ -269,6 +271,7 @@ impl Simulation {
         match pass {
             Pass::Viscosity => self.viscosity.is_some(),
             Pass::Wheel => self.wheel.is_some(),
+            Pass::WheelPressure => self.wheel_pressure.is_some(),
             _ => true,
         }
     }

@@ -29,7 +29,6 @@ impl PressureGradient {
                 (&b.wall_state, Read),
                 (&b.neighbours, Read),
                 (&b.scratch, ReadWrite),
-                (&b.minimum_pressure, ReadWrite),
             ],
             &[],
         );

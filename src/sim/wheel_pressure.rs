@@ -1,5 +1,5 @@
-//! Beyond the seed, only built with `coupling = "impulse+pressure"`: the reaction on the
-//! wheel's particles to the pressure gradient the fluid feels from them.
+//! Beyond the seed, only built with `coupling = "impulse+pressure"`: the wheel particles'
+//! pressure, extrapolated from the water against them, and the force it exerts on them.
 //! `shaders/wheel_pressure.wgsl`.
 
 use super::buffers::Buffers;
@@ -26,9 +26,8 @@ impl WheelPressure {
                 (&b.scene, Uniform),
                 (&b.cell_start, Read),
                 (&b.position, Read),
-                (&b.velocity, Read),
+                (&b.velocity, ReadWrite),
                 (&b.id, Read),
-                (&b.minimum_pressure, Read),
                 (&b.wheel_torque, ReadWrite),
             ],
             &[],
@@ -39,7 +38,7 @@ impl WheelPressure {
         }
     }
 
-    /// After the pressure gradient, before its corrected positions are copied back.
+    /// After the pressure (step 5), before the pressure gradient (step 6).
     pub fn record(&self, pass: &mut wgpu::ComputePass) {
         self.kernel.dispatch(pass, self.groups);
     }

@@ -104,6 +104,9 @@ pub fn long_run(
             wheel_omega: omega,
             wheel_energy: 0.5 * inertia * omega * omega,
         });
+        if f.index % 100 == 0 {
+            eprintln!("{name}: frame {} of {frames}", f.index);
+        }
         ControlFlow::Continue(())
     })?;
     let csv = out.join(format!("long-run-{name}.csv"));
