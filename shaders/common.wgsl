@@ -35,6 +35,29 @@ struct Scene {
     wheel_load: f32,
     wheel_load_coefficient: f32,
     _pad: f32,
+    // The inflow's lattice: layer particle k at origin + (k % columns) across + (k / columns)
+    // along; inflow_layer = 0 without an inflow.
+    inflow_origin: vec3<f32>,
+    inflow_columns: u32,
+    inflow_across: vec3<f32>,
+    inflow_layer: u32,
+    inflow_along: vec3<f32>,
+    has_drain: u32,
+    inflow_velocity: vec3<f32>,
+    _pad1: f32,
+    drain_min: vec3<f32>,
+    _pad2: f32,
+    drain_max: vec3<f32>,
+    _pad3: f32,
+}
+
+// Fluid particles the inflow has emitted, the drain has taken and that left the domain
+// with a finite position, since the start (`inflow.wgsl`, `predict.wgsl`).
+struct Flow {
+    emitted: atomic<u32>,
+    drained: atomic<u32>,
+    escaped: atomic<u32>,
+    _pad: u32,
 }
 
 // The rigid wheel's state (`wheel.wgsl` advances it, `frame_stats.wgsl` reports it).

@@ -1,5 +1,5 @@
 // Once per frame: reduce the health of the run in a fixed order (one workgroup), copy the
-// wheel's state and restart its impulse sum.
+// wheel's state and the flow totals, and restart the wheel's impulse sum.
 
 struct FrameStats {
     max_speed: f32,
@@ -15,9 +15,9 @@ struct FrameStats {
     wheel_pressure_impulse: f32,
     wheel_friction_impulse: f32,
     wheel_load_impulse: f32,
-    _pad0: u32,
-    _pad1: u32,
-    _pad2: u32,
+    emitted: u32,
+    drained: u32,
+    escaped: u32,
 }
 
 @group(0) @binding(2) var<storage, read> position: array<vec4<f32>>;
@@ -25,6 +25,7 @@ struct FrameStats {
 @group(0) @binding(4) var<storage, read> number_density: array<f32>;
 @group(0) @binding(5) var<storage, read_write> wheel_state: WheelState;
 @group(0) @binding(6) var<storage, read_write> stats: FrameStats;
+@group(0) @binding(7) var<storage, read_write> flow: Flow;
 
 var<workgroup> max_speed: array<f32, 256>;
 var<workgroup> ratio_sum: array<f32, 256>;
@@ -82,7 +83,8 @@ fn frame_stats(@builtin(local_invocation_id) lid: vec3<u32>) {
         var state = wheel_state;
         stats = FrameStats(max_speed[0], ratio_sum[0], max_ratio[0], counts[0].x, counts[0].y, counts[0].z,
             state.angle, state.omega, state.impact_impulse, state.turns, state.pressure_impulse,
-            state.friction_impulse, state.load_impulse, 0u, 0u, 0u);
+            state.friction_impulse, state.load_impulse, atomicLoad(&flow.emitted),
+            atomicLoad(&flow.drained), atomicLoad(&flow.escaped));
         state.impact_impulse = 0.0;
         state.pressure_impulse = 0.0;
         state.friction_impulse = 0.0;

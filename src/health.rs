@@ -39,12 +39,18 @@ impl Bounds {
             .water
             .iter()
             .map(|w| glam::DVec3::from(w.velocity).length())
+            .chain(initial.inflow.map(|f| f.velocity.length()))
             .fold(0.0, f64::max);
         let tip = scenario
             .wheel
             .as_ref()
             .map_or(0.0, |w| (w.omega * w.radius).abs());
-        let fluid = initial.count(crate::particle::Kind::Fluid) as u32;
+        // The inflow's pool counts: it is water the run will hold.
+        let fluid = (initial.count(crate::particle::Kind::Fluid)
+            + initial
+                .inflow
+                .map_or(0, |_| initial.count(crate::particle::Kind::Inactive)))
+            as u32;
         Bounds {
             max_speed: 10.0 * fall.max(water).max(tip),
             max_density_ratio: 2.0,
@@ -70,7 +76,7 @@ impl Bounds {
                 advice: "lower time.courant_flow and time.courant_acoustic, or start particles further apart",
             });
         }
-        let escaped = stats.inactive.saturating_sub(stats.non_finite);
+        let escaped = stats.escaped;
         if escaped > self.max_escaped {
             return Err(Trouble {
                 check: "escape bound",

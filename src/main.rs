@@ -115,7 +115,7 @@ fn long_run_command(scenario: &str, frames: u32, out: &Path) -> anyhow::Result<S
     Ok(format!(
         "{}: {} of {} frames, {}; {} and {}",
         record.scenario,
-        record.samples.len().saturating_sub(1),
+        record.samples.len(),
         frames,
         if record.outcome.trouble.is_none() {
             "healthy".to_string()

@@ -295,6 +295,11 @@ pub fn run(options: &RunOptions) -> anyhow::Result<Summary> {
     let mut fluid_steps = 0.0;
     let mut particle_steps = 0.0;
     let mut last: Option<FrameStats> = checkpoint.as_ref().map(|c| c.stats);
+    // The inflow's head above the wheel's lowest point, and its speed.
+    let inflow_head = initial.inflow.zip(initial.wheel.as_ref()).map(|(f, w)| {
+        let reach = w.rest.iter().map(|r| r.y).fold(0.0, f64::min);
+        (f.height - (w.centre.y + reach), f.velocity.length())
+    });
     let stop = interrupted();
     let checkpoint_every = options.checkpoint_every.unwrap_or(CHECKPOINT_EVERY).max(1);
 
@@ -309,7 +314,7 @@ pub fn run(options: &RunOptions) -> anyhow::Result<Summary> {
         if substeps > 0 {
             sim.set_dt(&gpu.queue, dt);
             for _ in 0..substeps {
-                sim.encode_step(&mut encoder);
+                sim.encode_step(&gpu.queue, &mut encoder);
             }
         }
         sim.encode_frame_stats(&mut encoder);
@@ -383,6 +388,11 @@ pub fn run(options: &RunOptions) -> anyhow::Result<Summary> {
                 torque_friction_n_m: parts[2],
                 torque_load_n_m: load,
                 shaft_power_w: -load * omega,
+                inflow_power_w: inflow_head.map_or(0.0, |(head, speed)| {
+                    let emitted = stats.emitted - last.map_or(stats.emitted, |l| l.emitted);
+                    let mass_flow = emitted as f64 * sim.constants.fluid_mass / interval;
+                    mass_flow * (sim.constants.gravity.length() * head + 0.5 * speed * speed)
+                }),
             })?;
         }
         stats_log.append(&StatsRow {
@@ -393,9 +403,11 @@ pub fn run(options: &RunOptions) -> anyhow::Result<Summary> {
             max_speed_m_s: stats.max_speed as f64,
             fluid_particles: stats.fluid,
             mean_density_ratio: stats.mean_density_ratio(),
-            escaped_particles: stats.inactive,
+            escaped_particles: stats.escaped,
             max_density_ratio: stats.max_density_ratio as f64,
             wheel_angle_rad: angle,
+            emitted_particles: stats.emitted,
+            drained_particles: stats.drained,
         })?;
         if let (Some(series), Some(every)) = (series.as_mut(), options.export_every) {
             if frame % every == 0 {

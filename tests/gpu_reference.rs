@@ -172,7 +172,7 @@ fn run_both(steps: usize) -> (f64, f64, f64) {
     sim.set_dt(&gpu.queue, DT);
     let mut encoder = gpu.device.create_command_encoder(&Default::default());
     for _ in 0..steps {
-        sim.encode_step(&mut encoder);
+        sim.encode_step(&gpu.queue, &mut encoder);
     }
     gpu.queue.submit([encoder.finish()]);
     for _ in 0..steps {
@@ -241,7 +241,7 @@ fn pressure_coupling_friction_and_load_match_the_reference() {
     sim.set_dt(&gpu.queue, DT);
     let mut encoder = gpu.device.create_command_encoder(&Default::default());
     for _ in 0..steps {
-        sim.encode_step(&mut encoder);
+        sim.encode_step(&gpu.queue, &mut encoder);
     }
     gpu.queue.submit([encoder.finish()]);
     let mut pressure = 0.0;

@@ -177,6 +177,21 @@ fn broken() -> Vec<(&'static str, String, Option<usize>, &'static str)> {
             "8192",
         ),
         ("empty", String::new(), None, "empty"),
+        (
+            "still-inflow",
+            format!(
+                "{GOOD}\n[inflow]\ncentre = [0.1, 0.1, 0.1]\nvelocity = [0.0, 0.0, 0.0]\n\
+                 size = [0.05, 0.05]\n"
+            ),
+            Some(20),
+            "inflow's speed",
+        ),
+        (
+            "inverted-drain",
+            format!("{GOOD}\n[drain]\nmin = [0.2, 0.0, 0.0]\nmax = [0.1, 0.1, 0.1]\n"),
+            Some(20),
+            "not below its max",
+        ),
     ]
 }
 

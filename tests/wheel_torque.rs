@@ -45,7 +45,7 @@ pub fn static_torque(l0: f64, thickness: u32, coupling: Coupling) -> (f64, f64) 
     for frame in 0..settle + average {
         let (stats, _, _) = sim.advance_frame(&gpu, &s.time, max_speed);
         max_speed = stats.max_speed as f64;
-        assert_eq!(stats.inactive, 0, "water leaked out");
+        assert_eq!(stats.escaped, 0, "water leaked out");
         if frame >= settle {
             impulse += (stats.wheel_impact_impulse + stats.wheel_pressure_impulse) as f64;
         }

@@ -30,12 +30,15 @@ pub struct WheelRow {
     pub torque_load_n_m: f64,
     /// Power delivered to the load, -torque_load omega.
     pub shaft_power_w: f64,
+    /// The inflow's hydraulic power over the frame: rho Q (g H + v^2 / 2), Q from the
+    /// particles emitted, H the outlet's height above the wheel's lowest point.
+    pub inflow_power_w: f64,
 }
 
 impl Row for WheelRow {
     const FILE_NAME: &'static str = "wheel.csv";
     const HEADER: &'static str = "time_s,angle_rad,omega_rad_s,torque_n_m,torque_impact_n_m,\
-        torque_pressure_n_m,torque_friction_n_m,torque_load_n_m,shaft_power_w";
+        torque_pressure_n_m,torque_friction_n_m,torque_load_n_m,shaft_power_w,inflow_power_w";
 
     fn fields(&self) -> Vec<String> {
         [
@@ -48,6 +51,7 @@ impl Row for WheelRow {
             self.torque_friction_n_m,
             self.torque_load_n_m,
             self.shaft_power_w,
+            self.inflow_power_w,
         ]
         .map(number)
         .to_vec()
@@ -71,12 +75,16 @@ pub struct StatsRow {
     pub escaped_particles: u32,
     pub max_density_ratio: f64,
     pub wheel_angle_rad: f64,
+    /// Totals since the start: fluid particles the inflow emitted and the drain took.
+    pub emitted_particles: u32,
+    pub drained_particles: u32,
 }
 
 impl Row for StatsRow {
     const FILE_NAME: &'static str = "stats.csv";
     const HEADER: &'static str = "frame,time_s,steps,dt_s,max_speed_m_s,fluid_particles,\
-        mean_density_ratio,escaped_particles,max_density_ratio,wheel_angle_rad";
+        mean_density_ratio,escaped_particles,max_density_ratio,wheel_angle_rad,\
+        emitted_particles,drained_particles";
 
     fn fields(&self) -> Vec<String> {
         vec![
@@ -90,6 +98,8 @@ impl Row for StatsRow {
             self.escaped_particles.to_string(),
             number(self.max_density_ratio),
             number(self.wheel_angle_rad),
+            self.emitted_particles.to_string(),
+            self.drained_particles.to_string(),
         ]
     }
 }
@@ -194,6 +204,7 @@ mod tests {
                 torque_friction_n_m: 0.0,
                 torque_load_n_m: 0.0,
                 shaft_power_w: 0.0,
+                inflow_power_w: 0.0,
             },
             WheelRow {
                 time_s: 2.0 / 60.0,
@@ -205,6 +216,7 @@ mod tests {
                 torque_friction_n_m: 0.0,
                 torque_load_n_m: 0.0,
                 shaft_power_w: 0.0,
+                inflow_power_w: 1.5,
             },
         ];
         for (n, row) in rows.iter().enumerate() {
@@ -225,13 +237,14 @@ mod tests {
                     row.torque_pressure_n_m,
                     row.torque_friction_n_m,
                     row.torque_load_n_m,
-                    row.shaft_power_w
+                    row.shaft_power_w,
+                    row.inflow_power_w
                 ]
             );
         }
         assert_eq!(
             lines[2],
-            "0.03333333333333333,3.141592653589793,-3e20,1e-5,2e-5,-1e-5,0,0,0"
+            "0.03333333333333333,3.141592653589793,-3e20,1e-5,2e-5,-1e-5,0,0,0,1.5"
         );
     }
 
@@ -251,17 +264,20 @@ mod tests {
             escaped_particles: 3,
             max_density_ratio: 1.07,
             wheel_angle_rad: -0.5,
+            emitted_particles: 960,
+            drained_particles: 12,
         };
         log.append(&row).unwrap();
         let lines = lines(log.path());
         assert_eq!(lines.len(), 2, "the old log is replaced");
         let header: Vec<&str> = lines[0].split(',').collect();
-        assert_eq!(header.len(), 10);
+        assert_eq!(header.len(), 12);
         assert_eq!(header[0], "frame");
         assert_eq!(header[9], "wheel_angle_rad");
+        assert_eq!(header[11], "drained_particles");
         assert_eq!(
             parse(&lines[1]),
-            [12.0, 0.2, 7.0, 4.0e-4, 1.25, 40_000.0, 0.98, 3.0, 1.07, -0.5]
+            [12.0, 0.2, 7.0, 4.0e-4, 1.25, 40_000.0, 0.98, 3.0, 1.07, -0.5, 960.0, 12.0]
         );
     }
 

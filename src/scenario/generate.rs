@@ -5,6 +5,68 @@ use crate::particle::Kind;
 use glam::DVec3;
 use std::f64::consts::TAU;
 
+/// The inflow's outlet as a lattice: layer particle k sits at
+/// `origin + (k % columns) across + (k / columns) along`, and a layer leaves every `period`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InflowBody {
+    pub origin: DVec3,
+    /// Lattice steps (length l0) across the outlet.
+    pub across: DVec3,
+    pub along: DVec3,
+    pub columns: u32,
+    /// Particles per layer.
+    pub layer: u32,
+    pub velocity: DVec3,
+    pub start: f64,
+    /// l0 / |velocity| (s).
+    pub period: f64,
+    /// Height of the outlet's centre (m), for the hydraulic power rho g Q H.
+    pub height: f64,
+}
+
+impl InflowBody {
+    pub fn new(spec: &super::Inflow, l0: f64) -> InflowBody {
+        let velocity = DVec3::from(spec.velocity);
+        let direction = velocity.normalize_or_zero();
+        let across = {
+            let a = direction.cross(DVec3::Z);
+            if a.length() > 1e-6 {
+                a.normalize()
+            } else {
+                DVec3::X
+            }
+        };
+        let along = direction.cross(across);
+        let count = |size: f64| ((size / l0).round() as u32).max(1);
+        let (columns, rows) = (count(spec.size[0]), count(spec.size[1]));
+        let centre = DVec3::from(spec.centre);
+        let origin = centre
+            - 0.5 * (columns - 1) as f64 * l0 * across
+            - 0.5 * (rows - 1) as f64 * l0 * along;
+        InflowBody {
+            origin,
+            across: l0 * across,
+            along: l0 * along,
+            columns,
+            layer: columns * rows,
+            velocity,
+            start: spec.start,
+            period: l0 / velocity.length(),
+            height: centre.y,
+        }
+    }
+
+    /// The default pool: 4 s of flow.
+    pub fn default_pool(&self) -> u32 {
+        (4.0 / self.period).ceil() as u32 * self.layer
+    }
+
+    /// Volume flow rate (m^3/s) of `spacing`-sized particles.
+    pub fn flow_rate(&self, spacing: f64) -> f64 {
+        self.layer as f64 * spacing.powi(3) / self.period
+    }
+}
+
 /// The rigid wheel: its axle, state and the rest positions of its particles (seed sec. 4).
 #[derive(Debug, Clone, PartialEq)]
 pub struct WheelBody {
@@ -72,6 +134,9 @@ pub struct InitialState {
     pub velocity: Vec<DVec3>,
     pub kind: Vec<Kind>,
     pub wheel: Option<WheelBody>,
+    pub inflow: Option<InflowBody>,
+    /// Fluid entering this box (min, max) returns to the inflow's pool.
+    pub drain: Option<(DVec3, DVec3)>,
     /// Particles outside [domain_min, domain_max] have escaped and become inactive.
     pub domain_min: DVec3,
     pub domain_max: DVec3,
@@ -94,12 +159,17 @@ pub fn estimate_counts(s: &Scenario) -> (u64, u64) {
         })
         .sum();
     let wheel = s.wheel.as_ref().map_or(0.0, |w| {
-        (w.blades * w.blade_width * w.blade_thickness) as f64 * (w.radius / l0 + 1.0)
+        (w.blades * w.blade_width) as f64
+            * (w.blade_thickness as f64 * (w.radius / l0 + 1.0) + w.lip.unsigned_abs() as f64)
     });
     let layers = s.tank.wall_layers as f64;
     let outer = (n[0] + 2.0 * layers) * (n[1] + layers) * (n[2] + 2.0 * layers);
+    let pool = s.inflow.as_ref().map_or(0.0, |spec| {
+        let body = InflowBody::new(spec, l0);
+        spec.pool.unwrap_or_else(|| body.default_pool()) as f64
+    });
     (
-        (fluid + wheel) as u64,
+        (fluid + wheel + pool) as u64,
         (outer - n[0] * n[1] * n[2]).max(0.0) as u64,
     )
 }
@@ -184,6 +254,15 @@ impl InitialState {
             }
             body
         });
+        let inflow = s.inflow.as_ref().map(|spec| {
+            let body = InflowBody::new(spec, l0);
+            for _ in 0..spec.pool.unwrap_or_else(|| body.default_pool()) {
+                position.push(DVec3::from(spec.centre));
+                velocity.push(DVec3::ZERO);
+                kind.push(Kind::Inactive);
+            }
+            body
+        });
         let layers = s.tank.wall_layers as i64;
         for k in -layers..n[2] + layers {
             for j in -layers..n[1] {
@@ -205,6 +284,11 @@ impl InitialState {
             velocity,
             kind,
             wheel,
+            inflow,
+            drain: s
+                .drain
+                .as_ref()
+                .map(|d| (DVec3::from(d.min), DVec3::from(d.max))),
             domain_min: DVec3::splat(-outer - l0),
             domain_max: tank_size + DVec3::new(outer + l0, headroom, outer + l0),
             tank_size,
@@ -258,6 +342,18 @@ fn wheel_particles(spec: &super::WheelSpec, l0: f64) -> Vec<DVec3> {
                         offsets.push(p);
                     }
                 }
+            }
+        }
+        // The bucket's lip: a row across the blade's tip, out from its face.
+        let face = 0.5 * (spec.blade_thickness as f64 - 1.0) * l0;
+        let side = spec.lip.signum() as f64;
+        for j in 1..=spec.lip.unsigned_abs() {
+            for w in 0..spec.blade_width {
+                offsets.push(
+                    radial * (radial_count as f64 * l0)
+                        + across * side * (face + j as f64 * l0)
+                        + axis * centred(w, spec.blade_width),
+                );
             }
         }
     }

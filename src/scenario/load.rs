@@ -354,10 +354,10 @@ fn validate(s: &Scenario) -> Result<(), Invalid> {
         )?;
     }
     check(
-        !s.water.is_empty() || s.wheel.is_some(),
+        !s.water.is_empty() || s.wheel.is_some() || s.inflow.is_some(),
         "water",
-        "the scenario has neither water nor a wheel".into(),
-        "add a [[water]] block",
+        "the scenario has no water, no inflow and no wheel".into(),
+        "add a [[water]] block or an [inflow]",
     )?;
     let tolerance = 1e-9;
     for (i, block) in s.water.iter().enumerate() {
@@ -409,6 +409,12 @@ fn validate(s: &Scenario) -> Result<(), Invalid> {
             "blade width must be at least 1 particle and thickness 1 to 8".into(),
             "give them in particles",
         )?;
+        check(
+            (w.lip.unsigned_abs() as f64) * l0 <= w.radius,
+            "wheel.lip",
+            format!("a lip of {} particles is longer than the blade's radius", w.lip),
+            "give the lip in particles, a fraction of the radius",
+        )?;
         for (key, value) in [
             ("wheel.friction_torque", w.friction_torque),
             ("wheel.load_torque", w.load_torque),
@@ -444,6 +450,58 @@ fn validate(s: &Scenario) -> Result<(), Invalid> {
                 "move the centre or make the wheel smaller",
             )?;
         }
+    }
+    if let Some(f) = &s.inflow {
+        let speed = f.velocity.iter().map(|v| v * v).sum::<f64>().sqrt();
+        // Layers leave every l0 / speed; a submission holds at most EMISSION_SLOTS of them.
+        let most = 100.0f64.min(200.0 * l0 / s.time.frame_interval);
+        check(
+            speed > 0.0 && speed <= most,
+            "inflow.velocity",
+            format!("the inflow's speed must be above 0 and at most {most:.3} m/s, got {speed}"),
+            "give the emitted water's velocity in m/s, e.g. [0.0, -1.0, 0.0]",
+        )?;
+        check(
+            f.size.iter().all(|&x| x >= l0),
+            "inflow.size",
+            format!("the outlet {:?} m is under one spacing across", f.size),
+            "give the outlet's width and depth in metres, at least particles.spacing each",
+        )?;
+        let inside = (0..3).all(|a| f.centre[a] >= 0.0 && f.centre[a] <= s.tank.size[a]);
+        check(
+            inside,
+            "inflow.centre",
+            format!(
+                "the outlet's centre {:?} is outside the tank [0, {:?}]",
+                f.centre, s.tank.size
+            ),
+            "put the outlet inside the tank (it may be above the water)",
+        )?;
+        check(
+            f.start >= 0.0,
+            "inflow.start",
+            format!("the inflow's start must not be negative, got {}", f.start),
+            "give the time the flow starts, in seconds",
+        )?;
+        if let Some(pool) = f.pool {
+            check(
+                pool >= 1,
+                "inflow.pool",
+                "the inflow's pool holds no particles".into(),
+                "leave pool out for 4 s of flow, or give a number of particles",
+            )?;
+        }
+    }
+    if let Some(d) = &s.drain {
+        check(
+            (0..3).all(|a| d.min[a] < d.max[a]),
+            "drain.max",
+            format!(
+                "the drain's min {:?} is not below its max {:?}",
+                d.min, d.max
+            ),
+            "give min < max along every axis",
+        )?;
     }
     let p = &s.physics;
     check(

@@ -6,7 +6,7 @@
 mod generate;
 mod load;
 
-pub use generate::{estimate_counts, resisting_impulses, InitialState, WheelBody};
+pub use generate::{estimate_counts, resisting_impulses, InflowBody, InitialState, WheelBody};
 pub use load::{load, locate_key, resolve_path, shipped_names, ScenarioError, Source};
 
 use serde::{Deserialize, Serialize};
@@ -20,6 +20,10 @@ pub struct Scenario {
     pub water: Vec<WaterBlock>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wheel: Option<WheelSpec>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inflow: Option<Inflow>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub drain: Option<Drain>,
     #[serde(default)]
     pub physics: Physics,
     #[serde(default)]
@@ -64,6 +68,36 @@ pub struct WaterBlock {
     /// Initial velocity (m/s).
     #[serde(default)]
     pub velocity: [f64; 3],
+}
+
+/// A nozzle that emits water at a steady rate: a layer of particles on the l0 lattice of its
+/// outlet each time the last layer has moved l0, taken from a pool of inactive particles
+/// held for it from the start (docs/WHEEL.md).
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Inflow {
+    /// Centre of the outlet (m).
+    pub centre: [f64; 3],
+    /// Velocity of the emitted water (m/s); the outlet lies across it.
+    pub velocity: [f64; 3],
+    /// The outlet's width (m) across the velocity in the x-y plane, and its depth: along z
+    /// for a velocity in the x-y plane.
+    pub size: [f64; 2],
+    /// When the flow starts (s).
+    #[serde(default)]
+    pub start: f64,
+    /// Particles held for the inflow (default: 4 s of flow). Fluid that reaches the drain
+    /// returns to the pool, and so does fluid that leaves the domain.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pool: Option<u32>,
+}
+
+/// A box (m) where fluid particles leave the water and return to the inflow's pool.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Drain {
+    pub min: [f64; 3],
+    pub max: [f64; 3],
 }
 
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
@@ -111,6 +145,11 @@ pub struct WheelSpec {
     /// Blade thickness, in particles.
     #[serde(default = "default_blade_thickness")]
     pub blade_thickness: u32,
+    /// Buckets: a lip of this many particles across each blade at its tip, on the side a
+    /// blade moves towards when omega > 0 (negative: the other side). A wheel turning with
+    /// omega < 0 then holds water behind its blades, as an overshot wheel does.
+    #[serde(default)]
+    pub lip: i32,
     /// Density of the wheel's material (kg/m^3): each wheel particle has mass density * l0^3.
     #[serde(default = "default_wheel_density")]
     pub density: f64,

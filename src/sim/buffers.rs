@@ -42,7 +42,10 @@ pub struct FrameStats {
     pub wheel_pressure_impulse: f32,
     pub wheel_friction_impulse: f32,
     pub wheel_load_impulse: f32,
-    pub _pad: [u32; 3],
+    /// Totals since the start (`Flow` in `shaders/common.wgsl`).
+    pub emitted: u32,
+    pub drained: u32,
+    pub escaped: u32,
 }
 
 impl FrameStats {
@@ -65,6 +68,10 @@ pub struct ScanParams {
 }
 
 pub const SCAN_BLOCK: u32 = 512;
+
+/// Emissions of the inflow that one submission may hold (scenario validation keeps the
+/// layers per frame well below it).
+pub const EMISSION_SLOTS: u64 = 256;
 
 /// Slots per fluid particle in the neighbour list of steps 5-6 (`shaders/pressure.wgsl`).
 pub const NEIGHBOUR_SLOTS: u64 = 48;
@@ -100,6 +107,12 @@ pub struct Buffers {
     pub wheel_rest: wgpu::Buffer,
     pub wheel_torque: wgpu::Buffer,
     pub wheel_state: wgpu::Buffer,
+    /// `Flow`: emitted, drained, escaped, pad (u32).
+    pub flow: wgpu::Buffer,
+    /// The inflow's layer offsets (m, along its velocity), one vec4 per emission, written
+    /// per step into a ring of `EMISSION_SLOTS` and copied into `emission` before it.
+    pub emission_schedule: wgpu::Buffer,
+    pub emission: wgpu::Buffer,
     pub stats: wgpu::Buffer,
     pub stats_readback: wgpu::Buffer,
     pub dynamic_count: u32,
@@ -273,6 +286,9 @@ impl Buffers {
                 bytemuck::bytes_of(&wheel_state),
                 U::empty(),
             ),
+            flow: zeroed(device, "flow", 16, U::empty()),
+            emission_schedule: zeroed(device, "emission schedule", 16 * EMISSION_SLOTS, U::empty()),
+            emission: zeroed(device, "emission", 16, U::empty()),
             stats: zeroed(
                 device,
                 "frame stats",

@@ -7,7 +7,7 @@ use super::Simulation;
 use crate::gpu::Gpu;
 use std::path::Path;
 
-const MAGIC: &[u8; 8] = b"MPSCKPT1";
+const MAGIC: &[u8; 8] = b"MPSCKPT2";
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Checkpoint {
@@ -15,11 +15,14 @@ pub struct Checkpoint {
     pub next_frame: u32,
     pub steps: u64,
     pub time: f64,
+    /// Layers the inflow has emitted.
+    pub inflow_layers: u64,
     /// The statistics of frame `next_frame - 1`, which choose the next frame's dt.
     pub stats: FrameStats,
     pub dynamic_count: u32,
     pub wall_count: u32,
-    /// position, velocity, id, the moving particles' cell table, the wheel's state.
+    /// position, velocity, id, the moving particles' cell table, the wheel's state, the flow
+    /// totals, and the wheel's torques (the pressure's act in the next step).
     buffers: Vec<Vec<u8>>,
 }
 
@@ -64,6 +67,7 @@ impl Checkpoint {
         out.extend(self.next_frame.to_le_bytes());
         out.extend(self.steps.to_le_bytes());
         out.extend(self.time.to_bits().to_le_bytes());
+        out.extend(self.inflow_layers.to_le_bytes());
         out.extend(self.dynamic_count.to_le_bytes());
         out.extend(self.wall_count.to_le_bytes());
         out.extend(bytemuck::bytes_of(&self.stats));
@@ -83,6 +87,7 @@ impl Checkpoint {
         let next_frame = r.u32()?;
         let steps = r.u64()?;
         let time = f64::from_bits(r.u64()?);
+        let inflow_layers = r.u64()?;
         let dynamic_count = r.u32()?;
         let wall_count = r.u32()?;
         let stats = bytemuck::pod_read_unaligned(r.take(std::mem::size_of::<FrameStats>())?);
@@ -97,6 +102,7 @@ impl Checkpoint {
             next_frame,
             steps,
             time,
+            inflow_layers,
             stats,
             dynamic_count,
             wall_count,
@@ -128,6 +134,7 @@ impl Simulation {
             next_frame,
             steps: self.steps,
             time: self.time,
+            inflow_layers: self.inflow.as_ref().map_or(0, |f| f.layers),
             stats,
             dynamic_count: b.dynamic_count,
             wall_count: b.wall_count,
@@ -137,6 +144,8 @@ impl Simulation {
                 read(&b.id, 4 * n),
                 read(&b.cell_start, 4 * (b.cell_count as u64 + 1)),
                 read(&b.wheel_state, 32),
+                read(&b.flow, 16),
+                read(&b.wheel_torque, b.wheel_torque.size()),
             ],
         }
     }
@@ -145,7 +154,7 @@ impl Simulation {
     pub fn restore(&mut self, gpu: &Gpu, checkpoint: &Checkpoint) -> Result<(), CheckpointError> {
         let b = &self.buffers;
         if (checkpoint.dynamic_count, checkpoint.wall_count) != (b.dynamic_count, b.wall_count)
-            || checkpoint.buffers.len() != 5
+            || checkpoint.buffers.len() != 7
         {
             return Err(CheckpointError::Mismatch {
                 saved: format!(
@@ -161,6 +170,8 @@ impl Simulation {
             &b.id,
             &b.cell_start,
             &b.wheel_state,
+            &b.flow,
+            &b.wheel_torque,
         ]
         .into_iter()
         .zip(&checkpoint.buffers)
@@ -172,6 +183,9 @@ impl Simulation {
         gpu.queue.submit([]);
         self.steps = checkpoint.steps;
         self.time = checkpoint.time;
+        if let Some(inflow) = &mut self.inflow {
+            inflow.layers = checkpoint.inflow_layers;
+        }
         Ok(())
     }
 }

@@ -28,6 +28,7 @@ impl FrameStatsPass {
                 (&b.number_density, Read),
                 (&b.wheel_state, ReadWrite),
                 (&b.stats, ReadWrite),
+                (&b.flow, ReadWrite),
             ],
             &[],
         );

@@ -6,6 +6,7 @@ mod checkpoint;
 mod collision;
 mod frame_stats;
 mod grid;
+mod inflow;
 mod kernel;
 mod predict;
 mod pressure;
@@ -32,6 +33,7 @@ use buffers::{map_blocking, read_buffer, Buffers};
 use collision::Collision;
 use frame_stats::FrameStatsPass;
 use grid::NeighbourGrid;
+use inflow::Inflow;
 use predict::Predict;
 use pressure::Pressure;
 use pressure_gradient::PressureGradient;
@@ -123,6 +125,7 @@ pub struct Simulation {
     collision: Collision,
     wheel: Option<Wheel>,
     wheel_pressure: Option<WheelPressure>,
+    inflow: Option<Inflow>,
     pressure: Pressure,
     pressure_gradient: PressureGradient,
     frame_stats: FrameStatsPass,
@@ -168,6 +171,9 @@ impl Simulation {
                 .as_ref()
                 .filter(|w| w.coupling == Coupling::ImpulsePressure)
                 .map(|_| WheelPressure::new(device, &buffers)),
+            inflow: initial
+                .inflow
+                .map(|body| Inflow::new(device, &buffers, body)),
             pressure: Pressure::new(device, &buffers, smooth),
             pressure_gradient: PressureGradient::new(device, &buffers),
             frame_stats: FrameStatsPass::new(device, &buffers),
@@ -255,8 +261,11 @@ impl Simulation {
         }
     }
 
-    /// Record one whole step of length `dt` as set by `set_dt`.
-    pub fn encode_step(&mut self, encoder: &mut wgpu::CommandEncoder) {
+    /// Record one whole step of length `dt` as set by `set_dt`, the inflow's emission first.
+    pub fn encode_step(&mut self, queue: &wgpu::Queue, encoder: &mut wgpu::CommandEncoder) {
+        if let Some(inflow) = &mut self.inflow {
+            inflow.record(queue, encoder, &self.buffers, self.time);
+        }
         for pass in Pass::STEP {
             if self.has(pass) {
                 self.encode_pass(encoder, pass);
@@ -301,7 +310,10 @@ impl Simulation {
     /// The speed the next frame's dt must respect: the fluid's |u|max, or the wheel's tip
     /// speed if that is larger (a spinning blade must not skip through the water either).
     pub fn planning_speed(&self, stats: &FrameStats) -> f64 {
-        (stats.max_speed as f64).max((stats.wheel_omega as f64 * self.wheel_reach).abs())
+        let inflow = self.inflow.as_ref().map_or(0.0, |f| f.speed());
+        (stats.max_speed as f64)
+            .max((stats.wheel_omega as f64 * self.wheel_reach).abs())
+            .max(inflow)
     }
 
     /// Run one frame of `time.frame_interval` in equal sub-steps chosen from the fluid's
@@ -317,7 +329,7 @@ impl Simulation {
         self.set_dt(&gpu.queue, dt);
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
         for _ in 0..substeps {
-            self.encode_step(&mut encoder);
+            self.encode_step(&gpu.queue, &mut encoder);
         }
         self.encode_frame_stats(&mut encoder);
         gpu.queue.submit([encoder.finish()]);

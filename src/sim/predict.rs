@@ -26,6 +26,7 @@ impl Predict {
                 (&b.position, ReadWrite),
                 (&b.velocity, ReadWrite),
                 (&b.scratch, Read),
+                (&b.flow, ReadWrite),
             ],
             &[("VISCOSITY", viscosity as u8 as f64)],
         );

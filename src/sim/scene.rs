@@ -50,6 +50,19 @@ pub struct Scene {
     pub wheel_load: f32,
     pub wheel_load_coefficient: f32,
     pub _pad: f32,
+    /// The inflow's lattice (`InflowBody`); `inflow_layer` 0 without an inflow.
+    pub inflow_origin: [f32; 3],
+    pub inflow_columns: u32,
+    pub inflow_across: [f32; 3],
+    pub inflow_layer: u32,
+    pub inflow_along: [f32; 3],
+    pub has_drain: u32,
+    pub inflow_velocity: [f32; 3],
+    pub _pad1: f32,
+    pub drain_min: [f32; 3],
+    pub _pad2: f32,
+    pub drain_max: [f32; 3],
+    pub _pad3: f32,
 }
 
 /// The uniform grid of cells over the domain.
@@ -99,6 +112,7 @@ impl Scene {
     ) -> Scene {
         let v = |d: DVec3| d.as_vec3().to_array();
         let wheel = initial.wheel.as_ref();
+        let inflow = initial.inflow.as_ref();
         Scene {
             domain_min: v(initial.domain_min),
             cell_size: grid.cell_size as f32,
@@ -132,6 +146,18 @@ impl Scene {
             wheel_load: wheel.map_or(0.0, |w| w.load_torque as f32),
             wheel_load_coefficient: wheel.map_or(0.0, |w| w.load_coefficient as f32),
             _pad: 0.0,
+            inflow_origin: inflow.map_or([0.0; 3], |f| v(f.origin)),
+            inflow_columns: inflow.map_or(1, |f| f.columns),
+            inflow_across: inflow.map_or([0.0; 3], |f| v(f.across)),
+            inflow_layer: inflow.map_or(0, |f| f.layer),
+            inflow_along: inflow.map_or([0.0; 3], |f| v(f.along)),
+            has_drain: initial.drain.is_some() as u32,
+            inflow_velocity: inflow.map_or([0.0; 3], |f| v(f.velocity)),
+            _pad1: 0.0,
+            drain_min: initial.drain.map_or([0.0; 3], |d| v(d.0)),
+            _pad2: 0.0,
+            drain_max: initial.drain.map_or([0.0; 3], |d| v(d.1)),
+            _pad3: 0.0,
         }
     }
 }

@@ -165,7 +165,7 @@ impl Criteria {
     }
 
     fn exceeded(&self, stats: &crate::sim::FrameStats) -> bool {
-        stats.inactive > self.escaped || stats.max_speed as f64 > self.max_speed
+        stats.escaped > self.escaped || stats.max_speed as f64 > self.max_speed
     }
 }
 

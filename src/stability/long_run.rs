@@ -100,7 +100,7 @@ pub fn long_run(
             max_speed: f.stats.max_speed as f64,
             mean_density_ratio: f.stats.mean_density_ratio(),
             max_density_ratio: f.stats.max_density_ratio as f64,
-            escaped: f.stats.inactive,
+            escaped: f.stats.escaped,
             wheel_omega: omega,
             wheel_energy: 0.5 * inertia * omega * omega,
         });

@@ -82,8 +82,8 @@ pub fn run(
         frames: 0,
         steps: 0,
         trouble: None,
-        fluid: start.fluid + start.inactive,
-        escaped: start.inactive,
+        fluid: start.fluid,
+        escaped: start.escaped,
         max_speed: start.max_speed as f64,
         max_density_ratio: start.max_density_ratio as f64,
         acoustic_number: 0.0,
@@ -99,7 +99,7 @@ pub fn run(
         let (stats, substeps, dt) = sim.advance_frame(gpu, time, speed);
         outcome.frames += 1;
         outcome.steps += substeps as u64;
-        outcome.escaped = stats.inactive;
+        outcome.escaped = stats.escaped;
         outcome.max_speed = outcome.max_speed.max(stats.max_speed as f64);
         outcome.max_density_ratio = outcome
             .max_density_ratio

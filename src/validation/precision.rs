@@ -58,7 +58,7 @@ pub fn run(
     while reference.steps < steps {
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
         for _ in 0..every {
-            simulation.encode_step(&mut encoder);
+            simulation.encode_step(&gpu.queue, &mut encoder);
             reference.step(dt);
         }
         gpu.queue.submit([encoder.finish()]);

@@ -1,0 +1,30 @@
+// Beyond the seed: the inflow emits one layer of fluid on its outlet's l0 lattice, at the
+// start of a step, into inactive particles. After the last step's sort the inactive ones
+// fill the tail of the arrays (`cell_count.wgsl`), so layer particle k takes the slot k from
+// the end, if it is inactive and finite (a NaN stays for the frame statistics to report).
+// The layer sits `emission.x` along the velocity: where it would be had it left on time,
+// so that the layers stay l0 apart and never overlap.
+
+@group(0) @binding(2) var<storage, read_write> position: array<vec4<f32>>;
+@group(0) @binding(3) var<storage, read_write> velocity: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read> emission: vec4<f32>;
+@group(0) @binding(5) var<storage, read_write> flow: Flow;
+
+@compute @workgroup_size(128)
+fn emit(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let k = gid.x;
+    if k >= scene.inflow_layer || k >= scene.dynamic_count {
+        return;
+    }
+    let slot = scene.dynamic_count - 1u - k;
+    let p = position[slot];
+    if kind_of(p) != INACTIVE || !all(abs(p.xyz) < vec3<f32>(1e30)) {
+        return;
+    }
+    let lattice = f32(k % scene.inflow_columns) * scene.inflow_across
+        + f32(k / scene.inflow_columns) * scene.inflow_along;
+    let ahead = emission.x * normalize(scene.inflow_velocity);
+    position[slot] = vec4<f32>(scene.inflow_origin + lattice + ahead, f32(FLUID));
+    velocity[slot] = vec4<f32>(scene.inflow_velocity, 0.0);
+    atomicAdd(&flow.emitted, 1u);
+}

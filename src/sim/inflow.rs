@@ -1,0 +1,77 @@
+//! Beyond the seed, only built with an inflow: one layer of fluid emitted at the start of
+//! the steps it is due. `shaders/inflow.wgsl`.
+
+use super::buffers::{Buffers, EMISSION_SLOTS};
+use super::kernel::{groups_for, module, Access::*, Kernel};
+use crate::scenario::InflowBody;
+
+pub struct Inflow {
+    kernel: Kernel,
+    groups: u32,
+    body: InflowBody,
+    /// Layers emitted so far; the next leaves at start + layers period.
+    pub layers: u64,
+}
+
+impl Inflow {
+    pub fn new(device: &wgpu::Device, b: &Buffers, body: InflowBody) -> Inflow {
+        let shader = module(
+            device,
+            "inflow",
+            include_str!("../../shaders/inflow.wgsl"),
+            true,
+        );
+        let kernel = Kernel::new(
+            device,
+            &shader,
+            "emit",
+            &[
+                (&b.scene, Uniform),
+                (&b.cell_start, Read),
+                (&b.position, ReadWrite),
+                (&b.velocity, ReadWrite),
+                (&b.emission, Read),
+                (&b.flow, ReadWrite),
+            ],
+            &[],
+        );
+        Inflow {
+            kernel,
+            groups: groups_for(body.layer),
+            body,
+            layers: 0,
+        }
+    }
+
+    /// The emitted water's speed (m/s).
+    pub fn speed(&self) -> f64 {
+        self.body.velocity.length()
+    }
+
+    /// At the start of a step at `time`: emit the layer that is due, if one is, at the
+    /// distance it has travelled since it was due. One layer at most: dt keeps the inflow
+    /// under l0 per step.
+    pub fn record(
+        &mut self,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        b: &Buffers,
+        time: f64,
+    ) {
+        let due = self.body.start + self.layers as f64 * self.body.period;
+        if time < due {
+            return;
+        }
+        let offset = (self.body.velocity.length() * (time - due)) as f32;
+        let slot = 16 * (self.layers % EMISSION_SLOTS);
+        queue.write_buffer(
+            &b.emission_schedule,
+            slot,
+            bytemuck::bytes_of(&[offset, 0.0, 0.0, 0.0]),
+        );
+        encoder.copy_buffer_to_buffer(&b.emission_schedule, slot, &b.emission, 0, 16);
+        let mut pass = encoder.begin_compute_pass(&Default::default());
+        self.kernel.dispatch(&mut pass, self.groups);
+        self.layers += 1;
+    }
+}

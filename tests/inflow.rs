@@ -1,0 +1,141 @@
+//! The inflow emits layers on its outlet's lattice at the rate its velocity sets, without
+//! overlap (a free jet has no pressure); the drain returns water to the pool, and every
+//! particle is accounted for; a run with both resumes bit-identically.
+
+mod common;
+
+use common::{gpu, scenario};
+use mps_wheel::particle::Kind;
+use mps_wheel::run::{run, RunOptions};
+use mps_wheel::scenario::InitialState;
+use mps_wheel::sim::Simulation;
+
+const FEED: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/tests/scenarios/tiny-feed.toml"
+);
+
+/// A nozzle 4 x 5 particles across, 1 m/s down, high in an empty tank, and a drain.
+fn jet(l0: f64) -> mps_wheel::scenario::Scenario {
+    scenario(&format!(
+        "[particles]\nspacing = {l0}\n[tank]\nsize = [0.3, 0.4, 0.05]\n\
+         [inflow]\ncentre = [0.15, 0.35, 0.025]\nvelocity = [0.0, -1.0, 0.0]\n\
+         size = [{}, {}]\npool = 2000\n\
+         [drain]\nmin = [0.0, 0.0, 0.0]\nmax = [0.3, 0.05, 0.05]\n\
+         [time]\nframe_interval = 0.02\n",
+        4.0 * l0,
+        5.0 * l0
+    ))
+}
+
+#[test]
+fn the_inflow_emits_at_its_rate_without_overlap() {
+    let gpu = gpu();
+    let s = jet(0.01);
+    let initial = InitialState::build(&s);
+    let body = initial.inflow.unwrap();
+    assert_eq!(body.layer, 20);
+    let mut sim = Simulation::new(&gpu, &initial, &s.physics).unwrap();
+    let (mut max_speed, mut dt) = (0.0, 0.0);
+    for _ in 0..3 {
+        let (stats, _, step) = sim.advance_frame(&gpu, &s.time, max_speed);
+        max_speed = sim.planning_speed(&stats);
+        dt = step;
+    }
+    let stats = sim.current_stats(&gpu);
+    // A layer is due every l0 / v = 0.01 s from t = 0 and leaves at the first step that
+    // starts at or after that: 0.06 s in, the 6 or 7 due by the last step's start.
+    let last_start = sim.time - dt;
+    let due = (0u32..)
+        .take_while(|&k| k as f64 * body.period <= last_start)
+        .count() as u32;
+    assert!((6..=7).contains(&due));
+    assert_eq!(stats.emitted, due * body.layer, "emitted particles");
+    assert_eq!(
+        stats.fluid, stats.emitted,
+        "every emitted particle is fluid"
+    );
+    // The jet has fallen 6 cm in 0.06 s: still free, so no particle may be pressed.
+    let snapshot = sim.snapshot(&gpu);
+    let jet: Vec<[f32; 3]> = (0..snapshot.kind.len())
+        .filter(|&i| snapshot.kind[i] == Kind::Fluid)
+        .map(|i| snapshot.position[i])
+        .collect();
+    assert_eq!(jet.len() as u32, stats.emitted);
+    let mut closest = f64::MAX;
+    for (a, p) in jet.iter().enumerate() {
+        for q in &jet[a + 1..] {
+            let d2: f32 = (0..3).map(|k| (p[k] - q[k]).powi(2)).sum();
+            closest = closest.min((d2 as f64).sqrt());
+        }
+    }
+    assert!(closest > 0.99 * 0.01, "emitted particles {closest} m apart");
+    let pressed = (0..snapshot.kind.len())
+        .filter(|&i| snapshot.kind[i] == Kind::Fluid && snapshot.pressure[i] > 0.0)
+        .count();
+    assert_eq!(pressed, 0, "particles of a free jet under pressure");
+}
+
+#[test]
+fn the_drain_returns_water_to_the_pool_and_every_particle_is_counted() {
+    let gpu = gpu();
+    let s = jet(0.01);
+    let initial = InitialState::build(&s);
+    let pool = initial.count(Kind::Inactive) as u32;
+    let mut sim = Simulation::new(&gpu, &initial, &s.physics).unwrap();
+    let mut max_speed = 0.0;
+    // The jet reaches the drain 0.3 m down after about 0.22 s.
+    for _ in 0..20 {
+        let (stats, _, _) = sim.advance_frame(&gpu, &s.time, max_speed);
+        max_speed = sim.planning_speed(&stats);
+    }
+    let stats = sim.current_stats(&gpu);
+    assert!(stats.drained > 0, "nothing drained");
+    assert_eq!(stats.escaped, 0);
+    assert_eq!(stats.fluid, stats.emitted - stats.drained);
+    assert_eq!(stats.inactive, pool - stats.fluid);
+}
+
+fn feed_options(out: &std::path::Path, frames: u32) -> RunOptions {
+    RunOptions {
+        scenario: FEED.into(),
+        frames: Some(frames),
+        out: Some(out.to_path_buf()),
+        no_video: true,
+        quiet: true,
+        ..Default::default()
+    }
+}
+
+#[test]
+fn a_fed_run_resumes_bit_identically() {
+    let dir = |name: &str| {
+        let d = std::env::temp_dir().join(format!("mps-wheel-feed-{name}-{}", std::process::id()));
+        std::fs::remove_dir_all(&d).ok();
+        d
+    };
+    let (whole, broken) = (dir("whole"), dir("broken"));
+    run(&feed_options(&whole, 10)).unwrap_or_else(|e| panic!("{e:#}"));
+    let mut first = feed_options(&broken, 7);
+    first.checkpoint_every = Some(4);
+    run(&first).unwrap_or_else(|e| panic!("{e:#}"));
+    let mut resumed = feed_options(&broken, 10);
+    resumed.resume = true;
+    run(&resumed).unwrap_or_else(|e| panic!("{e:#}"));
+    for file in ["stats.csv", "wheel.csv", "frames/frame_00009.png"] {
+        let (a, b) = (
+            std::fs::read(whole.join(file)),
+            std::fs::read(broken.join(file)),
+        );
+        assert!(
+            a.is_ok() && a.ok() == b.ok(),
+            "{file} differs or is missing"
+        );
+    }
+    let stats = std::fs::read_to_string(whole.join("stats.csv")).unwrap();
+    let last: Vec<&str> = stats.lines().last().unwrap().split(',').collect();
+    assert!(
+        last[10].parse::<u32>().unwrap() > 0,
+        "the feed emitted nothing"
+    );
+}
