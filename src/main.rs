@@ -2,11 +2,13 @@
 
 use anyhow::Context;
 use clap::{Parser, Subcommand};
+use mps_wheel::bench::coupling::{coupling, to_markdown as to_markdown_coupling, CouplingOptions};
+use mps_wheel::bench::power::{power, to_markdown as to_markdown_power, PowerOptions};
 use mps_wheel::bench::speed::{default_cases, speed, to_markdown, SpeedOptions};
 use mps_wheel::bench::{accuracy, AccuracyOptions};
 use mps_wheel::gpu::Gpu;
 use mps_wheel::run::{run, RunOptions};
-use mps_wheel::stability::long_run::long_run;
+use mps_wheel::stability::long_run::{from_output, long_run};
 use mps_wheel::stability::{stability, StabilityOptions};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -87,6 +89,38 @@ enum Bench {
         #[arg(long, default_value = "out/stability")]
         out: PathBuf,
     },
+    /// omega(t) of the four wheel patterns under the seed's impulse model and under the
+    /// pressure coupling (coupling.csv, coupling.png; docs/WHEEL.md).
+    Coupling {
+        #[arg(long, default_value_t = 180)]
+        frames: u32,
+        /// Spacing as a multiple of each scenario's own (1 for the shipped spacing).
+        #[arg(long, default_value_t = 1.5)]
+        coarsening: f64,
+        #[arg(long, default_value = "out/coupling")]
+        out: PathBuf,
+    },
+    /// The power curve of a fed wheel: the scenario under each constant load torque, with
+    /// its steady omega, shaft power and efficiency against the tip-speed ratio
+    /// (power.csv, power.png; docs/WHEEL.md).
+    Power {
+        #[arg(long, default_value = "cross")]
+        scenario: String,
+        /// Load torques (N m), comma-separated.
+        #[arg(long, value_delimiter = ',', default_value = "0,0.1,0.2,0.3,0.4,0.5")]
+        loads: Vec<f64>,
+        /// Frames per load.
+        #[arg(long, default_value_t = 300)]
+        frames: u32,
+        /// Frames left out of the averages at the start of each run.
+        #[arg(long, default_value_t = 120)]
+        settle: u32,
+        /// Override a scenario value, as for a render. Repeatable.
+        #[arg(long = "set", value_name = "KEY=VALUE", value_parser = parse_override)]
+        overrides: Vec<(String, String)>,
+        #[arg(long, default_value = "out/power")]
+        out: PathBuf,
+    },
     /// One scenario at its default settings for many frames: max speed, density ratio,
     /// escaped particles and wheel energy per frame, as long-run-NAME.csv and .png.
     LongRun {
@@ -95,6 +129,10 @@ enum Bench {
         scenario: String,
         #[arg(long, default_value_t = 2000, value_parser = clap::value_parser!(u32).range(1..))]
         frames: u32,
+        /// Make the record from this render output folder instead of running (its
+        /// scenario.toml, stats.csv and wheel.csv).
+        #[arg(long, value_name = "DIR")]
+        from: Option<PathBuf>,
         #[arg(long, default_value = "out/stability")]
         out: PathBuf,
     },
@@ -107,9 +145,24 @@ fn parse_override(text: &str) -> Result<(String, String), String> {
     Ok((key.trim().to_string(), value.trim().to_string()))
 }
 
-fn long_run_command(scenario: &str, frames: u32, out: &Path) -> anyhow::Result<String> {
+fn long_run_command(
+    scenario: &str,
+    frames: u32,
+    from: Option<&Path>,
+    out: &Path,
+) -> anyhow::Result<String> {
     std::fs::create_dir_all(out)
         .with_context(|| format!("cannot create the output folder {}", out.display()))?;
+    if let Some(folder) = from {
+        let (samples, record) = from_output(folder, scenario, out)?;
+        return Ok(format!(
+            "{scenario}: {} frames from {}; {} and {}",
+            samples.len(),
+            folder.display(),
+            record.csv.display(),
+            record.chart.display()
+        ));
+    }
     let gpu = Gpu::new()?;
     let record = long_run(&gpu, scenario, 1.0, frames, out)?;
     Ok(format!(
@@ -188,8 +241,53 @@ fn main() -> ExitCode {
         Some(Command::Bench(Bench::LongRun {
             scenario,
             frames,
+            from,
             out,
-        })) => long_run_command(&scenario, frames, &out),
+        })) => long_run_command(&scenario, frames, from.as_deref(), &out),
+        Some(Command::Bench(Bench::Coupling {
+            frames,
+            coarsening,
+            out,
+        })) => {
+            let folder = out.clone();
+            coupling(&CouplingOptions {
+                frames,
+                coarsening,
+                out,
+            })
+            .map(|all| {
+                format!(
+                    "{}coupling.csv and coupling.png in {}",
+                    to_markdown_coupling(&all),
+                    folder.display()
+                )
+            })
+        }
+        Some(Command::Bench(Bench::Power {
+            scenario,
+            loads,
+            frames,
+            settle,
+            overrides,
+            out,
+        })) => {
+            let folder = out.clone();
+            power(&PowerOptions {
+                scenario,
+                overrides,
+                loads,
+                frames,
+                settle,
+                out,
+            })
+            .map(|points| {
+                format!(
+                    "{}power.csv and power.png in {}",
+                    to_markdown_power(&points),
+                    folder.display()
+                )
+            })
+        }
     };
     match outcome {
         Ok(text) => {

@@ -142,6 +142,12 @@ pub fn frame_substeps(time: &Time, constants: &Constants, max_speed: f64) -> (u3
     (substeps, time.frame_interval / substeps as f64)
 }
 
+/// Hydraulic power (W) of a mass flow (kg/s) falling through `head` (m) and arriving at
+/// `speed` (m/s): mdot (g H + v^2 / 2).
+pub fn hydraulic_power(mass_flow: f64, head: f64, speed: f64, gravity: f64) -> f64 {
+    mass_flow * (gravity * head + 0.5 * speed * speed)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -8,7 +8,7 @@ use crate::output::csv::{CsvLog, StatsRow, WheelRow};
 use crate::output::vtk::{self, PvdSeries};
 use crate::output::OutputFolder;
 use crate::particle::Kind;
-use crate::physics::frame_substeps;
+use crate::physics::{frame_substeps, hydraulic_power};
 use crate::render::{FrameRenderer, ParticleBuffers, PngWriter, View};
 use crate::scenario::{self, InitialState, Scenario};
 use crate::sim::{Checkpoint, FrameStats, Simulation, Snapshot};
@@ -295,11 +295,7 @@ pub fn run(options: &RunOptions) -> anyhow::Result<Summary> {
     let mut fluid_steps = 0.0;
     let mut particle_steps = 0.0;
     let mut last: Option<FrameStats> = checkpoint.as_ref().map(|c| c.stats);
-    // The inflow's head above the wheel's lowest point, and its speed.
-    let inflow_head = initial.inflow.zip(initial.wheel.as_ref()).map(|(f, w)| {
-        let reach = w.rest.iter().map(|r| r.y).fold(0.0, f64::min);
-        (f.height - (w.centre.y + reach), f.velocity.length())
-    });
+    let inflow_head = initial.inflow_head();
     let stop = interrupted();
     let checkpoint_every = options.checkpoint_every.unwrap_or(CHECKPOINT_EVERY).max(1);
 
@@ -391,7 +387,7 @@ pub fn run(options: &RunOptions) -> anyhow::Result<Summary> {
                 inflow_power_w: inflow_head.map_or(0.0, |(head, speed)| {
                     let emitted = stats.emitted - last.map_or(stats.emitted, |l| l.emitted);
                     let mass_flow = emitted as f64 * sim.constants.fluid_mass / interval;
-                    mass_flow * (sim.constants.gravity.length() * head + 0.5 * speed * speed)
+                    hydraulic_power(mass_flow, head, speed, sim.constants.gravity.length())
                 }),
             })?;
         }

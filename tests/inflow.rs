@@ -139,3 +139,37 @@ fn a_fed_run_resumes_bit_identically() {
         "the feed emitted nothing"
     );
 }
+
+#[test]
+fn a_power_sweep_never_delivers_more_than_the_inflow() {
+    use mps_wheel::bench::power::{power, PowerOptions};
+    let out = std::env::temp_dir().join(format!("mps-wheel-power-{}", std::process::id()));
+    let points = power(&PowerOptions {
+        scenario: FEED.into(),
+        overrides: Vec::new(),
+        loads: vec![0.0, 0.01],
+        frames: 14,
+        settle: 6,
+        out: out.clone(),
+    })
+    .unwrap_or_else(|e| panic!("{e:#}"));
+    assert_eq!(points.len(), 2);
+    // No load, no shaft power; a load on a turning wheel draws some, and never more than
+    // the water brings (energy conservation).
+    assert_eq!(points[0].shaft_power, 0.0);
+    assert!(
+        points[1].omega < 0.0,
+        "the fed wheel turns clockwise: {:?}",
+        points[1]
+    );
+    assert!(points[1].shaft_power > 0.0, "{:?}", points[1]);
+    for p in &points {
+        assert!(p.inflow_power > 0.0 && p.efficiency < 1.0, "{p:?}");
+        assert_eq!(p.health, "-");
+    }
+    let csv = std::fs::read_to_string(out.join("power.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 3);
+    let chart = image::open(out.join("power.png")).unwrap();
+    assert_eq!((chart.width(), chart.height()), (1200, 520));
+    std::fs::remove_dir_all(&out).unwrap();
+}

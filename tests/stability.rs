@@ -11,7 +11,7 @@ use mps_wheel::stability::detection::{
 };
 use mps_wheel::stability::hard_cases::{run_case, HardCase, HardResult};
 use mps_wheel::stability::limits::{find_limit, Bisection, Courant, LimitCase, RunCache};
-use mps_wheel::stability::long_run::long_run;
+use mps_wheel::stability::long_run::{from_output, long_run};
 
 const G: f64 = 9.8;
 
@@ -204,5 +204,31 @@ fn a_long_run_writes_its_record_and_chart() {
         .samples
         .iter()
         .all(|s| (s.mean_density_ratio - 1.0).abs() < 0.1));
+    std::fs::remove_dir_all(&out).unwrap();
+}
+
+#[test]
+fn a_render_output_makes_the_same_record_as_its_logs() {
+    let out = std::env::temp_dir().join(format!("mps-wheel-from-output-{}", std::process::id()));
+    mps_wheel::run::run(&common::tiny_options(&out, 6)).unwrap_or_else(|e| panic!("{e:#}"));
+    let (samples, record) = from_output(&out, "tiny", &out).unwrap();
+    assert_eq!(samples.len(), 5, "frames 1-5; frame 0 is the initial state");
+    let wheel = std::fs::read_to_string(out.join("wheel.csv")).unwrap();
+    let omega: Vec<f64> = wheel
+        .lines()
+        .skip(2)
+        .map(|l| l.split(',').nth(2).unwrap().parse().unwrap())
+        .collect();
+    let scenario = mps_wheel::scenario::load(common::TINY, &[]).unwrap().0;
+    let inertia = mps_wheel::scenario::InitialState::build(&scenario)
+        .wheel
+        .unwrap()
+        .inertia;
+    for (s, w) in samples.iter().zip(&omega) {
+        assert_eq!(s.wheel_omega, *w);
+        assert!((s.wheel_energy - 0.5 * inertia * w * w).abs() <= 1e-12 * s.wheel_energy.max(1.0));
+        assert!(s.substeps > 0 && s.max_speed > 0.0);
+    }
+    assert!(record.chart.is_file() && record.csv.is_file());
     std::fs::remove_dir_all(&out).unwrap();
 }

@@ -16,14 +16,19 @@ const LEGEND_WIDTH: u32 = 240;
 
 /// Draw the records' chart into a PNG at `path`.
 pub fn draw(records: &[Record], path: &Path) -> anyhow::Result<()> {
-    register_font("sans-serif", FontStyle::Normal, FONT)
-        .map_err(|_| anyhow!("the bundled chart font does not parse"))?;
+    register_bundled_font()?;
     let mut pixels = vec![0u8; (WIDTH * HEIGHT * 3) as usize];
     draw_panels(records, &mut pixels).map_err(|e| anyhow!("drawing the chart: {e}"))?;
     image::RgbImage::from_raw(WIDTH, HEIGHT, pixels)
         .expect("the buffer has WIDTH x HEIGHT RGB pixels")
         .save(path)
         .map_err(|e| anyhow!("writing {}: {e}", path.display()))
+}
+
+/// Make the bundled font plotters' "sans-serif".
+pub(super) fn register_bundled_font() -> anyhow::Result<()> {
+    register_font("sans-serif", FontStyle::Normal, FONT)
+        .map_err(|_| anyhow!("the bundled chart font does not parse"))
 }
 
 /// (median wall s, error, marker radius, variant index, on the Pareto front) of a case's

@@ -27,7 +27,7 @@ impl Case {
         match self {
             Case::DamBreak => "dam-break",
             Case::Hydrostatic => "hydrostatic",
-            Case::Wheel => "cross",
+            Case::Wheel => "cross-drop",
         }
     }
 

@@ -3,7 +3,9 @@
 
 pub mod accuracy;
 mod chart;
+pub mod coupling;
 pub mod grid;
+pub mod power;
 pub mod speed;
 
 pub use accuracy::{accuracy, AccuracyOptions, Record};

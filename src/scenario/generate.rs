@@ -175,6 +175,17 @@ pub fn estimate_counts(s: &Scenario) -> (u64, u64) {
 }
 
 impl InitialState {
+    /// The inflow's head (m) above the wheel's lowest point at rest, and its speed (m/s):
+    /// its hydraulic power is rho Q (g H + v^2 / 2).
+    pub fn inflow_head(&self) -> Option<(f64, f64)> {
+        let (inflow, wheel) = (self.inflow?, self.wheel.as_ref()?);
+        let lowest = wheel.rest.iter().map(|r| r.y).fold(0.0, f64::min);
+        Some((
+            inflow.height - (wheel.centre.y + lowest),
+            inflow.velocity.length(),
+        ))
+    }
+
     pub fn count(&self, kind: Kind) -> usize {
         self.kind.iter().filter(|&&k| k == kind).count()
     }
@@ -358,4 +369,51 @@ fn wheel_particles(spec: &super::WheelSpec, l0: f64) -> Vec<DVec3> {
         }
     }
     offsets
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::{Coupling, WheelSpec};
+
+    fn spec(lip: i32) -> WheelSpec {
+        WheelSpec {
+            shape: WheelShape::Cross,
+            axis: None,
+            centre: [0.0; 3],
+            radius: 0.04,
+            blades: 4,
+            blade_width: 3,
+            blade_thickness: 1,
+            lip,
+            density: 500.0,
+            omega: 0.0,
+            fixed: false,
+            coupling: Coupling::Impulse,
+            friction_torque: 0.0,
+            load_torque: 0.0,
+            load_coefficient: 0.0,
+        }
+    }
+
+    #[test]
+    fn a_lip_stands_across_each_blade_tip() {
+        let l0 = 0.01;
+        let plain = wheel_particles(&spec(0), l0);
+        // Four blades of 4 radial sites beyond the shared axle row, 3 wide.
+        assert_eq!(plain.len(), 3 * (1 + 4 * 4));
+        let lipped = wheel_particles(&spec(2), l0);
+        assert_eq!(lipped.len(), plain.len() + 4 * 2 * 3);
+        // The +x blade's lip rises from its tip towards +y, the way omega > 0 moves it.
+        let lip_of = |particles: &[DVec3], side: f64| {
+            particles
+                .iter()
+                .filter(|p| (p.x - 0.04).abs() < 1e-9 && side * p.y > 0.5 * l0)
+                .count()
+        };
+        assert_eq!(lip_of(&lipped, 1.0), 6);
+        assert_eq!(lip_of(&lipped, -1.0), 0);
+        let opposite = wheel_particles(&spec(-2), l0);
+        assert_eq!(lip_of(&opposite, -1.0), 6);
+    }
 }

@@ -412,7 +412,10 @@ fn validate(s: &Scenario) -> Result<(), Invalid> {
         check(
             (w.lip.unsigned_abs() as f64) * l0 <= w.radius,
             "wheel.lip",
-            format!("a lip of {} particles is longer than the blade's radius", w.lip),
+            format!(
+                "a lip of {} particles is longer than the blade's radius",
+                w.lip
+            ),
             "give the lip in particles, a fraction of the radius",
         )?;
         for (key, value) in [
@@ -441,7 +444,7 @@ fn validate(s: &Scenario) -> Result<(), Invalid> {
                 w.radius + 0.5 * l0
             };
             check(
-                w.centre[a] - half >= 0.0 && w.centre[a] + half <= s.tank.size[a] + tolerance,
+                w.centre[a] - half >= -tolerance && w.centre[a] + half <= s.tank.size[a] + tolerance,
                 "wheel.centre",
                 format!(
                     "the wheel (centre {:?}, radius {}, width {} particles) reaches outside the tank [0, {:?}] along {}",

@@ -7,6 +7,7 @@ use super::run::{run, Outcome};
 use super::{scene, write_table};
 use crate::gpu::Gpu;
 use crate::scenario::InitialState;
+use anyhow::{bail, Context};
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 
@@ -109,6 +110,36 @@ pub fn long_run(
         }
         ControlFlow::Continue(())
     })?;
+    let duration = frames as f64 * scenario.time.frame_interval;
+    let record = write_record(name, &samples, duration, out)?;
+    Ok(LongRun {
+        scenario: name.to_string(),
+        spacing: initial.spacing,
+        frames_asked: frames,
+        outcome,
+        samples,
+        csv: record.csv,
+        chart: record.chart,
+        time_scale: record.time_scale,
+        scales: record.scales,
+    })
+}
+
+/// The files of a record and the chart's scales.
+pub struct Record {
+    pub csv: PathBuf,
+    pub chart: PathBuf,
+    pub time_scale: Scale,
+    pub scales: [Scale; 4],
+}
+
+/// Write `long-run-NAME.csv` and `long-run-NAME.png` under `out`.
+fn write_record(
+    name: &str,
+    samples: &[Sample],
+    duration: f64,
+    out: &Path,
+) -> anyhow::Result<Record> {
     let csv = out.join(format!("long-run-{name}.csv"));
     write_table(&csv, HEADER, samples.iter().map(Sample::row))?;
 
@@ -129,7 +160,7 @@ pub fn long_run(
         Scale::covering(0.0, largest(&escaped), 10.0),
         Scale::covering(0.0, largest(&energy), 1e-6),
     ];
-    let time_scale = Scale::time(frames as f64 * scenario.time.frame_interval);
+    let time_scale = Scale::time(duration);
     let panels: Vec<Panel> = [speed, density, escaped, energy]
         .into_iter()
         .zip(scales)
@@ -137,15 +168,67 @@ pub fn long_run(
         .collect();
     let chart_path = out.join(format!("long-run-{name}.png"));
     chart::draw(&chart_path, time_scale, &panels)?;
-    Ok(LongRun {
-        scenario: name.to_string(),
-        spacing: initial.spacing,
-        frames_asked: frames,
-        outcome,
-        samples,
+    Ok(Record {
         csv,
         chart: chart_path,
         time_scale,
         scales,
     })
+}
+
+/// The same record from a render's output folder (`scenario.toml`, `stats.csv`,
+/// `wheel.csv`), for a run made with `render`; frame 0, the initial state, is left out.
+pub fn from_output(folder: &Path, name: &str, out: &Path) -> anyhow::Result<(Vec<Sample>, Record)> {
+    let read = |file: &str| {
+        let path = folder.join(file);
+        std::fs::read_to_string(&path).with_context(|| format!("cannot read {}", path.display()))
+    };
+    let (scenario, _) =
+        crate::scenario::load(&folder.join("scenario.toml").to_string_lossy(), &[])?;
+    let inertia = InitialState::build(&scenario)
+        .wheel
+        .map_or(0.0, |w| w.inertia);
+    let rows = |text: String| -> Vec<Vec<f64>> {
+        text.lines()
+            .skip(1)
+            .map(|l| {
+                l.split(',')
+                    .map(|v| v.parse().unwrap_or(f64::NAN))
+                    .collect()
+            })
+            .collect()
+    };
+    let stats = rows(read("stats.csv")?);
+    let wheel = if scenario.wheel.is_some() {
+        rows(read("wheel.csv")?)
+    } else {
+        Vec::new()
+    };
+    let mut samples = Vec::new();
+    for (k, row) in stats.iter().enumerate().skip(1) {
+        if row.len() < 10 {
+            bail!(
+                "{}: line {} has {} fields, not 10 or more",
+                folder.join("stats.csv").display(),
+                k + 2,
+                row.len()
+            );
+        }
+        let omega = wheel.get(k).map_or(0.0, |w| w[2]);
+        samples.push(Sample {
+            frame: row[0] as u32,
+            time: row[1],
+            substeps: (row[2] - stats[k - 1][2]) as u32,
+            dt: row[3],
+            max_speed: row[4],
+            mean_density_ratio: row[6],
+            max_density_ratio: row[8],
+            escaped: row[7] as u32,
+            wheel_omega: omega,
+            wheel_energy: 0.5 * inertia * omega * omega,
+        });
+    }
+    let duration = samples.last().map_or(0.0, |s| s.time);
+    let record = write_record(name, &samples, duration, out)?;
+    Ok((samples, record))
 }

@@ -19,9 +19,11 @@ use long_run::LongRun;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-/// The shipped scenarios, and among them the four wheel patterns.
+/// The shipped scenarios whose stability limits are measured (`cross-drop` stands for the
+/// cross wheel: the fed `cross` has no fixed amount of water to bisect over), and the four
+/// wheel patterns of the long runs.
 pub const SCENARIOS: [&str; 6] = [
-    "cross",
+    "cross-drop",
     "cross-stream",
     "x",
     "x-jet",
@@ -80,7 +82,12 @@ impl Plan {
     /// hydrostatic tank's own spacing; long runs of 300 frames at 1.5 l0.
     pub fn reduced() -> Plan {
         let mut limit_cases = cases(&SCENARIOS, COARSE, &[12.0], true);
-        limit_cases.extend(cases(&["cross", "hydrostatic"], COARSE, &[40.0], false));
+        limit_cases.extend(cases(
+            &["cross-drop", "hydrostatic"],
+            COARSE,
+            &[40.0],
+            false,
+        ));
         limit_cases.extend(cases(&["hydrostatic"], 1.0, &[12.0], false));
         Plan {
             name: "reduced",

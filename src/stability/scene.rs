@@ -2,8 +2,8 @@
 
 use crate::scenario::{self, Scenario};
 
-/// Load `name` with its spacing multiplied by `coarsening` and the wheel's blade width (given
-/// in particles) divided by it, so that the wheel keeps its size; then `overrides`.
+/// Load `name` with its spacing multiplied by `coarsening` and the wheel's blade width and lip
+/// (given in particles) divided by it, so that the wheel keeps its size; then `overrides`.
 pub fn load(
     name: &str,
     coarsening: f64,
@@ -17,6 +17,8 @@ pub fn load(
     if let Some(wheel) = &base.wheel {
         let width = (wheel.blade_width as f64 / coarsening).round().max(1.0);
         all.push(("wheel.blade_width".into(), width.to_string()));
+        let lip = (wheel.lip as f64 / coarsening).round();
+        all.push(("wheel.lip".into(), lip.to_string()));
     }
     all.extend_from_slice(overrides);
     Ok(scenario::load(name, &all)?.0)

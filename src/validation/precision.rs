@@ -46,7 +46,7 @@ pub fn run(
         set("wheel.omega", 3.0),
     ]);
     all.extend_from_slice(overrides);
-    let (scenario, _) = load("cross", &all).map_err(|e| anyhow!("{e}"))?;
+    let (scenario, _) = load("cross-drop", &all).map_err(|e| anyhow!("{e}"))?;
     let initial = InitialState::build(&scenario);
     let mut simulation = Simulation::new(gpu, &initial, &scenario.physics)?;
     let mut reference = Reference::new(&initial, &scenario.physics);

@@ -44,7 +44,7 @@ pub fn run(
 ) -> anyhow::Result<WheelRun> {
     let mut all = scaled_cross(spacing);
     all.extend_from_slice(overrides);
-    let mut run = Run::start(gpu, "cross", &all)?;
+    let mut run = Run::start(gpu, "cross-drop", &all)?;
     let mut omega = vec![(0.0, run.stats.wheel_omega as f64)];
     while run.simulation.time < duration - 0.5 * FRAME_INTERVAL {
         let stats = run.frame(gpu)?;

@@ -1,0 +1,155 @@
+//! The seed's impulse model against the pressure coupling on the four wheel patterns:
+//! omega(t) of each under both, side by side (docs/WHEEL.md).
+
+use super::chart::register_bundled_font;
+use crate::gpu::Gpu;
+use crate::stability::run::run;
+use crate::stability::{scene, WHEEL_PATTERNS};
+use anyhow::{anyhow, Context};
+use plotters::prelude::*;
+use std::ops::ControlFlow;
+use std::path::{Path, PathBuf};
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct CouplingOptions {
+    pub frames: u32,
+    /// Spacing as a multiple of each scenario's own.
+    pub coarsening: f64,
+    pub out: PathBuf,
+}
+
+pub const COUPLINGS: [&str; 2] = ["impulse", "impulse+pressure"];
+
+/// omega(t) of one pattern under one coupling.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OmegaSeries {
+    pub scenario: &'static str,
+    pub coupling: &'static str,
+    /// (t in s, omega in rad/s) at the end of every frame.
+    pub omega: Vec<(f64, f64)>,
+    /// The run's health ("-" when healthy).
+    pub health: &'static str,
+}
+
+impl OmegaSeries {
+    /// Mean |omega| over the second half of the run (rad/s).
+    pub fn late_speed(&self) -> f64 {
+        let late = &self.omega[self.omega.len() / 2..];
+        late.iter().map(|w| w.1.abs()).sum::<f64>() / late.len().max(1) as f64
+    }
+}
+
+/// Run every pattern under both couplings; writes `coupling.csv` and `coupling.png`.
+pub fn coupling(options: &CouplingOptions) -> anyhow::Result<Vec<OmegaSeries>> {
+    std::fs::create_dir_all(&options.out)
+        .with_context(|| format!("cannot create {}", options.out.display()))?;
+    let gpu = Gpu::new()?;
+    let mut all = Vec::new();
+    for name in WHEEL_PATTERNS {
+        for coupling in COUPLINGS {
+            let overrides = [("wheel.coupling".to_string(), format!("\"{coupling}\""))];
+            let scenario = scene::load(name, options.coarsening, &overrides)?;
+            let initial = crate::scenario::InitialState::build(&scenario);
+            let mut omega = Vec::new();
+            let outcome = run(&gpu, &scenario, &initial, options.frames, |f| {
+                omega.push((f.time, f.stats.wheel_omega as f64));
+                ControlFlow::Continue(())
+            })?;
+            let series = OmegaSeries {
+                scenario: name,
+                coupling,
+                omega,
+                health: outcome.trouble.as_ref().map_or("-", |(_, t)| t.check),
+            };
+            eprintln!(
+                "{name}, {coupling}: late mean |omega| {:.3} rad/s ({})",
+                series.late_speed(),
+                series.health
+            );
+            all.push(series);
+        }
+    }
+    let mut csv = String::from("scenario,coupling,time_s,omega_rad_s\n");
+    for s in &all {
+        for (t, w) in &s.omega {
+            csv.push_str(&format!("{},{},{t:.6},{w:.6}\n", s.scenario, s.coupling));
+        }
+    }
+    let path = options.out.join("coupling.csv");
+    std::fs::write(&path, csv).with_context(|| format!("cannot write {}", path.display()))?;
+    draw(&all, &options.out.join("coupling.png"))?;
+    Ok(all)
+}
+
+/// A Markdown table: late mean |omega| per pattern and coupling.
+pub fn to_markdown(all: &[OmegaSeries]) -> String {
+    let mut text = String::from(
+        "| pattern | impulse: late mean abs(omega) (rad/s) | impulse+pressure | health |\n|---|---|---|---|\n",
+    );
+    for pair in all.chunks(2) {
+        text.push_str(&format!(
+            "| {} | {:.3} | {:.3} | {}, {} |\n",
+            pair[0].scenario,
+            pair[0].late_speed(),
+            pair[1].late_speed(),
+            pair[0].health,
+            pair[1].health
+        ));
+    }
+    text
+}
+
+const WIDTH: u32 = 1400;
+const HEIGHT: u32 = 900;
+
+fn draw(all: &[OmegaSeries], path: &Path) -> anyhow::Result<()> {
+    register_bundled_font()?;
+    let mut pixels = vec![0u8; (WIDTH * HEIGHT * 3) as usize];
+    draw_panels(all, &mut pixels).map_err(|e| anyhow!("drawing the chart: {e}"))?;
+    image::RgbImage::from_raw(WIDTH, HEIGHT, pixels)
+        .expect("the buffer has WIDTH x HEIGHT RGB pixels")
+        .save(path)
+        .map_err(|e| anyhow!("writing {}: {e}", path.display()))
+}
+
+fn draw_panels(all: &[OmegaSeries], pixels: &mut [u8]) -> Result<(), Box<dyn std::error::Error>> {
+    let root = BitMapBackend::with_buffer(pixels, (WIDTH, HEIGHT)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let colours = [RED, BLUE];
+    for (area, pair) in root.split_evenly((2, 2)).iter().zip(all.chunks(2)) {
+        let points = || pair.iter().flat_map(|s| s.omega.iter());
+        let end = points().map(|p| p.0).fold(0.0, f64::max).max(1e-3);
+        let low = points().map(|p| p.1).fold(0.0, f64::min);
+        let high = points().map(|p| p.1).fold(0.0, f64::max);
+        let pad = 0.05 * (high - low).max(1e-3);
+        let mut chart = ChartBuilder::on(area)
+            .caption(pair[0].scenario, ("sans-serif", 22))
+            .margin(14)
+            .x_label_area_size(40)
+            .y_label_area_size(56)
+            .build_cartesian_2d(0.0..end, (low - pad)..(high + pad))?;
+        chart
+            .configure_mesh()
+            .x_desc("t (s)")
+            .y_desc("omega (rad/s)")
+            .label_style(("sans-serif", 14))
+            .draw()?;
+        for (series, colour) in pair.iter().zip(colours) {
+            chart
+                .draw_series(LineSeries::new(
+                    series.omega.clone(),
+                    colour.stroke_width(2),
+                ))?
+                .label(series.coupling)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour));
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 14))
+            .draw()?;
+    }
+    root.present()?;
+    Ok(())
+}

@@ -1,0 +1,197 @@
+//! The power curve of a fed wheel (docs/WHEEL.md): the same scenario under a range of
+//! constant load torques; per load the steady omega, shaft power and the inflow's hydraulic
+//! power, averaged after the wheel has settled. Efficiency against the tip-speed ratio.
+
+use super::chart::register_bundled_font;
+use crate::gpu::Gpu;
+use crate::physics::hydraulic_power;
+use crate::scenario::{self, InitialState};
+use crate::stability::run::run;
+use anyhow::{anyhow, bail, Context};
+use plotters::prelude::*;
+use std::ops::ControlFlow;
+use std::path::{Path, PathBuf};
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct PowerOptions {
+    /// A scenario name or path; it must have a wheel and an inflow.
+    pub scenario: String,
+    pub overrides: Vec<(String, String)>,
+    /// Constant load torques (N m).
+    pub loads: Vec<f64>,
+    /// Frames per load, and how many of them the average leaves out at the start.
+    pub frames: u32,
+    pub settle: u32,
+    pub out: PathBuf,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PowerPoint {
+    pub load_torque: f64,
+    /// Means over the averaged frames.
+    pub omega: f64,
+    pub shaft_power: f64,
+    pub inflow_power: f64,
+    /// Tip speed over the speed the water reaches the wheel's top with.
+    pub tip_speed_ratio: f64,
+    pub efficiency: f64,
+    /// The run's health ("-" when healthy).
+    pub health: &'static str,
+}
+
+const HEADER: &str = "load_torque_n_m,omega_rad_s,shaft_power_w,inflow_power_w,\
+    tip_speed_ratio,efficiency,health";
+
+/// Run the sweep; writes `power.csv` and `power.png` under `out`.
+pub fn power(options: &PowerOptions) -> anyhow::Result<Vec<PowerPoint>> {
+    if options.settle >= options.frames {
+        bail!(
+            "--settle {} leaves no frame of the {} to average",
+            options.settle,
+            options.frames
+        );
+    }
+    std::fs::create_dir_all(&options.out)
+        .with_context(|| format!("cannot create {}", options.out.display()))?;
+    let gpu = Gpu::new()?;
+    let mut points = Vec::new();
+    for &load in &options.loads {
+        let mut overrides = options.overrides.clone();
+        overrides.push(("wheel.load_torque".into(), load.to_string()));
+        overrides.push(("wheel.load_coefficient".into(), "0".into()));
+        let (scenario, _) = scenario::load(&options.scenario, &overrides)?;
+        let initial = InitialState::build(&scenario);
+        let (head, speed) = initial
+            .inflow_head()
+            .ok_or_else(|| anyhow!("{} has no wheel or no inflow to sweep", options.scenario))?;
+        let wheel = initial.wheel.as_ref().expect("inflow_head needs a wheel");
+        let radius = wheel.rest.iter().map(|r| r.length()).fold(0.0, f64::max);
+        let gravity = scenario.physics.gravity;
+        let g = (gravity[0].powi(2) + gravity[1].powi(2) + gravity[2].powi(2)).sqrt();
+        // The water's speed where it meets the top of the wheel.
+        let drop = (initial.inflow.unwrap().height - wheel.centre.y - radius).max(0.0);
+        let arrival = (speed * speed + 2.0 * g * drop).sqrt();
+        let interval = scenario.time.frame_interval;
+        let mass = scenario.physics.density * initial.spacing.powi(3);
+        let (mut omega, mut shaft, mut inflow, mut counted) = (0.0, 0.0, 0.0, 0u32);
+        let mut emitted = 0u32;
+        let outcome = run(&gpu, &scenario, &initial, options.frames, |f| {
+            let w = f.stats.wheel_omega as f64;
+            let new = f.stats.emitted - emitted;
+            emitted = f.stats.emitted;
+            if f.index >= options.settle {
+                omega += w;
+                shaft += -(f.stats.wheel_load_impulse as f64 / interval) * w;
+                inflow += hydraulic_power(new as f64 * mass / interval, head, speed, g);
+                counted += 1;
+            }
+            ControlFlow::Continue(())
+        })?;
+        let n = counted.max(1) as f64;
+        let point = PowerPoint {
+            load_torque: load,
+            omega: omega / n,
+            shaft_power: shaft / n,
+            inflow_power: inflow / n,
+            tip_speed_ratio: (omega / n).abs() * radius / arrival,
+            efficiency: if inflow > 0.0 { shaft / inflow } else { 0.0 },
+            health: outcome.trouble.as_ref().map_or("-", |(_, t)| t.check),
+        };
+        eprintln!(
+            "load {load} N m: omega {:.3} rad/s, shaft {:.3} W of {:.3} W ({})",
+            point.omega, point.shaft_power, point.inflow_power, point.health
+        );
+        points.push(point);
+    }
+    let rows: Vec<String> = points
+        .iter()
+        .map(|p| {
+            format!(
+                "{},{:.6},{:.6},{:.6},{:.6},{:.6},{}",
+                p.load_torque,
+                p.omega,
+                p.shaft_power,
+                p.inflow_power,
+                p.tip_speed_ratio,
+                p.efficiency,
+                p.health
+            )
+        })
+        .collect();
+    let csv = options.out.join("power.csv");
+    std::fs::write(&csv, format!("{HEADER}\n{}\n", rows.join("\n")))
+        .with_context(|| format!("cannot write {}", csv.display()))?;
+    draw(&points, &options.out.join("power.png"))?;
+    Ok(points)
+}
+
+/// A Markdown table of the sweep.
+pub fn to_markdown(points: &[PowerPoint]) -> String {
+    let mut text = String::from(
+        "| load torque (N m) | omega (rad/s) | shaft power (W) | inflow power (W) | tip-speed ratio | efficiency | health |\n|---|---|---|---|---|---|---|\n",
+    );
+    for p in points {
+        text.push_str(&format!(
+            "| {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.1} % | {} |\n",
+            p.load_torque,
+            p.omega,
+            p.shaft_power,
+            p.inflow_power,
+            p.tip_speed_ratio,
+            100.0 * p.efficiency,
+            p.health
+        ));
+    }
+    text
+}
+
+/// A panel's title and value.
+type Panel = (&'static str, fn(&PowerPoint) -> f64);
+
+const WIDTH: u32 = 1200;
+const HEIGHT: u32 = 520;
+
+/// Two panels against the tip-speed ratio: shaft power (W), and efficiency (%).
+fn draw(points: &[PowerPoint], path: &Path) -> anyhow::Result<()> {
+    register_bundled_font()?;
+    let mut pixels = vec![0u8; (WIDTH * HEIGHT * 3) as usize];
+    draw_panels(points, &mut pixels).map_err(|e| anyhow!("drawing the chart: {e}"))?;
+    image::RgbImage::from_raw(WIDTH, HEIGHT, pixels)
+        .expect("the buffer has WIDTH x HEIGHT RGB pixels")
+        .save(path)
+        .map_err(|e| anyhow!("writing {}: {e}", path.display()))
+}
+
+fn draw_panels(points: &[PowerPoint], pixels: &mut [u8]) -> Result<(), Box<dyn std::error::Error>> {
+    let root = BitMapBackend::with_buffer(pixels, (WIDTH, HEIGHT)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let ratio = points.iter().map(|p| p.tip_speed_ratio).fold(0.0, f64::max) * 1.1 + 1e-3;
+    let panels: [Panel; 2] = [
+        ("shaft power (W)", |p| p.shaft_power),
+        ("efficiency (%)", |p| 100.0 * p.efficiency),
+    ];
+    for (area, (name, value)) in root.split_evenly((1, 2)).iter().zip(panels) {
+        let top = points.iter().map(value).fold(0.0, f64::max) * 1.15 + 1e-6;
+        let mut chart = ChartBuilder::on(area)
+            .caption(name, ("sans-serif", 22))
+            .margin(14)
+            .x_label_area_size(44)
+            .y_label_area_size(60)
+            .build_cartesian_2d(0.0..ratio, 0.0..top)?;
+        chart
+            .configure_mesh()
+            .x_desc("tip speed / water speed at the wheel's top")
+            .y_desc(name)
+            .label_style(("sans-serif", 14))
+            .draw()?;
+        let mut line: Vec<(f64, f64)> = points
+            .iter()
+            .map(|p| (p.tip_speed_ratio, value(p)))
+            .collect();
+        line.sort_by(|a, b| a.0.total_cmp(&b.0));
+        chart.draw_series(LineSeries::new(line.clone(), BLUE.stroke_width(2)))?;
+        chart.draw_series(line.into_iter().map(|p| Circle::new(p, 5, BLUE.filled())))?;
+    }
+    root.present()?;
+    Ok(())
+}
