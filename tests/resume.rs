@@ -107,3 +107,24 @@ fn ctrl_c_stops_cleanly_and_the_run_resumes() {
     );
     assert_same_outputs(&whole, &stopped, frames);
 }
+
+#[test]
+fn a_full_disk_stops_the_run_with_the_frames_written_so_far_intact() {
+    let out = scratch("full-disk");
+    let mut first = options(&out, 5);
+    first.checkpoint_every = Some(2);
+    run(&first).unwrap_or_else(|e| panic!("{e:#}"));
+    let frame = |f: u32| out.join(format!("frames/frame_{f:05}.png"));
+    let before: Vec<Vec<u8>> = (0..5).map(|f| std::fs::read(frame(f)).unwrap()).collect();
+    // The next frame's temporary file lands on a device that is always full.
+    std::os::unix::fs::symlink("/dev/full", out.join("frames/.frame_00005.png.tmp")).unwrap();
+    let mut resumed = options(&out, 8);
+    resumed.resume = true;
+    let error = format!("{:#}", run(&resumed).expect_err("a full disk went unnoticed"));
+    assert!(error.contains("No space left on device"), "{error}");
+    assert!(error.contains("frame_00005.png"), "the message names the frame: {error}");
+    for (f, bytes) in before.iter().enumerate() {
+        assert_eq!(&std::fs::read(frame(f as u32)).unwrap(), bytes, "frame {f} changed");
+    }
+    assert!(!frame(5).exists(), "a frame that could not be written is absent, not partial");
+}
