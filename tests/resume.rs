@@ -120,11 +120,24 @@ fn a_full_disk_stops_the_run_with_the_frames_written_so_far_intact() {
     std::os::unix::fs::symlink("/dev/full", out.join("frames/.frame_00005.png.tmp")).unwrap();
     let mut resumed = options(&out, 8);
     resumed.resume = true;
-    let error = format!("{:#}", run(&resumed).expect_err("a full disk went unnoticed"));
+    let error = format!(
+        "{:#}",
+        run(&resumed).expect_err("a full disk went unnoticed")
+    );
     assert!(error.contains("No space left on device"), "{error}");
-    assert!(error.contains("frame_00005.png"), "the message names the frame: {error}");
+    assert!(
+        error.contains("frame_00005.png"),
+        "the message names the frame: {error}"
+    );
     for (f, bytes) in before.iter().enumerate() {
-        assert_eq!(&std::fs::read(frame(f as u32)).unwrap(), bytes, "frame {f} changed");
+        assert_eq!(
+            &std::fs::read(frame(f as u32)).unwrap(),
+            bytes,
+            "frame {f} changed"
+        );
     }
-    assert!(!frame(5).exists(), "a frame that could not be written is absent, not partial");
+    assert!(
+        !frame(5).exists(),
+        "a frame that could not be written is absent, not partial"
+    );
 }

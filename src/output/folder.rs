@@ -376,7 +376,7 @@ mod tests {
                 density: 500.0,
                 omega: 0.0,
                 fixed: false,
-                coupling: Default::default(),
+                coupling: crate::scenario::Coupling::Impulse,
                 friction_torque: 0.0,
                 load_torque: 0.0,
                 load_coefficient: 0.0,

@@ -177,11 +177,10 @@ pub struct WheelSpec {
 #[derive(Debug, Clone, Copy, Default, Serialize, Deserialize, PartialEq, Eq)]
 pub enum Coupling {
     /// Collision impulses only (seed sec. 4).
-    #[default]
     #[serde(rename = "impulse")]
     Impulse,
-    /// Collision impulses and the reaction to the pressure gradient the fluid feels from
-    /// the wheel (docs/WHEEL.md).
+    /// Collision impulses and the force of the water's pressure on the wheel (docs/WHEEL.md).
+    #[default]
     #[serde(rename = "impulse+pressure")]
     ImpulsePressure,
 }

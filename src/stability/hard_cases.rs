@@ -135,7 +135,7 @@ fn wheel(omega: f64) -> WheelSpec {
         density: 500.0,
         omega,
         fixed: false,
-        coupling: Default::default(),
+        coupling: crate::scenario::Coupling::Impulse,
         friction_torque: 0.0,
         load_torque: 0.0,
         load_coefficient: 0.0,

@@ -60,7 +60,7 @@ impl Random {
 /// (±0.3 m/s) in a small tank, optionally around a wheel.
 pub fn random_state(seed: u64, with_wheel: bool) -> (InitialState, Physics) {
     let wheel = if with_wheel {
-        "[wheel]\nshape = \"cross\"\ncentre = [0.12, 0.1, 0.06]\nradius = 0.07\nblade_width = 10\nblade_thickness = 3\ndensity = 700.0\nomega = 2.0\n"
+        "[wheel]\nshape = \"cross\"\ncentre = [0.12, 0.1, 0.06]\nradius = 0.07\nblade_width = 10\nblade_thickness = 3\ndensity = 700.0\nomega = 2.0\ncoupling = \"impulse\"\n"
     } else {
         ""
     };
