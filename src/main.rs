@@ -104,16 +104,17 @@ enum Bench {
     /// its steady omega, shaft power and efficiency against the tip-speed ratio
     /// (power.csv, power.png; docs/WHEEL.md).
     Power {
+        /// A scenario with a wheel and an inflow (name or path).
         #[arg(long, default_value = "cross")]
         scenario: String,
         /// Load torques (N m), comma-separated.
-        #[arg(long, value_delimiter = ',', default_value = "0,0.1,0.2,0.3,0.4,0.5")]
+        #[arg(long, value_delimiter = ',', default_value = "0,0.25,0.5,0.75,1.0")]
         loads: Vec<f64>,
         /// Frames per load.
-        #[arg(long, default_value_t = 300)]
+        #[arg(long, default_value_t = 180)]
         frames: u32,
         /// Frames left out of the averages at the start of each run.
-        #[arg(long, default_value_t = 120)]
+        #[arg(long, default_value_t = 90)]
         settle: u32,
         /// Override a scenario value, as for a render. Repeatable.
         #[arg(long = "set", value_name = "KEY=VALUE", value_parser = parse_override)]
