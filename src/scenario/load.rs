@@ -581,10 +581,12 @@ fn validate(s: &Scenario) -> Result<(), Invalid> {
         "use 0.2",
     )?;
     check(
-        t.courant_acoustic > 0.0 && t.courant_acoustic <= 2.0,
+        // The smallest stable limit measured is 1.33 (docs/STABILITY.md): above 1.2 a run
+        // can blow up.
+        t.courant_acoustic > 0.0 && t.courant_acoustic <= 1.2,
         "time.courant_acoustic",
         format!(
-            "courant_acoustic must be in (0, 2], got {}",
+            "courant_acoustic must be in (0, 1.2], got {}: the still tank is unstable from 1.33",
             t.courant_acoustic
         ),
         "use 0.5",
