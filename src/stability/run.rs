@@ -92,7 +92,7 @@ pub fn run(
         flow_limited: 0,
         seconds: 0.0,
     };
-    let mut speed = start.max_speed as f64;
+    let mut speed = sim.planning_speed(&start);
     for index in 0..frames {
         let (flow_substeps, _) = frame_substeps(&flow_only, &sim.constants, speed);
         let (acoustic_substeps, _) = frame_substeps(&acoustic_only, &sim.constants, speed);
@@ -124,7 +124,7 @@ pub fn run(
         if flow.is_break() {
             break;
         }
-        speed = stats.max_speed as f64;
+        speed = sim.planning_speed(&stats);
     }
     outcome.seconds = started.elapsed().as_secs_f64();
     Ok(outcome)

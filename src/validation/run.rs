@@ -66,10 +66,10 @@ impl Run {
     /// here with the bound's message.
     pub fn frame(&mut self, gpu: &Gpu) -> anyhow::Result<FrameStats> {
         let start = Instant::now();
-        let max_speed = self.stats.max_speed as f64;
+        let speed = self.simulation.planning_speed(&self.stats);
         let (stats, _, _) = self
             .simulation
-            .advance_frame(gpu, &self.scenario.time, max_speed);
+            .advance_frame(gpu, &self.scenario.time, speed);
         self.wall += start.elapsed();
         self.stats = stats;
         self.bounds
