@@ -3,7 +3,7 @@
 use anyhow::Context;
 use clap::{Parser, Subcommand};
 use mps_wheel::bench::coupling::{coupling, to_markdown as to_markdown_coupling, CouplingOptions};
-use mps_wheel::bench::power::{power, to_markdown as to_markdown_power, PowerOptions};
+use mps_wheel::bench::power::{power, replot, to_markdown as to_markdown_power, PowerOptions};
 use mps_wheel::bench::speed::{default_cases, speed, to_markdown, SpeedOptions};
 use mps_wheel::bench::{accuracy, AccuracyOptions};
 use mps_wheel::gpu::Gpu;
@@ -119,6 +119,10 @@ enum Bench {
         /// Override a scenario value, as for a render. Repeatable.
         #[arg(long = "set", value_name = "KEY=VALUE", value_parser = parse_override)]
         overrides: Vec<(String, String)>,
+        /// Do not run: recompute the tip-speed ratio and efficiency of an earlier sweep's
+        /// power.csv for the scenario, and redraw the chart.
+        #[arg(long, value_name = "CSV")]
+        from: Option<PathBuf>,
         #[arg(long, default_value = "out/power")]
         out: PathBuf,
     },
@@ -270,17 +274,22 @@ fn main() -> ExitCode {
             frames,
             settle,
             overrides,
+            from,
             out,
         })) => {
             let folder = out.clone();
-            power(&PowerOptions {
+            let options = PowerOptions {
                 scenario,
                 overrides,
                 loads,
                 frames,
                 settle,
                 out,
-            })
+            };
+            match &from {
+                Some(csv) => replot(&options, csv),
+                None => power(&options),
+            }
             .map(|points| {
                 format!(
                     "{}power.csv and power.png in {}",

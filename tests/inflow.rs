@@ -169,6 +169,26 @@ fn a_power_sweep_never_delivers_more_than_the_inflow() {
     }
     let csv = std::fs::read_to_string(out.join("power.csv")).unwrap();
     assert_eq!(csv.lines().count(), 3);
+    // Redrawn from its CSV, the sweep's derived columns come out the same.
+    let again = mps_wheel::bench::power::replot(
+        &PowerOptions {
+            scenario: FEED.into(),
+            overrides: Vec::new(),
+            loads: Vec::new(),
+            frames: 14,
+            settle: 6,
+            out: out.join("again"),
+        },
+        &out.join("power.csv"),
+    )
+    .unwrap();
+    for (a, b) in points.iter().zip(&again) {
+        assert!(
+            (a.tip_speed_ratio - b.tip_speed_ratio).abs() < 1e-5,
+            "{a:?} {b:?}"
+        );
+        assert!((a.efficiency - b.efficiency).abs() < 1e-5, "{a:?} {b:?}");
+    }
     let chart = image::open(out.join("power.png")).unwrap();
     assert_eq!((chart.width(), chart.height()), (1200, 520));
     std::fs::remove_dir_all(&out).unwrap();

@@ -64,13 +64,8 @@ pub fn power(options: &PowerOptions) -> anyhow::Result<Vec<PowerPoint>> {
         let (head, speed) = initial
             .inflow_head()
             .ok_or_else(|| anyhow!("{} has no wheel or no inflow to sweep", options.scenario))?;
-        let wheel = initial.wheel.as_ref().expect("inflow_head needs a wheel");
-        let radius = wheel.rest.iter().map(|r| r.length()).fold(0.0, f64::max);
         let gravity = scenario.physics.gravity;
         let g = (gravity[0].powi(2) + gravity[1].powi(2) + gravity[2].powi(2)).sqrt();
-        // The water's speed where it meets the top of the wheel.
-        let drop = (initial.inflow.unwrap().height - wheel.centre.y - radius).max(0.0);
-        let arrival = (speed * speed + 2.0 * g * drop).sqrt();
         let interval = scenario.time.frame_interval;
         let mass = scenario.physics.density * initial.spacing.powi(3);
         let (mut omega, mut shaft, mut inflow, mut counted) = (0.0, 0.0, 0.0, 0u32);
@@ -93,7 +88,7 @@ pub fn power(options: &PowerOptions) -> anyhow::Result<Vec<PowerPoint>> {
             omega: omega / n,
             shaft_power: shaft / n,
             inflow_power: inflow / n,
-            tip_speed_ratio: (omega / n).abs() * radius / arrival,
+            tip_speed_ratio: tip_speed_ratio(&initial, g, omega / n),
             efficiency: if inflow > 0.0 { shaft / inflow } else { 0.0 },
             health: outcome.trouble.as_ref().map_or("-", |(_, t)| t.check),
         };
@@ -103,6 +98,67 @@ pub fn power(options: &PowerOptions) -> anyhow::Result<Vec<PowerPoint>> {
         );
         points.push(point);
     }
+    write(&points, &options.out)?;
+    Ok(points)
+}
+
+/// |omega| times the tip radius over the speed the water reaches the wheel's top with
+/// (from the outlet speed and the drop to the top).
+fn tip_speed_ratio(initial: &InitialState, g: f64, omega: f64) -> f64 {
+    let (Some(wheel), Some(inflow)) = (initial.wheel.as_ref(), initial.inflow) else {
+        return 0.0;
+    };
+    let radius = wheel.reach();
+    let drop = (inflow.height - wheel.centre.y - radius).max(0.0);
+    let arrival = (inflow.velocity.length_squared() + 2.0 * g * drop).sqrt();
+    omega.abs() * radius / arrival
+}
+
+/// Recompute the derived columns (tip-speed ratio, efficiency) of an earlier sweep's
+/// `power.csv` for `options.scenario`, and write the CSV and chart under `options.out`.
+pub fn replot(options: &PowerOptions, csv: &Path) -> anyhow::Result<Vec<PowerPoint>> {
+    let text =
+        std::fs::read_to_string(csv).with_context(|| format!("cannot read {}", csv.display()))?;
+    let (scenario, _) = scenario::load(&options.scenario, &options.overrides)?;
+    let initial = InitialState::build(&scenario);
+    let gravity = scenario.physics.gravity;
+    let g = (gravity[0].powi(2) + gravity[1].powi(2) + gravity[2].powi(2)).sqrt();
+    let mut points = Vec::new();
+    for (k, line) in text.lines().enumerate().skip(1) {
+        let fields: Vec<&str> = line.split(',').collect();
+        let number = |i: usize| -> anyhow::Result<f64> {
+            fields.get(i).and_then(|f| f.parse().ok()).ok_or_else(|| {
+                anyhow!(
+                    "{} line {}: field {} is not a number",
+                    csv.display(),
+                    k + 1,
+                    i + 1
+                )
+            })
+        };
+        let (omega, shaft, inflow) = (number(1)?, number(2)?, number(3)?);
+        points.push(PowerPoint {
+            load_torque: number(0)?,
+            omega,
+            shaft_power: shaft,
+            inflow_power: inflow,
+            tip_speed_ratio: tip_speed_ratio(&initial, g, omega),
+            efficiency: if inflow > 0.0 { shaft / inflow } else { 0.0 },
+            health: if fields.get(6) == Some(&"-") {
+                "-"
+            } else {
+                "failed"
+            },
+        });
+    }
+    std::fs::create_dir_all(&options.out)
+        .with_context(|| format!("cannot create {}", options.out.display()))?;
+    write(&points, &options.out)?;
+    Ok(points)
+}
+
+/// `power.csv` and `power.png` under `out`.
+fn write(points: &[PowerPoint], out: &Path) -> anyhow::Result<()> {
     let rows: Vec<String> = points
         .iter()
         .map(|p| {
@@ -118,11 +174,10 @@ pub fn power(options: &PowerOptions) -> anyhow::Result<Vec<PowerPoint>> {
             )
         })
         .collect();
-    let csv = options.out.join("power.csv");
+    let csv = out.join("power.csv");
     std::fs::write(&csv, format!("{HEADER}\n{}\n", rows.join("\n")))
         .with_context(|| format!("cannot write {}", csv.display()))?;
-    draw(&points, &options.out.join("power.png"))?;
-    Ok(points)
+    draw(points, &out.join("power.png"))
 }
 
 /// A Markdown table of the sweep.

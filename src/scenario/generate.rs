@@ -118,6 +118,14 @@ pub fn resisting_impulses(body: &WheelBody, omega: f64, dt: f64) -> (f64, f64) {
 }
 
 impl WheelBody {
+    /// The largest distance of a wheel particle from the axle (m): the tip radius.
+    pub fn reach(&self) -> f64 {
+        self.rest
+            .iter()
+            .map(|r| (*r - self.axis * self.axis.dot(*r)).length())
+            .fold(0.0, f64::max)
+    }
+
     /// The offset of rest position `r` turned by `angle` about the axle (Rodrigues).
     pub fn rotate(&self, r: DVec3, angle: f64) -> DVec3 {
         let (s, c) = angle.sin_cos();

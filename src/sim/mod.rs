@@ -184,12 +184,7 @@ impl Simulation {
             time: 0.0,
             steps: 0,
             dt: 0.0,
-            wheel_reach: initial.wheel.as_ref().map_or(0.0, |w| {
-                w.rest
-                    .iter()
-                    .map(|r| (*r - w.axis * w.axis.dot(*r)).length())
-                    .fold(0.0, f64::max)
-            }),
+            wheel_reach: initial.wheel.as_ref().map_or(0.0, |w| w.reach()),
         };
         // The viscosity pass of the first step searches the grid of the initial positions.
         let mut encoder = device.create_command_encoder(&Default::default());
