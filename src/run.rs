@@ -44,6 +44,8 @@ pub struct Summary {
     pub frames: u32,
     pub steps: u64,
     pub fluid: usize,
+    /// Inactive particles held for the inflow.
+    pub pool: usize,
     pub walls: usize,
     pub wheel: usize,
     pub wall_seconds: f64,
@@ -59,11 +61,11 @@ pub struct Summary {
 
 impl std::fmt::Display for Summary {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        writeln!(
-            f,
-            "particles: {} fluid, {} wall, {} wheel",
-            self.fluid, self.walls, self.wheel
-        )?;
+        write!(f, "particles: {} fluid", self.fluid)?;
+        if self.pool > 0 {
+            write!(f, " (and {} held for the inflow)", self.pool)?;
+        }
+        writeln!(f, ", {} wall, {} wheel", self.walls, self.wheel)?;
         writeln!(
             f,
             "{} frames, {} steps, {:.3} s simulated in {:.1} s ({:.3} simulated s per s)",
@@ -463,6 +465,7 @@ pub fn run(options: &RunOptions) -> anyhow::Result<Summary> {
         frames: frames - first_frame,
         steps: sim.steps - steps_at_start,
         fluid,
+        pool: initial.inflow.map_or(0, |_| initial.count(Kind::Inactive)),
         walls,
         wheel,
         wall_seconds,
