@@ -8,6 +8,7 @@ use mps_wheel::bench::speed::{default_cases, speed, to_markdown, SpeedOptions};
 use mps_wheel::bench::{accuracy, AccuracyOptions};
 use mps_wheel::gpu::Gpu;
 use mps_wheel::run::{run, RunOptions};
+use mps_wheel::stability::limits::{find_limit, Courant, LimitCase, RunCache};
 use mps_wheel::stability::long_run::{from_output, long_run};
 use mps_wheel::stability::{stability, StabilityOptions};
 use std::path::{Path, PathBuf};
@@ -126,6 +127,18 @@ enum Bench {
         #[arg(long, default_value = "out/power")]
         out: PathBuf,
     },
+    /// The largest stable acoustic and flow Courant numbers of scenarios at one resolution
+    /// and sound speed, by the stability plan's bisection (docs/STABILITY.md).
+    Limits {
+        /// Scenario names or paths.
+        #[arg(long = "scenario", required = true)]
+        scenarios: Vec<String>,
+        /// Spacing as a multiple of each scenario's own (1 for the shipped spacing).
+        #[arg(long, default_value_t = 1.0)]
+        coarsening: f64,
+        #[arg(long, default_value_t = 12.0)]
+        sound_speed: f64,
+    },
     /// One scenario at its default settings for many frames: max speed, density ratio,
     /// escaped particles and wheel energy per frame, as long-run-NAME.csv and .png.
     LongRun {
@@ -148,6 +161,43 @@ fn parse_override(text: &str) -> Result<(String, String), String> {
         .split_once('=')
         .ok_or_else(|| format!("`{text}` is not KEY=VALUE, e.g. particles.spacing=0.015"))?;
     Ok((key.trim().to_string(), value.trim().to_string()))
+}
+
+fn limits_command(
+    scenarios: &[String],
+    coarsening: f64,
+    sound_speed: f64,
+) -> anyhow::Result<String> {
+    let gpu = Gpu::new()?;
+    let plan = mps_wheel::stability::Plan::reduced();
+    let mut cache = RunCache::default();
+    let mut table = String::from(
+        "| scenario | l0 (m) | fluid | c (m/s) | number | default | stable to | unstable at | margin |\n|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for scenario in scenarios {
+        for courant in [Courant::Acoustic, Courant::Flow] {
+            let case = LimitCase {
+                scenario: scenario.clone(),
+                coarsening,
+                sound_speed,
+                courant,
+            };
+            let limit = find_limit(&gpu, &case, &plan.bisection, &mut cache)?;
+            let row = format!(
+                "| {scenario} | {} | {} | {sound_speed} | {} | {} | {:.3} | {} | {:.2} |\n",
+                limit.spacing,
+                limit.fluid,
+                courant.name(),
+                courant.default_value(),
+                limit.stable,
+                limit.unstable.map_or("none".into(), |u| format!("{u:.3}")),
+                limit.margin()
+            );
+            eprint!("{row}");
+            table.push_str(&row);
+        }
+    }
+    Ok(table)
 }
 
 fn long_run_command(
@@ -249,6 +299,11 @@ fn main() -> ExitCode {
             from,
             out,
         })) => long_run_command(&scenario, frames, from.as_deref(), &out),
+        Some(Command::Bench(Bench::Limits {
+            scenarios,
+            coarsening,
+            sound_speed,
+        })) => limits_command(&scenarios, coarsening, sound_speed),
         Some(Command::Bench(Bench::Coupling {
             frames,
             coarsening,
