@@ -46,11 +46,7 @@ impl Bounds {
             .as_ref()
             .map_or(0.0, |w| (w.omega * w.radius).abs());
         // The inflow's pool counts: it is water the run will hold.
-        let fluid = (initial.count(crate::particle::Kind::Fluid)
-            + initial
-                .inflow
-                .map_or(0, |_| initial.count(crate::particle::Kind::Inactive)))
-            as u32;
+        let fluid = (initial.count(crate::particle::Kind::Fluid) + initial.pool()) as u32;
         Bounds {
             max_speed: 10.0 * fall.max(water).max(tip),
             max_density_ratio: 2.0,

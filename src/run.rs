@@ -465,7 +465,7 @@ pub fn run(options: &RunOptions) -> anyhow::Result<Summary> {
         frames: frames - first_frame,
         steps: sim.steps - steps_at_start,
         fluid,
-        pool: initial.inflow.map_or(0, |_| initial.count(Kind::Inactive)),
+        pool: initial.pool(),
         walls,
         wheel,
         wall_seconds,

@@ -16,19 +16,34 @@ const LEGEND_WIDTH: u32 = 240;
 
 /// Draw the records' chart into a PNG at `path`.
 pub fn draw(records: &[Record], path: &Path) -> anyhow::Result<()> {
-    register_bundled_font()?;
-    let mut pixels = vec![0u8; (WIDTH * HEIGHT * 3) as usize];
-    draw_panels(records, &mut pixels).map_err(|e| anyhow!("drawing the chart: {e}"))?;
-    image::RgbImage::from_raw(WIDTH, HEIGHT, pixels)
-        .expect("the buffer has WIDTH x HEIGHT RGB pixels")
-        .save(path)
-        .map_err(|e| anyhow!("writing {}: {e}", path.display()))
+    save_chart(path, (WIDTH, HEIGHT), |root| draw_panels(records, root))
 }
 
-/// Make the bundled font plotters' "sans-serif".
-pub(super) fn register_bundled_font() -> anyhow::Result<()> {
+/// A chart's canvas.
+pub(super) type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
+
+/// Let `panels` draw on a white canvas of `size` pixels, with the bundled font as plotters'
+/// "sans-serif", and save it as a PNG at `path`.
+pub(super) fn save_chart(
+    path: &Path,
+    size: (u32, u32),
+    panels: impl FnOnce(&Area) -> Result<(), Box<dyn std::error::Error>>,
+) -> anyhow::Result<()> {
     register_font("sans-serif", FontStyle::Normal, FONT)
-        .map_err(|_| anyhow!("the bundled chart font does not parse"))
+        .map_err(|_| anyhow!("the bundled chart font does not parse"))?;
+    let mut pixels = vec![0u8; (size.0 * size.1 * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut pixels, size).into_drawing_area();
+        root.fill(&WHITE)
+            .map_err(|e| anyhow!("drawing the chart: {e}"))?;
+        panels(&root).map_err(|e| anyhow!("drawing the chart: {e}"))?;
+        root.present()
+            .map_err(|e| anyhow!("drawing the chart: {e}"))?;
+    }
+    image::RgbImage::from_raw(size.0, size.1, pixels)
+        .expect("the buffer has width x height RGB pixels")
+        .save(path)
+        .map_err(|e| anyhow!("writing {}: {e}", path.display()))
 }
 
 /// (median wall s, error, marker radius, variant index, on the Pareto front) of a case's
@@ -83,9 +98,7 @@ fn tick(v: &f64) -> String {
     }
 }
 
-fn draw_panels(records: &[Record], pixels: &mut [u8]) -> Result<(), Box<dyn std::error::Error>> {
-    let root = BitMapBackend::with_buffer(pixels, (WIDTH, HEIGHT)).into_drawing_area();
-    root.fill(&WHITE)?;
+fn draw_panels(records: &[Record], root: &Area) -> Result<(), Box<dyn std::error::Error>> {
     let (plots, legend) = root.split_horizontally(WIDTH - LEGEND_WIDTH);
     for (panel, case) in plots.split_evenly((1, 3)).iter().zip(Case::ALL) {
         let points = points(records, case);
@@ -151,7 +164,6 @@ fn draw_panels(records: &[Record], pixels: &mut [u8]) -> Result<(), Box<dyn std:
         y += 30;
         legend.draw(&Text::new(line, (10, y - 8), text))?;
     }
-    root.present()?;
     Ok(())
 }
 

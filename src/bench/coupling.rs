@@ -1,11 +1,11 @@
 //! The seed's impulse model against the pressure coupling on the four wheel patterns:
 //! omega(t) of each under both, side by side (docs/WHEEL.md).
 
-use super::chart::register_bundled_font;
+use super::chart::{save_chart, Area};
 use crate::gpu::Gpu;
 use crate::stability::run::run;
 use crate::stability::{scene, WHEEL_PATTERNS};
-use anyhow::{anyhow, Context};
+use anyhow::Context;
 use plotters::prelude::*;
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
@@ -103,18 +103,10 @@ const WIDTH: u32 = 1400;
 const HEIGHT: u32 = 900;
 
 fn draw(all: &[OmegaSeries], path: &Path) -> anyhow::Result<()> {
-    register_bundled_font()?;
-    let mut pixels = vec![0u8; (WIDTH * HEIGHT * 3) as usize];
-    draw_panels(all, &mut pixels).map_err(|e| anyhow!("drawing the chart: {e}"))?;
-    image::RgbImage::from_raw(WIDTH, HEIGHT, pixels)
-        .expect("the buffer has WIDTH x HEIGHT RGB pixels")
-        .save(path)
-        .map_err(|e| anyhow!("writing {}: {e}", path.display()))
+    save_chart(path, (WIDTH, HEIGHT), |root| draw_panels(all, root))
 }
 
-fn draw_panels(all: &[OmegaSeries], pixels: &mut [u8]) -> Result<(), Box<dyn std::error::Error>> {
-    let root = BitMapBackend::with_buffer(pixels, (WIDTH, HEIGHT)).into_drawing_area();
-    root.fill(&WHITE)?;
+fn draw_panels(all: &[OmegaSeries], root: &Area) -> Result<(), Box<dyn std::error::Error>> {
     let colours = [RED, BLUE];
     for (area, pair) in root.split_evenly((2, 2)).iter().zip(all.chunks(2)) {
         let points = || pair.iter().flat_map(|s| s.omega.iter());
@@ -150,6 +142,5 @@ fn draw_panels(all: &[OmegaSeries], pixels: &mut [u8]) -> Result<(), Box<dyn std
             .label_font(("sans-serif", 14))
             .draw()?;
     }
-    root.present()?;
     Ok(())
 }

@@ -2,12 +2,13 @@
 //! constant load torques; per load the steady omega, shaft power and the inflow's hydraulic
 //! power, averaged after the wheel has settled. Efficiency against the tip-speed ratio.
 
-use super::chart::register_bundled_font;
+use super::chart::{save_chart, Area};
 use crate::gpu::Gpu;
 use crate::physics::hydraulic_power;
 use crate::scenario::{self, InitialState};
 use crate::stability::run::run;
 use anyhow::{anyhow, bail, Context};
+use glam::DVec3;
 use plotters::prelude::*;
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
@@ -64,8 +65,7 @@ pub fn power(options: &PowerOptions) -> anyhow::Result<Vec<PowerPoint>> {
         let (head, speed) = initial
             .inflow_head()
             .ok_or_else(|| anyhow!("{} has no wheel or no inflow to sweep", options.scenario))?;
-        let gravity = scenario.physics.gravity;
-        let g = (gravity[0].powi(2) + gravity[1].powi(2) + gravity[2].powi(2)).sqrt();
+        let g = DVec3::from(scenario.physics.gravity).length();
         let interval = scenario.time.frame_interval;
         let mass = scenario.physics.density * initial.spacing.powi(3);
         let (mut omega, mut shaft, mut inflow, mut counted) = (0.0, 0.0, 0.0, 0u32);
@@ -121,8 +121,7 @@ pub fn replot(options: &PowerOptions, csv: &Path) -> anyhow::Result<Vec<PowerPoi
         std::fs::read_to_string(csv).with_context(|| format!("cannot read {}", csv.display()))?;
     let (scenario, _) = scenario::load(&options.scenario, &options.overrides)?;
     let initial = InitialState::build(&scenario);
-    let gravity = scenario.physics.gravity;
-    let g = (gravity[0].powi(2) + gravity[1].powi(2) + gravity[2].powi(2)).sqrt();
+    let g = DVec3::from(scenario.physics.gravity).length();
     let mut points = Vec::new();
     for (k, line) in text.lines().enumerate().skip(1) {
         let fields: Vec<&str> = line.split(',').collect();
@@ -208,18 +207,10 @@ const HEIGHT: u32 = 520;
 
 /// Two panels against the tip-speed ratio: shaft power (W), and efficiency (%).
 fn draw(points: &[PowerPoint], path: &Path) -> anyhow::Result<()> {
-    register_bundled_font()?;
-    let mut pixels = vec![0u8; (WIDTH * HEIGHT * 3) as usize];
-    draw_panels(points, &mut pixels).map_err(|e| anyhow!("drawing the chart: {e}"))?;
-    image::RgbImage::from_raw(WIDTH, HEIGHT, pixels)
-        .expect("the buffer has WIDTH x HEIGHT RGB pixels")
-        .save(path)
-        .map_err(|e| anyhow!("writing {}: {e}", path.display()))
+    save_chart(path, (WIDTH, HEIGHT), |root| draw_panels(points, root))
 }
 
-fn draw_panels(points: &[PowerPoint], pixels: &mut [u8]) -> Result<(), Box<dyn std::error::Error>> {
-    let root = BitMapBackend::with_buffer(pixels, (WIDTH, HEIGHT)).into_drawing_area();
-    root.fill(&WHITE)?;
+fn draw_panels(points: &[PowerPoint], root: &Area) -> Result<(), Box<dyn std::error::Error>> {
     let ratio = points.iter().map(|p| p.tip_speed_ratio).fold(0.0, f64::max) * 1.1 + 1e-3;
     let panels: [Panel; 2] = [
         ("shaft power (W)", |p| p.shaft_power),
@@ -247,6 +238,5 @@ fn draw_panels(points: &[PowerPoint], pixels: &mut [u8]) -> Result<(), Box<dyn s
         chart.draw_series(LineSeries::new(line.clone(), BLUE.stroke_width(2)))?;
         chart.draw_series(line.into_iter().map(|p| Circle::new(p, 5, BLUE.filled())))?;
     }
-    root.present()?;
     Ok(())
 }

@@ -56,14 +56,10 @@ impl InflowBody {
         }
     }
 
-    /// The default pool: 4 s of flow.
-    pub fn default_pool(&self) -> u32 {
-        (4.0 / self.period).ceil() as u32 * self.layer
-    }
-
-    /// Volume flow rate (m^3/s) of `spacing`-sized particles.
-    pub fn flow_rate(&self, spacing: f64) -> f64 {
-        self.layer as f64 * spacing.powi(3) / self.period
+    /// Particles held for the inflow: `spec.pool`, by default 4 s of flow.
+    pub fn pool(&self, spec: &super::Inflow) -> u32 {
+        spec.pool
+            .unwrap_or_else(|| (4.0 / self.period).ceil() as u32 * self.layer)
     }
 }
 
@@ -172,10 +168,10 @@ pub fn estimate_counts(s: &Scenario) -> (u64, u64) {
     });
     let layers = s.tank.wall_layers as f64;
     let outer = (n[0] + 2.0 * layers) * (n[1] + layers) * (n[2] + 2.0 * layers);
-    let pool = s.inflow.as_ref().map_or(0.0, |spec| {
-        let body = InflowBody::new(spec, l0);
-        spec.pool.unwrap_or_else(|| body.default_pool()) as f64
-    });
+    let pool = s
+        .inflow
+        .as_ref()
+        .map_or(0.0, |spec| InflowBody::new(spec, l0).pool(spec) as f64);
     (
         (fluid + wheel + pool) as u64,
         (outer - n[0] * n[1] * n[2]).max(0.0) as u64,
@@ -192,6 +188,11 @@ impl InitialState {
             inflow.height - (wheel.centre.y + lowest),
             inflow.velocity.length(),
         ))
+    }
+
+    /// Inactive particles held for the inflow at the start (0 without one).
+    pub fn pool(&self) -> usize {
+        self.inflow.map_or(0, |_| self.count(Kind::Inactive))
     }
 
     pub fn count(&self, kind: Kind) -> usize {
@@ -275,7 +276,7 @@ impl InitialState {
         });
         let inflow = s.inflow.as_ref().map(|spec| {
             let body = InflowBody::new(spec, l0);
-            for _ in 0..spec.pool.unwrap_or_else(|| body.default_pool()) {
+            for _ in 0..body.pool(spec) {
                 position.push(DVec3::from(spec.centre));
                 velocity.push(DVec3::ZERO);
                 kind.push(Kind::Inactive);
