@@ -3,7 +3,7 @@
 //! [wheel] [precision]` (all four without arguments).
 
 use mps_wheel::gpu::Gpu;
-use mps_wheel::validation::{dam_break, hydrostatic, precision, wheel};
+use mps_wheel::studies::validation::{dam_break, hydrostatic, precision, wheel};
 
 fn main() -> anyhow::Result<()> {
     let gpu = Gpu::new()?;

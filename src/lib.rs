@@ -1,7 +1,6 @@
 //! Explicit MPS (Moving Particle Semi-implicit) simulation of water turning a water wheel,
 //! on one wgpu device, rendered off-screen as point sprites.
 
-pub mod bench;
 pub mod gpu;
 pub mod health;
 pub mod output;
@@ -12,6 +11,4 @@ pub mod render;
 pub mod run;
 pub mod scenario;
 pub mod sim;
-pub mod stability;
-pub mod validation;
-pub mod video;
+pub mod studies;

@@ -2,15 +2,19 @@
 
 use anyhow::Context;
 use clap::{Parser, Subcommand};
-use mps_wheel::bench::coupling::{coupling, to_markdown as to_markdown_coupling, CouplingOptions};
-use mps_wheel::bench::power::{power, replot, to_markdown as to_markdown_power, PowerOptions};
-use mps_wheel::bench::speed::{default_cases, speed, to_markdown, SpeedOptions};
-use mps_wheel::bench::{accuracy, AccuracyOptions};
 use mps_wheel::gpu::Gpu;
 use mps_wheel::run::{run, RunOptions};
-use mps_wheel::stability::limits::{find_limit, Courant, LimitCase, RunCache};
-use mps_wheel::stability::long_run::{from_output, long_run};
-use mps_wheel::stability::{stability, StabilityOptions};
+use mps_wheel::studies::bench::coupling::{
+    coupling, to_markdown as to_markdown_coupling, CouplingOptions,
+};
+use mps_wheel::studies::bench::power::{
+    power, replot, to_markdown as to_markdown_power, PowerOptions,
+};
+use mps_wheel::studies::bench::speed::{default_cases, speed, to_markdown, SpeedOptions};
+use mps_wheel::studies::bench::{accuracy, AccuracyOptions};
+use mps_wheel::studies::stability::limits::{find_limit, Courant, LimitCase, RunCache};
+use mps_wheel::studies::stability::long_run::{from_output, long_run};
+use mps_wheel::studies::stability::{stability, StabilityOptions};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -169,7 +173,7 @@ fn limits_command(
     sound_speed: f64,
 ) -> anyhow::Result<String> {
     let gpu = Gpu::new()?;
-    let plan = mps_wheel::stability::Plan::reduced();
+    let plan = mps_wheel::studies::stability::Plan::reduced();
     let mut cache = RunCache::default();
     let mut table = String::from(
         "| scenario | l0 (m) | fluid | c (m/s) | number | default | stable to | unstable at | margin |\n|---|---|---|---|---|---|---|---|---|\n",

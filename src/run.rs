@@ -5,14 +5,14 @@
 use crate::gpu::Gpu;
 use crate::health::Bounds;
 use crate::output::csv::{CsvLog, StatsRow, WheelRow};
+use crate::output::video::{self, VideoError};
 use crate::output::vtk::{self, PvdSeries};
-use crate::output::OutputFolder;
+use crate::output::{OutputFolder, PngWriter};
 use crate::particle::Kind;
 use crate::physics::{frame_substeps, hydraulic_power};
-use crate::render::{FrameRenderer, ParticleBuffers, PngWriter, View};
+use crate::render::{FrameRenderer, ParticleBuffers, View};
 use crate::scenario::{self, InitialState, Scenario};
 use crate::sim::{Checkpoint, FrameStats, Simulation, Snapshot};
-use crate::video::{self, VideoError};
 use anyhow::{bail, Context};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;

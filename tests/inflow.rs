@@ -142,7 +142,7 @@ fn a_fed_run_resumes_bit_identically() {
 
 #[test]
 fn a_power_sweep_never_delivers_more_than_the_inflow() {
-    use mps_wheel::bench::power::{power, PowerOptions};
+    use mps_wheel::studies::bench::power::{power, PowerOptions};
     let out = std::env::temp_dir().join(format!("mps-wheel-power-{}", std::process::id()));
     let points = power(&PowerOptions {
         scenario: FEED.into(),
@@ -170,7 +170,7 @@ fn a_power_sweep_never_delivers_more_than_the_inflow() {
     let csv = std::fs::read_to_string(out.join("power.csv")).unwrap();
     assert_eq!(csv.lines().count(), 3);
     // Redrawn from its CSV, the sweep's derived columns come out the same.
-    let again = mps_wheel::bench::power::replot(
+    let again = mps_wheel::studies::bench::power::replot(
         &PowerOptions {
             scenario: FEED.into(),
             overrides: Vec::new(),

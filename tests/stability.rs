@@ -6,12 +6,12 @@ mod common;
 
 use common::gpu;
 use mps_wheel::physics::Constants;
-use mps_wheel::stability::detection::{
+use mps_wheel::studies::stability::detection::{
     self, DEFAULTS, LOW_SOUND_SPEED, PAST_ACOUSTIC_LIMIT, PAST_ACOUSTIC_LIMIT_AT_C40,
 };
-use mps_wheel::stability::hard_cases::{run_case, HardCase, HardResult};
-use mps_wheel::stability::limits::{find_limit, Bisection, Courant, LimitCase, RunCache};
-use mps_wheel::stability::long_run::{from_output, long_run};
+use mps_wheel::studies::stability::hard_cases::{run_case, HardCase, HardResult};
+use mps_wheel::studies::stability::limits::{find_limit, Bisection, Courant, LimitCase, RunCache};
+use mps_wheel::studies::stability::long_run::{from_output, long_run};
 
 const G: f64 = 9.8;
 

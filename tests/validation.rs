@@ -5,7 +5,7 @@
 mod common;
 
 use common::gpu;
-use mps_wheel::validation::{dam_break, hydrostatic, precision, wheel};
+use mps_wheel::studies::validation::{dam_break, hydrostatic, precision, wheel};
 
 #[test]
 fn dam_break_front_follows_the_experiment_at_ten_particles_across() {

@@ -1,7 +1,7 @@
 //! The per-frame logs `wheel.csv` and `stats.csv`: one row per frame, each on disk as soon
 //! as it is appended, so a crash loses at most the row being written.
 
-use super::folder::{io_error, write_atomic, OutputError};
+use super::file::{io_error, write_atomic, OutputError};
 use std::fs::{File, OpenOptions};
 use std::io::Write;
 use std::marker::PhantomData;

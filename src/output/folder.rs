@@ -1,101 +1,16 @@
 //! The output folder: preparing it for a run, frame names, and atomic file writes.
 
-use super::csv::{Row, StatsRow, WheelRow};
-use super::vtk::{PARTICLES_DIR, PVD_FILE};
+use super::file::{io_error, write_atomic, OutputError};
+use super::names::{
+    frame_file, FRAMES_DIR, PARTICLES_DIR, PVD_FILE, SCENARIO_FILE, STATS_LOG, VIDEO_FILE,
+    VIDEO_TEMPORARY_FILE, WHEEL_LOG,
+};
 use crate::scenario::Scenario;
 use image::codecs::png::PngEncoder;
 use image::{ExtendedColorType, ImageEncoder};
-use std::fs::{self, File};
-use std::io::{self, Write};
+use std::fs;
+use std::io;
 use std::path::{Path, PathBuf};
-
-/// Sub-folder holding the rendered frames.
-pub const FRAMES_DIR: &str = "frames";
-/// The frames' names as an ffmpeg input pattern; matches [`OutputFolder::frame_path`].
-pub const FRAME_PATTERN: &str = "frame_%05d.png";
-/// The assembled video.
-pub const VIDEO_FILE: &str = "video.mp4";
-/// The copy of the scenario the run used, overrides applied.
-pub const SCENARIO_FILE: &str = "scenario.toml";
-
-#[derive(Debug, thiserror::Error)]
-pub enum OutputError {
-    #[error(
-        "{} already holds {count} frame(s) of an earlier run; pass --force to replace that run, \
-         or choose another folder with --out",
-        .frames_dir.display()
-    )]
-    FramesExist { frames_dir: PathBuf, count: usize },
-    #[error("could not {action} {}: {error}; {}", .path.display(), advice(.error))]
-    Io {
-        /// What was being done to `path`: "create", "write", "remove", ...
-        action: &'static str,
-        path: PathBuf,
-        error: io::Error,
-    },
-    #[error(
-        "could not write the scenario to {}: {error}; this is a bug, please report it with \
-         the scenario file",
-        .path.display()
-    )]
-    Scenario {
-        path: PathBuf,
-        error: toml::ser::Error,
-    },
-    #[error("could not encode {} as PNG: {error}; this is a bug, please report it", .path.display())]
-    Png {
-        path: PathBuf,
-        error: image::ImageError,
-    },
-}
-
-/// What the user can do about an io error on an output file.
-fn advice(error: &io::Error) -> &'static str {
-    use io::ErrorKind::*;
-    match error.kind() {
-        PermissionDenied => "check the folder's permissions or choose another folder with --out",
-        ReadOnlyFilesystem => "that file system is read-only; choose a writable folder with --out",
-        StorageFull | QuotaExceeded => "free some disk space or choose another folder with --out",
-        NotFound => "check that the folder exists or choose another folder with --out",
-        NotADirectory => {
-            "part of that path is a file, not a folder; choose another folder with --out"
-        }
-        _ => "check the path or choose another folder with --out",
-    }
-}
-
-/// Turns an io error on `path` into an [`OutputError::Io`].
-pub(crate) fn io_error(action: &'static str, path: &Path) -> impl FnOnce(io::Error) -> OutputError {
-    let path = path.to_path_buf();
-    move |error| OutputError::Io {
-        action,
-        path,
-        error,
-    }
-}
-
-/// Write `bytes` to `path` through `.NAME.tmp` in the same folder, synced, then renamed, so
-/// the file is either complete or absent (an older version stays until the rename).
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
-    let temporary = temporary_path(path);
-    let result = File::create(&temporary)
-        .and_then(|mut file| {
-            file.write_all(bytes)?;
-            file.sync_all()
-        })
-        .and_then(|()| fs::rename(&temporary, path))
-        .map_err(io_error("write", path));
-    if result.is_err() {
-        let _ = fs::remove_file(&temporary);
-    }
-    result
-}
-
-/// `dir/NAME` -> `dir/.NAME.tmp`.
-fn temporary_path(path: &Path) -> PathBuf {
-    let name = path.file_name().unwrap_or_default().to_string_lossy();
-    path.with_file_name(format!(".{name}.tmp"))
-}
 
 /// A run's output folder, prepared by [`OutputFolder::prepare`].
 #[derive(Debug, Clone)]
@@ -124,14 +39,14 @@ impl OutputFolder {
             }
             _ => {}
         }
-        let video = dir.join(VIDEO_FILE);
         for file in [
-            crate::video::temporary_path(&video),
-            video,
-            dir.join(PVD_FILE),
-            dir.join(WheelRow::FILE_NAME),
-            dir.join(StatsRow::FILE_NAME),
+            VIDEO_TEMPORARY_FILE,
+            VIDEO_FILE,
+            PVD_FILE,
+            WHEEL_LOG,
+            STATS_LOG,
         ] {
+            let file = dir.join(file);
             remove_file_if_present(&file)?;
         }
         fs::create_dir_all(&frames_dir).map_err(io_error("create", &frames_dir))?;
@@ -159,7 +74,7 @@ impl OutputFolder {
 
     /// `frames/frame_00042.png`; more digits past 99999.
     pub fn frame_path(&self, index: u32) -> PathBuf {
-        self.frames_dir().join(format!("frame_{index:05}.png"))
+        self.frames_dir().join(frame_file(index))
     }
 
     pub fn video_path(&self) -> PathBuf {
@@ -236,6 +151,7 @@ fn remove_file_if_present(path: &Path) -> Result<(), OutputError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::output::names::FRAME_PATTERN;
     use crate::output::scratch::Scratch;
     use crate::scenario::{Particles, Tank, WaterBlock, WheelShape, WheelSpec};
 

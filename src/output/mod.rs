@@ -1,13 +1,20 @@
-//! The run's output folder: frames, CSV logs, VTK particle snapshots and the scenario copy.
+//! Every file a run writes: the output folder, frames (PNG), CSV logs, VTK particle
+//! snapshots, the scenario copy and the video.
 //!
 //! Every whole file is written through [`write_atomic`], so a file on disk is complete or
 //! absent; the CSV logs grow by one complete row per frame.
 
 pub mod csv;
+mod file;
 pub mod folder;
+pub mod names;
+pub mod png;
+pub mod video;
 pub mod vtk;
 
-pub use folder::{write_atomic, OutputError, OutputFolder};
+pub use file::{write_atomic, OutputError};
+pub use folder::OutputFolder;
+pub use png::{PngError, PngWriter};
 
 /// A scratch folder for tests, removed when dropped.
 #[cfg(test)]

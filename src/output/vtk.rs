@@ -1,16 +1,12 @@
 //! Particle snapshots for ParaView: one VTK XML UnstructuredGrid (`.vtu`, ASCII) per
 //! exported frame, and the `particles.pvd` collection that orders them in time.
 
-use super::folder::{io_error, write_atomic, OutputError};
+use super::file::{io_error, write_atomic, OutputError};
+use super::names::{particles_file, PARTICLES_DIR, PVD_FILE};
 use crate::particle::Kind;
 use std::fmt::{Display, Write};
 use std::fs;
 use std::path::{Path, PathBuf};
-
-/// Sub-folder holding the `.vtu` snapshots.
-pub const PARTICLES_DIR: &str = "particles";
-/// The time series of all snapshots, next to `particles/`.
-pub const PVD_FILE: &str = "particles.pvd";
 
 /// All particles at one instant, indexed alike.
 #[derive(Debug, Clone, Copy)]
@@ -162,7 +158,7 @@ impl PvdSeries {
     ) -> Result<PvdSeries, OutputError> {
         let mut series = PvdSeries::create(root)?;
         for (frame, time) in frames {
-            let file = format!("{PARTICLES_DIR}/particles_{frame:05}.vtu");
+            let file = particles_file(frame);
             if root.join(&file).is_file() {
                 series.datasets.push((time, file));
             }
@@ -173,7 +169,7 @@ impl PvdSeries {
     /// Write frame `frame`'s snapshot as `particles/particles_NNNNN.vtu`, then rewrite
     /// `particles.pvd` to list it; returns the `.vtu`'s path.
     pub fn write(&mut self, frame: u32, snapshot: &Snapshot) -> Result<PathBuf, OutputError> {
-        let file = format!("{PARTICLES_DIR}/particles_{frame:05}.vtu");
+        let file = particles_file(frame);
         let path = self.root.join(&file);
         write_vtu(&path, snapshot)?;
         self.datasets.push((snapshot.time, file));

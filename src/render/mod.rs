@@ -5,12 +5,9 @@
 
 mod camera;
 mod outline;
-mod png_writer;
 mod readback;
 mod sprites;
 mod targets;
-
-pub use png_writer::{PngError, PngWriter};
 
 use crate::scenario::{ColourBy, Render};
 use camera::Bounds;

@@ -6,7 +6,7 @@ use super::chart;
 use super::grid::{grid, Case, Point};
 use crate::gpu::Gpu;
 use crate::scenario::{load, DensityWeight, Scenario};
-use crate::validation::{dam_break, hydrostatic, wheel, Cost, Overrides};
+use crate::studies::validation::{dam_break, hydrostatic, wheel, Cost, Overrides};
 use anyhow::{anyhow, Context};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};

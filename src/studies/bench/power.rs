@@ -6,7 +6,7 @@ use super::chart::{save_chart, Area};
 use crate::gpu::Gpu;
 use crate::physics::hydraulic_power;
 use crate::scenario::{self, InitialState};
-use crate::stability::run::run;
+use crate::studies::stability::run::run;
 use anyhow::{anyhow, bail, Context};
 use glam::DVec3;
 use plotters::prelude::*;

@@ -2,7 +2,7 @@
 //! the method's settings that trade run time for error (`reduced` for a CPU-only machine in
 //! minutes, `full` for a real GPU).
 
-use crate::validation::{dam_break, set};
+use crate::studies::validation::{dam_break, set};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Case {

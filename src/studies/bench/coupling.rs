@@ -3,8 +3,8 @@
 
 use super::chart::{save_chart, Area};
 use crate::gpu::Gpu;
-use crate::stability::run::run;
-use crate::stability::{scene, WHEEL_PATTERNS};
+use crate::studies::stability::run::run;
+use crate::studies::stability::{scene, WHEEL_PATTERNS};
 use anyhow::Context;
 use plotters::prelude::*;
 use std::ops::ControlFlow;

@@ -170,8 +170,8 @@ fn draw_panels(records: &[Record], root: &Area) -> Result<(), Box<dyn std::error
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::bench::grid::{Point, DEFAULTS};
-    use crate::validation::Cost;
+    use crate::studies::bench::grid::{Point, DEFAULTS};
+    use crate::studies::validation::Cost;
 
     #[test]
     fn a_chart_of_every_case_is_written_with_the_bundled_font() {

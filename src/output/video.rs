@@ -1,6 +1,6 @@
 //! Assembling the rendered frames into an H.264 MP4 with ffmpeg.
 
-use crate::output::folder::FRAME_PATTERN;
+use super::names::FRAME_PATTERN;
 use std::fs;
 use std::io;
 use std::path::{Path, PathBuf};
