@@ -1,7 +1,9 @@
-//! The per-frame logs `wheel.csv` and `stats.csv`: one row per frame, each on disk as soon
-//! as it is appended, so a crash loses at most the row being written.
+//! CSV, written and read in one place: the per-frame logs `wheel.csv` and `stats.csv` (one
+//! row per frame, each on disk as soon as it is appended, so a crash loses at most the row
+//! being written), the studies' whole tables, and the reader of both.
 
 use super::file::{io_error, write_atomic, OutputError};
+use super::names::{STATS_LOG, WHEEL_LOG};
 use std::fs::{File, OpenOptions};
 use std::io::Write;
 use std::marker::PhantomData;
@@ -36,7 +38,7 @@ pub struct WheelRow {
 }
 
 impl Row for WheelRow {
-    const FILE_NAME: &'static str = "wheel.csv";
+    const FILE_NAME: &'static str = WHEEL_LOG;
     const HEADER: &'static str = "time_s,angle_rad,omega_rad_s,torque_n_m,torque_impact_n_m,\
         torque_pressure_n_m,torque_friction_n_m,torque_load_n_m,shaft_power_w,inflow_power_w";
 
@@ -81,7 +83,7 @@ pub struct StatsRow {
 }
 
 impl Row for StatsRow {
-    const FILE_NAME: &'static str = "stats.csv";
+    const FILE_NAME: &'static str = STATS_LOG;
     const HEADER: &'static str = "frame,time_s,steps,dt_s,max_speed_m_s,fluid_particles,\
         mean_density_ratio,escaped_particles,max_density_ratio,wheel_angle_rad,\
         emitted_particles,drained_particles";
@@ -106,7 +108,7 @@ impl Row for StatsRow {
 
 /// A number that reads back to the same f64: plain decimals for everyday magnitudes,
 /// exponent notation (`1.5e-9`) for tiny and huge ones.
-fn number(value: f64) -> String {
+pub fn number(value: f64) -> String {
     let magnitude = value.abs();
     if magnitude == 0.0 || !magnitude.is_finite() || (1e-4..1e15).contains(&magnitude) {
         format!("{value}")
@@ -115,11 +117,82 @@ fn number(value: f64) -> String {
     }
 }
 
+/// A text field, quoted when it holds a comma or a quote (RFC 4180).
+pub fn text(value: &str) -> String {
+    if value.contains([',', '"', '\n']) {
+        format!("\"{}\"", value.replace('"', "\"\""))
+    } else {
+        value.to_string()
+    }
+}
+
+/// Write a whole table at once: the header, then one line per row (the file is complete or
+/// absent). Every CSV of a study goes through here or through [`CsvWriter`].
+pub fn write_table(
+    path: &Path,
+    header: &str,
+    rows: impl IntoIterator<Item = Vec<String>>,
+) -> Result<(), OutputError> {
+    let mut out = format!("{header}\n");
+    for row in rows {
+        out.push_str(&row.join(","));
+        out.push('\n');
+    }
+    write_atomic(path, out.as_bytes())
+}
+
+/// A CSV file that grows by one complete row per write, so that a crash loses at most the
+/// row being written.
+#[derive(Debug)]
+pub struct CsvWriter {
+    path: PathBuf,
+    file: File,
+}
+
+impl CsvWriter {
+    /// Start `path` with just its header, replacing an older file.
+    pub fn create(path: &Path, header: &str) -> Result<CsvWriter, OutputError> {
+        write_atomic(path, format!("{header}\n").as_bytes())?;
+        CsvWriter::append_to(path)
+    }
+
+    /// Continue the file of an interrupted run: keep the header and its first `rows` rows,
+    /// drop the rest (rows the resumed run writes again).
+    pub fn resume(path: &Path, rows: usize) -> Result<CsvWriter, OutputError> {
+        let text = std::fs::read_to_string(path).map_err(io_error("read", path))?;
+        let kept: Vec<&str> = text.lines().take(1 + rows).collect();
+        write_atomic(path, format!("{}\n", kept.join("\n")).as_bytes())?;
+        CsvWriter::append_to(path)
+    }
+
+    fn append_to(path: &Path) -> Result<CsvWriter, OutputError> {
+        let file = OpenOptions::new()
+            .append(true)
+            .open(path)
+            .map_err(io_error("open", path))?;
+        Ok(CsvWriter {
+            path: path.to_path_buf(),
+            file,
+        })
+    }
+
+    /// Append one row with a single unbuffered write.
+    pub fn append(&mut self, fields: &[String]) -> Result<(), OutputError> {
+        let line = format!("{}\n", fields.join(","));
+        self.file
+            .write_all(line.as_bytes())
+            .map_err(io_error("write", &self.path))
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+}
+
 /// An open log that rows of type `R` are appended to.
 #[derive(Debug)]
 pub struct CsvLog<R> {
-    path: PathBuf,
-    file: File,
+    writer: CsvWriter,
     row: PhantomData<R>,
 }
 
@@ -129,43 +202,140 @@ pub type StatsLog = CsvLog<StatsRow>;
 impl<R: Row> CsvLog<R> {
     /// Start the log `dir/R::FILE_NAME` with just its header, replacing an older one.
     pub fn create(dir: &Path) -> Result<CsvLog<R>, OutputError> {
-        let path = dir.join(R::FILE_NAME);
-        write_atomic(&path, format!("{}\n", R::HEADER).as_bytes())?;
-        CsvLog::append_to(path)
-    }
-
-    /// Continue the log of an interrupted run: keep the header and its first `rows` rows,
-    /// drop the rest (rows the resumed run writes again).
-    pub fn resume(dir: &Path, rows: usize) -> Result<CsvLog<R>, OutputError> {
-        let path = dir.join(R::FILE_NAME);
-        let text = std::fs::read_to_string(&path).map_err(io_error("read", &path))?;
-        let kept: Vec<&str> = text.lines().take(1 + rows).collect();
-        write_atomic(&path, format!("{}\n", kept.join("\n")).as_bytes())?;
-        CsvLog::append_to(path)
-    }
-
-    fn append_to(path: PathBuf) -> Result<CsvLog<R>, OutputError> {
-        let file = OpenOptions::new()
-            .append(true)
-            .open(&path)
-            .map_err(io_error("open", &path))?;
+        let writer = CsvWriter::create(&dir.join(R::FILE_NAME), R::HEADER)?;
         Ok(CsvLog {
-            path,
-            file,
+            writer,
             row: PhantomData,
         })
     }
 
-    /// Append one row with a single unbuffered write.
+    /// Continue the log of an interrupted run after its first `rows` rows.
+    pub fn resume(dir: &Path, rows: usize) -> Result<CsvLog<R>, OutputError> {
+        let writer = CsvWriter::resume(&dir.join(R::FILE_NAME), rows)?;
+        Ok(CsvLog {
+            writer,
+            row: PhantomData,
+        })
+    }
+
     pub fn append(&mut self, row: &R) -> Result<(), OutputError> {
-        let line = format!("{}\n", row.fields().join(","));
-        self.file
-            .write_all(line.as_bytes())
-            .map_err(io_error("write", &self.path))
+        self.writer.append(&row.fields())
     }
 
     pub fn path(&self) -> &Path {
-        &self.path
+        self.writer.path()
+    }
+}
+
+/// Why a CSV file could not be read as a table.
+#[derive(Debug, thiserror::Error)]
+pub enum CsvError {
+    #[error("cannot read {}: {error}", .path.display())]
+    Read {
+        path: PathBuf,
+        error: std::io::Error,
+    },
+    #[error("{} is empty: it has no header line", .path.display())]
+    Empty { path: PathBuf },
+    #[error("{} has no column `{column}` (its header is: {header})", .path.display())]
+    NoColumn {
+        path: PathBuf,
+        column: String,
+        header: String,
+    },
+    #[error("{}, line {line}: {problem}", .path.display())]
+    Field {
+        path: PathBuf,
+        line: usize,
+        problem: String,
+    },
+}
+
+/// A CSV file read back whole: every study that reads a CSV (its own, or a run's logs) goes
+/// through here. Fields are split at commas outside double quotes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CsvTable {
+    path: PathBuf,
+    pub header: Vec<String>,
+    pub rows: Vec<Vec<String>>,
+}
+
+fn split_fields(line: &str) -> Vec<String> {
+    let mut fields = vec![String::new()];
+    let mut quoted = false;
+    let mut chars = line.chars().peekable();
+    while let Some(c) = chars.next() {
+        match c {
+            '"' if quoted && chars.peek() == Some(&'"') => {
+                chars.next();
+                fields.last_mut().expect("one field").push('"');
+            }
+            '"' => quoted = !quoted,
+            ',' if !quoted => fields.push(String::new()),
+            _ => fields.last_mut().expect("one field").push(c),
+        }
+    }
+    fields
+}
+
+impl CsvTable {
+    pub fn read(path: &Path) -> Result<CsvTable, CsvError> {
+        let text = std::fs::read_to_string(path).map_err(|error| CsvError::Read {
+            path: path.to_path_buf(),
+            error,
+        })?;
+        CsvTable::parse(path, &text)
+    }
+
+    /// The table in `text`, read as if from `path` (for messages).
+    pub fn parse(path: &Path, text: &str) -> Result<CsvTable, CsvError> {
+        let mut lines = text.lines().filter(|l| !l.trim().is_empty());
+        let header = split_fields(lines.next().ok_or_else(|| CsvError::Empty {
+            path: path.to_path_buf(),
+        })?);
+        let rows: Vec<Vec<String>> = lines.map(split_fields).collect();
+        for (k, row) in rows.iter().enumerate() {
+            if row.len() != header.len() {
+                return Err(CsvError::Field {
+                    path: path.to_path_buf(),
+                    line: k + 2,
+                    problem: format!("{} fields under a header of {}", row.len(), header.len()),
+                });
+            }
+        }
+        Ok(CsvTable {
+            path: path.to_path_buf(),
+            header,
+            rows,
+        })
+    }
+
+    /// The index of a column by its header name.
+    pub fn column(&self, name: &str) -> Result<usize, CsvError> {
+        self.header
+            .iter()
+            .position(|h| h == name)
+            .ok_or_else(|| CsvError::NoColumn {
+                path: self.path.clone(),
+                column: name.to_string(),
+                header: self.header.join(","),
+            })
+    }
+
+    /// A column's values as numbers.
+    pub fn numbers(&self, name: &str) -> Result<Vec<f64>, CsvError> {
+        let column = self.column(name)?;
+        self.rows
+            .iter()
+            .enumerate()
+            .map(|(k, row)| {
+                row[column].trim().parse().map_err(|_| CsvError::Field {
+                    path: self.path.clone(),
+                    line: k + 2,
+                    problem: format!("`{}` in column {name} is not a number", row[column]),
+                })
+            })
+            .collect()
     }
 }
 
@@ -279,6 +449,37 @@ mod tests {
             parse(&lines[1]),
             [12.0, 0.2, 7.0, 4.0e-4, 1.25, 40_000.0, 0.98, 3.0, 1.07, -0.5, 960.0, 12.0]
         );
+    }
+
+    #[test]
+    fn tables_read_back_by_column_with_quoted_text() {
+        let scratch = Scratch::new("table");
+        let path = scratch.path().join("t.csv");
+        let rows = vec![
+            vec![text("dam-break@a=1,b=2"), number(0.1), number(-2.5e-9)],
+            vec![text("say \"hi\""), number(3.0), number(1e20)],
+        ];
+        write_table(&path, "case,x,y", rows).unwrap();
+        let table = CsvTable::read(&path).unwrap();
+        assert_eq!(table.header, ["case", "x", "y"]);
+        assert_eq!(table.rows[0][0], "dam-break@a=1,b=2");
+        assert_eq!(table.rows[1][0], "say \"hi\"");
+        assert_eq!(table.numbers("x").unwrap(), [0.1, 3.0]);
+        assert_eq!(table.numbers("y").unwrap(), [-2.5e-9, 1e20]);
+        let missing = table.column("z").unwrap_err().to_string();
+        assert!(
+            missing.contains("no column `z`") && missing.contains("case,x,y"),
+            "{missing}"
+        );
+        let bad = CsvTable::parse(&path, "a,b\n1,2\n3\n")
+            .unwrap_err()
+            .to_string();
+        assert!(bad.contains("line 3") && bad.contains("1 fields"), "{bad}");
+        let nan = CsvTable::parse(&path, "a\nx\n")
+            .unwrap()
+            .numbers("a")
+            .unwrap_err();
+        assert!(nan.to_string().contains("line 2"), "{nan}");
     }
 
     #[test]
