@@ -90,7 +90,7 @@ fn main() -> anyhow::Result<()> {
                 println!("  observed order {:?}", c.observed_order);
             }
             "precision" => {
-                for d in precision::run(&gpu, 300, 25, &[])? {
+                for d in precision::run(&gpu, 30, &[])? {
                     println!(
                         "step {:3}: positions {:.2e} l0 RMS, {:.2e} l0 max; pressure {:.2e} Pa RMS \
                          ({:.1e} of rho g h); wheel angle {:+.2e} rad, omega {:+.2e} rad/s",

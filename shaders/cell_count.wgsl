@@ -1,11 +1,11 @@
 // Neighbour grid, part 1 of the counting sort: each moving particle's cell, and how many
 // particles each cell holds. Inactive particles go to the tail cell `cell_count`.
 
-@group(0) @binding(2) var<storage, read> position: array<vec4<f32>>;
-@group(0) @binding(3) var<storage, read_write> cell_counts: array<atomic<u32>>;
-@group(0) @binding(4) var<storage, read_write> particle_cell: array<u32>;
+@group(1) @binding(0) var<storage, read> position: array<vec4<f32>>;
+@group(1) @binding(1) var<storage, read_write> cell_counts: array<atomic<u32>>;
+@group(1) @binding(2) var<storage, read_write> particle_cell: array<u32>;
 
-@compute @workgroup_size(128)
+@compute @workgroup_size(PARTICLE_WORKGROUP)
 fn count_cells(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
     if i >= scene.dynamic_count {

@@ -1,16 +1,16 @@
 // Neighbour grid, part 3: each moving particle takes a slot in its cell. The order inside a
 // cell depends on atomic timing here; cell_sort makes it deterministic.
 
-@group(0) @binding(2) var<storage, read> particle_cell: array<u32>;
-@group(0) @binding(3) var<storage, read_write> cell_fill: array<atomic<u32>>;
-@group(0) @binding(4) var<storage, read_write> sorted_index: array<u32>;
+@group(1) @binding(0) var<storage, read> particle_cell: array<u32>;
+@group(1) @binding(1) var<storage, read_write> cell_counts: array<atomic<u32>>;
+@group(1) @binding(2) var<storage, read_write> sorted_index: array<u32>;
 
-@compute @workgroup_size(128)
+@compute @workgroup_size(PARTICLE_WORKGROUP)
 fn scatter(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
     if i >= scene.dynamic_count {
         return;
     }
     let cell = particle_cell[i];
-    sorted_index[cell_start[cell] + atomicAdd(&cell_fill[cell], 1u)] = i;
+    sorted_index[cell_start[cell] + atomicAdd(&cell_counts[cell], 1u)] = i;
 }

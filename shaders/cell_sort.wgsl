@@ -1,10 +1,10 @@
 // Neighbour grid, part 4: sort each cell's slots by the particles' previous index, so the
 // whole counting sort is stable and a run is bit-identical every time. Zeroes the fill counts.
 
-@group(0) @binding(2) var<storage, read_write> sorted_index: array<u32>;
-@group(0) @binding(3) var<storage, read_write> cell_fill: array<u32>;
+@group(1) @binding(0) var<storage, read_write> sorted_index: array<u32>;
+@group(1) @binding(1) var<storage, read_write> cell_counts: array<u32>;
 
-@compute @workgroup_size(128)
+@compute @workgroup_size(PARTICLE_WORKGROUP)
 fn sort_cells(@builtin(global_invocation_id) gid: vec3<u32>) {
     let cell = gid.x;
     if cell > scene.cell_count {
@@ -24,5 +24,5 @@ fn sort_cells(@builtin(global_invocation_id) gid: vec3<u32>) {
         }
         sorted_index[slot] = index;
     }
-    cell_fill[cell] = 0u;
+    cell_counts[cell] = 0u;
 }

@@ -3,12 +3,12 @@
 // the old velocities and applied at once (into the scratch buffer). A wheel particle keeps
 // the angular impulse about the axle of what the fluid gave it, for step 4 (eq. 12).
 
-@group(0) @binding(2) var<storage, read> position: array<vec4<f32>>;
-@group(0) @binding(3) var<storage, read> velocity: array<vec4<f32>>;
-@group(0) @binding(4) var<storage, read> id: array<u32>;
-@group(0) @binding(5) var<storage, read> wall_position: array<vec4<f32>>;
-@group(0) @binding(6) var<storage, read_write> scratch: array<vec4<f32>>;
-@group(0) @binding(7) var<storage, read_write> wheel_torque: array<f32>;
+@group(1) @binding(0) var<storage, read> position: array<vec4<f32>>;
+@group(1) @binding(1) var<storage, read> velocity: array<vec4<f32>>;
+@group(1) @binding(2) var<storage, read_write> scratch: array<vec4<f32>>;
+@group(1) @binding(3) var<storage, read_write> wheel_torque: array<f32>;
+@group(1) @binding(4) var<storage, read> id: array<u32>;
+@group(1) @binding(5) var<storage, read> wall_position: array<vec4<f32>>;
 
 fn collision_impulse(ri: vec3<f32>, ui: vec3<f32>, mi: f32, rj: vec3<f32>, uj: vec3<f32>, mj: f32) -> vec3<f32> {
     let x = rj - ri;
@@ -31,7 +31,7 @@ fn mass_of(kind: u32) -> f32 {
     return scene.fluid_mass;
 }
 
-@compute @workgroup_size(128)
+@compute @workgroup_size(PARTICLE_WORKGROUP)
 fn collide(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
     if i >= scene.dynamic_count {

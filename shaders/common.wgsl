@@ -75,18 +75,14 @@ struct WheelState {
 }
 
 // Per fluid particle, the neighbours within re_gradient that step 5 lists for step 6: a
-// count, then the indices, walls flagged by WALL_BIT (`NEIGHBOUR_SLOTS` in buffers.rs).
-const NEIGHBOUR_SLOTS: u32 = 48u;
+// count, then the indices (NEIGHBOUR_SLOTS in all, generated), walls flagged by WALL_BIT.
 const WALL_BIT: u32 = 0x80000000u;
-
-const FLUID: u32 = 0u;
-const WALL: u32 = 1u;
-const WHEEL: u32 = 2u;
-const INACTIVE: u32 = 3u;
 
 // Number density weight: eq. 3 (re/r + r/re - 2) when true, re/r - 1 otherwise.
 override SMOOTH_WEIGHT: bool = true;
 
+// Group 0: what every pass reads and none writes (kept small: all bindings of a pipeline
+// count against wgpu's default limit of 8 storage buffers). Each pass's own are group 1.
 @group(0) @binding(0) var<uniform> scene: Scene;
 // Start index of each cell: [0, cell_count] for the moving particles, then the same for walls.
 @group(0) @binding(1) var<storage, read> cell_start: array<u32>;

@@ -20,17 +20,17 @@ struct FrameStats {
     escaped: u32,
 }
 
-@group(0) @binding(2) var<storage, read> position: array<vec4<f32>>;
-@group(0) @binding(3) var<storage, read> velocity: array<vec4<f32>>;
-@group(0) @binding(4) var<storage, read> number_density: array<f32>;
-@group(0) @binding(5) var<storage, read_write> wheel_state: WheelState;
-@group(0) @binding(6) var<storage, read_write> stats: FrameStats;
-@group(0) @binding(7) var<storage, read_write> flow: Flow;
+@group(1) @binding(0) var<storage, read> position: array<vec4<f32>>;
+@group(1) @binding(1) var<storage, read> velocity: array<vec4<f32>>;
+@group(1) @binding(2) var<storage, read> number_density: array<f32>;
+@group(1) @binding(3) var<storage, read_write> wheel_state: WheelState;
+@group(1) @binding(4) var<storage, read_write> stats: FrameStats;
+@group(1) @binding(5) var<storage, read_write> flow: Flow;
 
-var<workgroup> max_speed: array<f32, 256>;
-var<workgroup> ratio_sum: array<f32, 256>;
-var<workgroup> max_ratio: array<f32, 256>;
-var<workgroup> counts: array<vec3<u32>, 256>;
+var<workgroup> max_speed: array<f32, REDUCTION_WORKGROUP>;
+var<workgroup> ratio_sum: array<f32, REDUCTION_WORKGROUP>;
+var<workgroup> max_ratio: array<f32, REDUCTION_WORKGROUP>;
+var<workgroup> counts: array<vec3<u32>, REDUCTION_WORKGROUP>;
 
 // NaN or infinity in any component (exponent all ones), immune to fast-math folding.
 fn non_finite(v: vec3<f32>) -> bool {
@@ -38,13 +38,13 @@ fn non_finite(v: vec3<f32>) -> bool {
     return any(exponent == vec3<u32>(0x7f800000u));
 }
 
-@compute @workgroup_size(256)
+@compute @workgroup_size(REDUCTION_WORKGROUP)
 fn frame_stats(@builtin(local_invocation_id) lid: vec3<u32>) {
     var speed = 0.0;
     var sum = 0.0;
     var ratio = 0.0;
     var count = vec3<u32>(0u); // fluid, inactive, non-finite
-    for (var i = lid.x; i < scene.dynamic_count; i += 256u) {
+    for (var i = lid.x; i < scene.dynamic_count; i += REDUCTION_WORKGROUP) {
         let p = position[i];
         let kind = kind_of(p);
         let u = velocity[i].xyz;
@@ -70,7 +70,7 @@ fn frame_stats(@builtin(local_invocation_id) lid: vec3<u32>) {
     max_ratio[lid.x] = ratio;
     counts[lid.x] = count;
     workgroupBarrier();
-    for (var half = 128u; half > 0u; half /= 2u) {
+    for (var half = REDUCTION_WORKGROUP / 2u; half > 0u; half /= 2u) {
         if lid.x < half {
             max_speed[lid.x] = max(max_speed[lid.x], max_speed[lid.x + half]);
             ratio_sum[lid.x] += ratio_sum[lid.x + half];

@@ -5,12 +5,12 @@
 // The layer sits `emission.x` along the velocity: where it would be had it left on time,
 // so that the layers stay l0 apart and never overlap.
 
-@group(0) @binding(2) var<storage, read_write> position: array<vec4<f32>>;
-@group(0) @binding(3) var<storage, read_write> velocity: array<vec4<f32>>;
-@group(0) @binding(4) var<storage, read> emission: vec4<f32>;
-@group(0) @binding(5) var<storage, read_write> flow: Flow;
+@group(1) @binding(0) var<storage, read_write> position: array<vec4<f32>>;
+@group(1) @binding(1) var<storage, read_write> velocity: array<vec4<f32>>;
+@group(1) @binding(2) var<storage, read> emission: vec4<f32>;
+@group(1) @binding(3) var<storage, read_write> flow: Flow;
 
-@compute @workgroup_size(128)
+@compute @workgroup_size(PARTICLE_WORKGROUP)
 fn emit(@builtin(global_invocation_id) gid: vec3<u32>) {
     let k = gid.x;
     if k >= scene.inflow_layer || k >= scene.dynamic_count {

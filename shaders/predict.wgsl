@@ -5,13 +5,13 @@
 
 override VISCOSITY: bool = false;
 
-@group(0) @binding(2) var<storage, read_write> position: array<vec4<f32>>;
-@group(0) @binding(3) var<storage, read_write> velocity: array<vec4<f32>>;
+@group(1) @binding(0) var<storage, read_write> position: array<vec4<f32>>;
+@group(1) @binding(1) var<storage, read_write> velocity: array<vec4<f32>>;
 // The viscosity pass's Laplacian (first half of the scratch buffer); read only with VISCOSITY.
-@group(0) @binding(4) var<storage, read> laplacian: array<vec4<f32>>;
-@group(0) @binding(5) var<storage, read_write> flow: Flow;
+@group(1) @binding(2) var<storage, read> scratch: array<vec4<f32>>;
+@group(1) @binding(3) var<storage, read_write> flow: Flow;
 
-@compute @workgroup_size(128)
+@compute @workgroup_size(PARTICLE_WORKGROUP)
 fn predict(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
     if i >= scene.dynamic_count {
@@ -23,7 +23,7 @@ fn predict(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
     var acceleration = scene.gravity;
     if VISCOSITY {
-        acceleration += scene.viscosity * laplacian[i].xyz;
+        acceleration += scene.viscosity * scratch[i].xyz;
     }
     let u = velocity[i].xyz + scene.dt * acceleration;
     let r = p.xyz + scene.dt * u;

@@ -8,13 +8,13 @@
 // While summing, each fluid particle also lists its neighbours within the gradient's radius
 // for step 6 (`neighbours`: a count, then the indices; walls flagged by WALL_BIT).
 
-@group(0) @binding(2) var<storage, read> position: array<vec4<f32>>;
-@group(0) @binding(3) var<storage, read_write> velocity: array<vec4<f32>>;
-@group(0) @binding(4) var<storage, read_write> number_density: array<f32>;
-@group(0) @binding(5) var<storage, read> wall_position: array<vec4<f32>>;
-@group(0) @binding(6) var<storage, read_write> wall_state: array<vec2<f32>>;
-@group(0) @binding(7) var<storage, read_write> wall_near_fluid: array<atomic<u32>>;
-@group(0) @binding(8) var<storage, read_write> neighbours: array<u32>;
+@group(1) @binding(0) var<storage, read> position: array<vec4<f32>>;
+@group(1) @binding(1) var<storage, read_write> velocity: array<vec4<f32>>;
+@group(1) @binding(2) var<storage, read_write> number_density: array<f32>;
+@group(1) @binding(3) var<storage, read_write> wall_state: array<vec2<f32>>;
+@group(1) @binding(4) var<storage, read_write> wall_near_fluid: array<atomic<u32>>;
+@group(1) @binding(5) var<storage, read_write> neighbours: array<u32>;
+@group(1) @binding(6) var<storage, read> wall_position: array<vec4<f32>>;
 
 fn pressure_of(n: f32) -> f32 {
     let c2 = scene.sound_speed * scene.sound_speed;
@@ -43,7 +43,7 @@ fn moving_density(r: vec3<f32>) -> f32 {
     return n;
 }
 
-@compute @workgroup_size(128)
+@compute @workgroup_size(PARTICLE_WORKGROUP)
 fn moving_pressure(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
     if i >= scene.dynamic_count {
@@ -104,7 +104,7 @@ fn moving_pressure(@builtin(global_invocation_id) gid: vec3<u32>) {
     velocity[i].w = pressure_of(n);
 }
 
-@compute @workgroup_size(128)
+@compute @workgroup_size(PARTICLE_WORKGROUP)
 fn wall_pressures(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
     if i >= scene.wall_count {
@@ -120,7 +120,7 @@ fn wall_pressures(@builtin(global_invocation_id) gid: vec3<u32>) {
 }
 
 // Once, at start-up: the walls' own part of their number density.
-@compute @workgroup_size(128)
+@compute @workgroup_size(PARTICLE_WORKGROUP)
 fn wall_base_density(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
     if i >= scene.wall_count {

@@ -5,12 +5,12 @@
 // the grid when the list overflowed. Written into the scratch buffer, since neighbours still
 // read the old positions.
 
-@group(0) @binding(2) var<storage, read> position: array<vec4<f32>>;
-@group(0) @binding(3) var<storage, read> velocity: array<vec4<f32>>;
-@group(0) @binding(4) var<storage, read> wall_position: array<vec4<f32>>;
-@group(0) @binding(5) var<storage, read> wall_state: array<vec2<f32>>;
-@group(0) @binding(6) var<storage, read> neighbours: array<u32>;
-@group(0) @binding(7) var<storage, read_write> scratch: array<vec4<f32>>;
+@group(1) @binding(0) var<storage, read> position: array<vec4<f32>>;
+@group(1) @binding(1) var<storage, read> velocity: array<vec4<f32>>;
+@group(1) @binding(2) var<storage, read> wall_state: array<vec2<f32>>;
+@group(1) @binding(3) var<storage, read> neighbours: array<u32>;
+@group(1) @binding(4) var<storage, read_write> scratch: array<vec4<f32>>;
+@group(1) @binding(5) var<storage, read> wall_position: array<vec4<f32>>;
 
 // sum P_j x w / r^2, sum x w / r^2 and min P_j, so that sum (P_j - Pmin) x w / r^2 needs
 // one pass over the neighbours.
@@ -30,7 +30,7 @@ fn add_neighbour(sums: ptr<function, GradientSums>, x: vec3<f32>, pressure: f32)
     }
 }
 
-@compute @workgroup_size(128)
+@compute @workgroup_size(PARTICLE_WORKGROUP)
 fn correct(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
     if i >= scene.dynamic_count {

@@ -1,14 +1,14 @@
 // Neighbour grid, part 5: gather the particle arrays into cell order (into the scratch
 // buffer: positions then velocities; the stepper copies them back).
 
-@group(0) @binding(2) var<storage, read> sorted_index: array<u32>;
-@group(0) @binding(3) var<storage, read> position: array<vec4<f32>>;
-@group(0) @binding(4) var<storage, read> velocity: array<vec4<f32>>;
-@group(0) @binding(5) var<storage, read> id: array<u32>;
-@group(0) @binding(6) var<storage, read_write> scratch: array<vec4<f32>>;
-@group(0) @binding(7) var<storage, read_write> id_sorted: array<u32>;
+@group(1) @binding(0) var<storage, read> sorted_index: array<u32>;
+@group(1) @binding(1) var<storage, read> position: array<vec4<f32>>;
+@group(1) @binding(2) var<storage, read> velocity: array<vec4<f32>>;
+@group(1) @binding(3) var<storage, read_write> scratch: array<vec4<f32>>;
+@group(1) @binding(4) var<storage, read_write> id_sorted: array<u32>;
+@group(1) @binding(5) var<storage, read> id: array<u32>;
 
-@compute @workgroup_size(128)
+@compute @workgroup_size(PARTICLE_WORKGROUP)
 fn reorder(@builtin(global_invocation_id) gid: vec3<u32>) {
     let k = gid.x;
     if k >= scene.dynamic_count {

@@ -1,12 +1,13 @@
-// Step 1 (only when nu > 0): the Laplacian model of the viscous term,
+// Step 1 (only when nu > 0): the Laplacian model of the viscous term, into the first half
+// of the scratch buffer for step 2,
 // lap u_i = 2d / (lambda0 n0) sum_j (u_j - u_i) w(r_ij), walls at rest.
 
-@group(0) @binding(2) var<storage, read> position: array<vec4<f32>>;
-@group(0) @binding(3) var<storage, read> velocity: array<vec4<f32>>;
-@group(0) @binding(4) var<storage, read> wall_position: array<vec4<f32>>;
-@group(0) @binding(5) var<storage, read_write> laplacian: array<vec4<f32>>;
+@group(1) @binding(0) var<storage, read> position: array<vec4<f32>>;
+@group(1) @binding(1) var<storage, read> velocity: array<vec4<f32>>;
+@group(1) @binding(2) var<storage, read_write> scratch: array<vec4<f32>>;
+@group(1) @binding(3) var<storage, read> wall_position: array<vec4<f32>>;
 
-@compute @workgroup_size(128)
+@compute @workgroup_size(PARTICLE_WORKGROUP)
 fn viscosity(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
     if i >= scene.dynamic_count {
@@ -34,5 +35,5 @@ fn viscosity(@builtin(global_invocation_id) gid: vec3<u32>) {
             }
         }
     }
-    laplacian[i] = vec4<f32>(2.0 * 3.0 / (scene.lambda0 * scene.n0_density) * sum, 0.0);
+    scratch[i] = vec4<f32>(2.0 * 3.0 / (scene.lambda0 * scene.n0_density) * sum, 0.0);
 }

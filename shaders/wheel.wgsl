@@ -7,24 +7,24 @@
 const PI: f32 = 3.14159265358979;
 
 // Per wheel particle: collision torques [0, count), then pressure torques [count, 2 count).
-@group(0) @binding(2) var<storage, read> wheel_torque: array<f32>;
-@group(0) @binding(3) var<storage, read_write> wheel_state: WheelState;
-@group(0) @binding(4) var<storage, read_write> position: array<vec4<f32>>;
-@group(0) @binding(5) var<storage, read_write> velocity: array<vec4<f32>>;
-@group(0) @binding(6) var<storage, read> id: array<u32>;
-@group(0) @binding(7) var<storage, read> wheel_rest: array<vec4<f32>>;
+@group(1) @binding(0) var<storage, read> wheel_torque: array<f32>;
+@group(1) @binding(1) var<storage, read_write> wheel_state: WheelState;
+@group(1) @binding(2) var<storage, read_write> position: array<vec4<f32>>;
+@group(1) @binding(3) var<storage, read_write> velocity: array<vec4<f32>>;
+@group(1) @binding(4) var<storage, read> wheel_rest: array<vec4<f32>>;
+@group(1) @binding(5) var<storage, read> id: array<u32>;
 
-var<workgroup> partial: array<vec2<f32>, 256>;
+var<workgroup> partial: array<vec2<f32>, REDUCTION_WORKGROUP>;
 
-@compute @workgroup_size(256)
+@compute @workgroup_size(REDUCTION_WORKGROUP)
 fn turn(@builtin(local_invocation_id) lid: vec3<u32>) {
     var sum = vec2<f32>(0.0);
-    for (var k = lid.x; k < scene.wheel_count; k += 256u) {
+    for (var k = lid.x; k < scene.wheel_count; k += REDUCTION_WORKGROUP) {
         sum += vec2<f32>(wheel_torque[k], wheel_torque[scene.wheel_count + k]);
     }
     partial[lid.x] = sum;
     workgroupBarrier();
-    for (var half = 128u; half > 0u; half /= 2u) {
+    for (var half = REDUCTION_WORKGROUP / 2u; half > 0u; half /= 2u) {
         if lid.x < half {
             partial[lid.x] += partial[lid.x + half];
         }
@@ -76,7 +76,7 @@ fn rotate(r: vec3<f32>, axis: vec3<f32>, angle: f32) -> vec3<f32> {
     return r * c + cross(axis, r) * s + axis * dot(axis, r) * (1.0 - c);
 }
 
-@compute @workgroup_size(128)
+@compute @workgroup_size(PARTICLE_WORKGROUP)
 fn place(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
     if i >= scene.dynamic_count {

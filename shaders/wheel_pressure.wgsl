@@ -7,13 +7,13 @@
 // the weight of the column above it (docs/WHEEL.md). Its torque about the axle turns the
 // wheel in the next step. Runs after step 5, before step 6.
 
-@group(0) @binding(2) var<storage, read> position: array<vec4<f32>>;
-@group(0) @binding(3) var<storage, read_write> velocity: array<vec4<f32>>;
-@group(0) @binding(4) var<storage, read> id: array<u32>;
+@group(1) @binding(0) var<storage, read> position: array<vec4<f32>>;
+@group(1) @binding(1) var<storage, read_write> velocity: array<vec4<f32>>;
 // Collision torques [0, count), pressure torques [count, 2 count).
-@group(0) @binding(5) var<storage, read_write> wheel_torque: array<f32>;
+@group(1) @binding(2) var<storage, read_write> wheel_torque: array<f32>;
+@group(1) @binding(3) var<storage, read> id: array<u32>;
 
-@compute @workgroup_size(128)
+@compute @workgroup_size(PARTICLE_WORKGROUP)
 fn wheel_pressure(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
     if i >= scene.dynamic_count {

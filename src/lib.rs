@@ -2,7 +2,6 @@
 //! on one wgpu device, rendered off-screen as point sprites.
 
 pub mod gpu;
-pub mod health;
 pub mod output;
 pub mod particle;
 pub mod physics;

@@ -1,7 +1,7 @@
 //! The method's constants and weight functions (seed eqs. 2-4, 8), shared by the GPU passes
 //! and the f64 reference so that both use the same numbers.
 
-use crate::scenario::{DensityWeight, Physics, Time};
+use crate::scenario::{DensityWeight, Physics};
 use glam::DVec3;
 
 /// Space dimension d of eq. 9.
@@ -125,23 +125,6 @@ fn lattice_offsets(radius: f64, spacing: f64) -> Vec<f64> {
     distances
 }
 
-/// The time step of one frame: the largest dt within both Courant limits that divides the
-/// frame interval into a whole number of equal sub-steps. `max_speed` is |u|max at the start
-/// of the frame; speeds may grow by |g| T within the frame, so that is added.
-pub fn frame_substeps(time: &Time, constants: &Constants, max_speed: f64) -> (u32, f64) {
-    let l0 = constants.spacing;
-    let speed = max_speed + constants.gravity.length() * time.frame_interval;
-    let dt_flow = if speed > 0.0 {
-        time.courant_flow * l0 / speed
-    } else {
-        f64::INFINITY
-    };
-    let dt_acoustic = time.courant_acoustic * l0 / constants.sound_speed;
-    let dt_max = dt_flow.min(dt_acoustic);
-    let substeps = (time.frame_interval / dt_max).ceil().max(1.0) as u32;
-    (substeps, time.frame_interval / substeps as f64)
-}
-
 /// Hydraulic power (W) of a mass flow (kg/s) falling through `head` (m) and arriving at
 /// `speed` (m/s): mdot (g H + v^2 / 2).
 pub fn hydraulic_power(mass_flow: f64, head: f64, speed: f64, gravity: f64) -> f64 {
@@ -169,15 +152,5 @@ mod tests {
         assert_eq!(c.pressure(0.5 * c.n0_density), 0.0);
         let p = c.pressure(1.01 * c.n0_density);
         assert!((p - 144.0 * 1000.0 * 0.01).abs() < 1e-9, "{p}");
-    }
-
-    #[test]
-    fn substeps_land_on_the_frame_and_respect_both_limits() {
-        let c = Constants::new(&Physics::default(), 0.01);
-        let time = Time::default();
-        let (n, dt) = frame_substeps(&time, &c, 1.5);
-        assert!((n as f64 * dt - time.frame_interval).abs() < 1e-15);
-        assert!(dt * 12.0 / 0.01 <= time.courant_acoustic + 1e-12);
-        assert!(dt * (1.5 + 9.8 * time.frame_interval) / 0.01 <= time.courant_flow + 1e-12);
     }
 }

@@ -5,12 +5,13 @@
 
 mod common;
 
-use common::{gpu, random_state};
+use common::{gpu, random_scene, random_state};
 use glam::DVec3;
+use mps_wheel::gpu::Gpu;
 use mps_wheel::particle::Kind;
 use mps_wheel::reference::Reference;
-use mps_wheel::scenario::Physics;
-use mps_wheel::sim::{Pass, Simulation, Snapshot};
+use mps_wheel::scenario::{InitialState, Scenario};
+use mps_wheel::sim::{Frame, NoSink, Pass, Simulation, Snapshot, Stepper};
 
 const DT: f64 = 4e-4;
 
@@ -163,22 +164,31 @@ fn viscosity_matches_the_reference() {
     );
 }
 
+/// One frame of `steps` steps of DT through the stepper on a copy of `scenario`.
+fn one_frame(
+    gpu: &Gpu,
+    initial: &InitialState,
+    scenario: &Scenario,
+    steps: u32,
+) -> (Stepper, Frame) {
+    let mut scenario = scenario.clone();
+    // At rest sound limits dt to 0.5 l0 / c = 4.17e-4 s: a frame of n DT takes n steps.
+    scenario.time.frame_interval = steps as f64 * DT;
+    let mut stepper = Stepper::new(gpu, &scenario, initial).unwrap();
+    let frame = stepper.advance(gpu, &mut NoSink).unwrap();
+    assert_eq!(frame.plan.substeps, steps);
+    assert!((frame.plan.dt - DT).abs() < 1e-15, "dt {}", frame.plan.dt);
+    (stepper, frame)
+}
+
 /// Largest and RMS position differences (in l0) after `steps` whole steps on both.
-fn run_both(steps: usize) -> (f64, f64, f64) {
+fn run_both(steps: u32) -> (f64, f64, f64) {
     let gpu = gpu();
-    let (initial, physics): (_, Physics) = random_state(6, true);
-    let mut sim = Simulation::new(&gpu, &initial, &physics).unwrap();
-    let mut reference = Reference::new(&initial, &physics);
-    sim.set_dt(&gpu.queue, DT);
-    let mut encoder = gpu.device.create_command_encoder(&Default::default());
-    for _ in 0..steps {
-        sim.encode_step(&gpu.queue, &mut encoder);
-    }
-    gpu.queue.submit([encoder.finish()]);
-    for _ in 0..steps {
-        reference.step(DT);
-    }
-    let s = sim.snapshot(&gpu);
+    let (initial, scenario) = random_scene(6, true);
+    let mut reference = Reference::new(&initial, &scenario.physics);
+    let (stepper, frame) = one_frame(&gpu, &initial, &scenario, steps);
+    reference.advance(&frame.plan);
+    let s = stepper.sim.snapshot(&gpu);
     let l0 = reference.constants.spacing;
     let moving: Vec<usize> = (0..reference.position.len())
         .filter(|&i| reference.kind[i] != Kind::Wall)
@@ -223,7 +233,7 @@ fn a_short_simulation_tracks_the_reference() {
 #[test]
 fn pressure_coupling_friction_and_load_match_the_reference() {
     let gpu = gpu();
-    let (mut initial, physics) = random_state(7, true);
+    let (mut initial, scenario) = random_scene(7, true);
     let wheel = initial.wheel.as_mut().unwrap();
     wheel.coupling = mps_wheel::scenario::Coupling::ImpulsePressure;
     wheel.friction_torque = 2e-4;
@@ -235,25 +245,19 @@ fn pressure_coupling_friction_and_load_match_the_reference() {
             initial.position[i] = centre + (initial.position[i] - centre) * 0.95;
         }
     }
-    let mut sim = Simulation::new(&gpu, &initial, &physics).unwrap();
-    let mut reference = Reference::new(&initial, &physics);
-    let steps = 10;
-    sim.set_dt(&gpu.queue, DT);
-    let mut encoder = gpu.device.create_command_encoder(&Default::default());
-    for _ in 0..steps {
-        sim.encode_step(&gpu.queue, &mut encoder);
-    }
-    gpu.queue.submit([encoder.finish()]);
+    let mut reference = Reference::new(&initial, &scenario.physics);
+    let (stepper, frame) = one_frame(&gpu, &initial, &scenario, 10);
     let mut pressure = 0.0;
-    for _ in 0..steps {
-        reference.step(DT);
+    for _ in 0..frame.plan.substeps {
+        reference.step(frame.plan.dt);
         pressure += reference.pressure_angular_impulse;
     }
+    let sim = &stepper.sim;
     assert!(
         pressure.abs() > 1e-7,
         "no pressure impulse on the wheel: the test checks nothing"
     );
-    let stats = sim.current_stats(&gpu);
+    let stats = frame.stats;
     let wheel = reference.wheel.as_ref().unwrap();
     // omega ~ 2 rad/s; the impulses are sums of ~100 f32 terms (relative 1e-5).
     assert!(

@@ -8,7 +8,7 @@ use common::{gpu, scenario};
 use mps_wheel::particle::Kind;
 use mps_wheel::run::{run, RunOptions};
 use mps_wheel::scenario::InitialState;
-use mps_wheel::sim::Simulation;
+use mps_wheel::sim::{NoSink, Stepper};
 
 const FEED: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
@@ -35,14 +35,12 @@ fn the_inflow_emits_at_its_rate_without_overlap() {
     let initial = InitialState::build(&s);
     let body = initial.inflow.unwrap();
     assert_eq!(body.layer, 20);
-    let mut sim = Simulation::new(&gpu, &initial, &s.physics).unwrap();
-    let (mut max_speed, mut dt) = (0.0, 0.0);
+    let mut stepper = Stepper::new(&gpu, &s, &initial).unwrap();
+    let mut dt = 0.0;
     for _ in 0..3 {
-        let (stats, _, step) = sim.advance_frame(&gpu, &s.time, max_speed);
-        max_speed = sim.planning_speed(&stats);
-        dt = step;
+        dt = stepper.advance(&gpu, &mut NoSink).unwrap().plan.dt;
     }
-    let stats = sim.current_stats(&gpu);
+    let (sim, stats) = (&stepper.sim, *stepper.stats());
     // A layer is due every l0 / v = 0.01 s from t = 0 and leaves at the first step that
     // starts at or after that: 0.06 s in, the 6 or 7 due by the last step's start.
     let last_start = sim.time - dt;
@@ -82,14 +80,10 @@ fn the_drain_returns_water_to_the_pool_and_every_particle_is_counted() {
     let s = jet(0.01);
     let initial = InitialState::build(&s);
     let pool = initial.count(Kind::Inactive) as u32;
-    let mut sim = Simulation::new(&gpu, &initial, &s.physics).unwrap();
-    let mut max_speed = 0.0;
+    let mut stepper = Stepper::new(&gpu, &s, &initial).unwrap();
     // The jet reaches the drain 0.3 m down after about 0.22 s.
-    for _ in 0..20 {
-        let (stats, _, _) = sim.advance_frame(&gpu, &s.time, max_speed);
-        max_speed = sim.planning_speed(&stats);
-    }
-    let stats = sim.current_stats(&gpu);
+    stepper.run(&gpu, 20, &mut NoSink).unwrap();
+    let stats = *stepper.stats();
     assert!(stats.drained > 0, "nothing drained");
     assert_eq!(stats.escaped, 0);
     assert_eq!(stats.fluid, stats.emitted - stats.drained);

@@ -114,7 +114,6 @@ fn draw_frame(view: &View, dynamic: &[Particle], walls: Option<&[Particle]>) -> 
     let walls = walls.map(Uploaded::new);
     let mut encoder = device.create_command_encoder(&Default::default());
     renderer.encode(
-        device,
         &mut encoder,
         dynamic.buffers(),
         walls.as_ref().map(Uploaded::buffers),

@@ -56,7 +56,7 @@ fn still_tank_carries_its_weight_at_four_centimetre_spacing() {
 #[test]
 fn gpu_f32_follows_the_f64_reference_for_fifty_steps() {
     let gpu = gpu();
-    let checkpoints = precision::run(&gpu, 50, 10, &[]).unwrap();
+    let checkpoints = precision::run(&gpu, 5, &[]).unwrap();
     assert_eq!(checkpoints.len(), 5);
     for d in &checkpoints {
         // Measured at 50 steps: positions 3.5e-6 l0 RMS, 1.5e-5 l0 at most; pressure 3e-5 of

@@ -9,7 +9,7 @@ mod common;
 use common::{gpu, scenario};
 use mps_wheel::particle::Kind;
 use mps_wheel::scenario::{Coupling, InitialState};
-use mps_wheel::sim::Simulation;
+use mps_wheel::sim::{NoSink, Stepper};
 
 /// (measured torque, expected torque) in N m, after settling, for spacing l0.
 pub fn static_torque(l0: f64, thickness: u32, coupling: Coupling) -> (f64, f64) {
@@ -38,19 +38,18 @@ pub fn static_torque(l0: f64, thickness: u32, coupling: Coupling) -> (f64, f64) 
     let fluid: Vec<usize> = (0..initial.position.len())
         .filter(|&i| initial.kind[i] == Kind::Fluid)
         .collect();
-    let mut sim = Simulation::new(&gpu, &initial, &s.physics).unwrap();
-    let mut max_speed = 0.0;
+    let mut stepper = Stepper::new(&gpu, &s, &initial).unwrap();
     let (settle, average) = (20, 8);
     let mut impulse = 0.0;
     for frame in 0..settle + average {
-        let (stats, _, _) = sim.advance_frame(&gpu, &s.time, max_speed);
-        max_speed = stats.max_speed as f64;
+        let stats = stepper.advance(&gpu, &mut NoSink).unwrap().stats;
         assert_eq!(stats.escaped, 0, "water leaked out");
         if frame >= settle {
             impulse += (stats.wheel_impact_impulse + stats.wheel_pressure_impulse) as f64;
         }
     }
     let measured = impulse / (average as f64 * s.time.frame_interval);
+    let sim = &stepper.sim;
     let snapshot = sim.snapshot(&gpu);
     let mass = sim.constants.fluid_mass;
     let still: Vec<f64> = fluid

@@ -13,8 +13,9 @@ mod wheel;
 mod wheel_pressure;
 
 use crate::particle::Kind;
-use crate::physics::{frame_substeps, Constants};
+use crate::physics::Constants;
 use crate::scenario::{Coupling, InitialState, Physics, Time, WheelBody};
+use crate::sim::FramePlan;
 use glam::DVec3;
 use neighbours::Grid;
 
@@ -88,14 +89,19 @@ impl Reference {
             .fold(0.0, f64::max)
     }
 
-    /// One frame: dt from `physics::frame_substeps` at the current |u|max, then that many
-    /// steps. Returns (sub-steps, dt).
-    pub fn advance_frame(&mut self, time: &Time) -> (u32, f64) {
-        let (substeps, dt) = frame_substeps(time, &self.constants, self.max_fluid_speed());
-        for _ in 0..substeps {
-            self.step(dt);
+    /// One frame planned by the stepper's rule (`sim::FramePlan`) from the current |u|max,
+    /// then its steps.
+    pub fn advance_frame(&mut self, time: &Time) -> FramePlan {
+        let plan = FramePlan::new(time, &self.constants, self.max_fluid_speed());
+        self.advance(&plan);
+        plan
+    }
+
+    /// The steps of a frame planned elsewhere (by a GPU run's stepper).
+    pub fn advance(&mut self, plan: &FramePlan) {
+        for _ in 0..plan.substeps {
+            self.step(plan.dt);
         }
-        (substeps, dt)
     }
 
     fn len(&self) -> usize {

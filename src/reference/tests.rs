@@ -354,11 +354,11 @@ fn hydrostatic_block_stays_calm() {
     let initial = InitialState::build(&scenario);
     assert_eq!(initial.count(Kind::Fluid), 360);
     let mut r = Reference::new(&initial, &scenario.physics);
-    let (substeps, dt) = r.advance_frame(&scenario.time);
-    assert!((substeps as f64 * dt - scenario.time.frame_interval).abs() < 1e-15);
-    assert_eq!(r.steps, substeps as u64);
+    let plan = r.advance_frame(&scenario.time);
+    assert!((plan.substeps as f64 * plan.dt - scenario.time.frame_interval).abs() < 1e-15);
+    assert_eq!(r.steps, plan.substeps as u64);
     while r.steps < 50 {
-        r.step(dt);
+        r.step(plan.dt);
     }
     assert!(r.position.iter().all(|p| p.is_finite()));
     assert!(r.velocity.iter().all(|u| u.is_finite()));

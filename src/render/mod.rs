@@ -125,11 +125,8 @@ impl FrameRenderer {
 
     /// Record drawing of one frame (particles; walls drawn only if `view.show_walls`, else a
     /// tank outline of the inner box) and the copy of the image into the readback buffer.
-    ///
-    /// The device is not needed by this renderer: every resource is made in `new`.
     pub fn encode(
         &self,
-        _device: &wgpu::Device,
         encoder: &mut wgpu::CommandEncoder,
         dynamic: ParticleBuffers,
         walls: Option<ParticleBuffers>,

@@ -3,6 +3,7 @@
 //! step; walls never move, so they are sorted once here, on the CPU.
 
 use super::scene::{Grid, Scene};
+use super::sizes::{EMISSION_SLOTS, NEIGHBOUR_SLOTS, SCAN_BLOCK};
 use crate::particle::Kind;
 use crate::scenario::InitialState;
 use bytemuck::{Pod, Zeroable};
@@ -67,14 +68,20 @@ pub struct ScanParams {
     pub block_count: u32,
 }
 
-pub const SCAN_BLOCK: u32 = 512;
+/// `NAMES` and `named` from one list of fields.
+macro_rules! named_buffers {
+    ($($field:ident),*) => {
+        pub const NAMES: &'static [&'static str] = &[$(stringify!($field)),*];
 
-/// Emissions of the inflow that one submission may hold (scenario validation keeps the
-/// layers per frame well below it).
-pub const EMISSION_SLOTS: u64 = 256;
-
-/// Slots per fluid particle in the neighbour list of steps 5-6 (`shaders/pressure.wgsl`).
-pub const NEIGHBOUR_SLOTS: u64 = 48;
+        /// The buffer a shader variable of this name binds.
+        pub fn named(&self, name: &str) -> Option<&wgpu::Buffer> {
+            match name {
+                $(stringify!($field) => Some(&self.$field),)*
+                _ => None,
+            }
+        }
+    };
+}
 
 pub struct Buffers {
     pub scene: wgpu::Buffer,
@@ -141,77 +148,58 @@ fn zeroed(device: &wgpu::Device, label: &str, bytes: u64, extra: U) -> wgpu::Buf
 
 /// Bytes of GPU memory `Buffers::new` allocates for these counts.
 pub fn bytes_needed(dynamic: u64, walls: u64, cells: u64, wheel: u64) -> u64 {
-    dynamic * (16 * 4 + 4 * 5 + 4 * NEIGHBOUR_SLOTS)
+    dynamic * (16 * 4 + 4 * 5 + 4 * NEIGHBOUR_SLOTS as u64)
         + walls * (16 * 2 + 12)
         + cells * 4 * 3
         + wheel * 20
 }
 
 impl Buffers {
+    // The names the shaders bind these buffers by (`kernel.rs`): a WGSL variable of one of
+    // these names is bound to the field of the same name.
+    named_buffers!(
+        scene,
+        scan_params,
+        cell_start,
+        cell_counts,
+        block_sums,
+        particle_cell,
+        sorted_index,
+        position,
+        velocity,
+        id,
+        id_sorted,
+        number_density,
+        scratch,
+        wall_position,
+        wall_velocity,
+        wall_state,
+        wall_near_fluid,
+        neighbours,
+        wheel_rest,
+        wheel_torque,
+        wheel_state,
+        flow,
+        emission_schedule,
+        emission,
+        stats
+    );
+
     pub fn new(
         device: &wgpu::Device,
         initial: &InitialState,
         scene: &Scene,
         grid: &Grid,
     ) -> Buffers {
-        let moving: Vec<usize> = (0..initial.position.len())
-            .filter(|&i| initial.kind[i] != Kind::Wall)
-            .collect();
-        let mut wall_ids: Vec<usize> = (0..initial.position.len())
-            .filter(|&i| initial.kind[i] == Kind::Wall)
-            .collect();
-        let wall_cell = |i: usize| {
-            grid.cell_of(initial.position[i])
-                .unwrap_or(grid.cell_count())
-        };
-        wall_ids.sort_by_key(|&i| wall_cell(i));
-        let cells = grid.cell_count() as usize;
-        let mut wall_start = vec![0u32; cells + 1];
-        for &i in &wall_ids {
-            let c = wall_cell(i) as usize;
-            if c < cells {
-                wall_start[c + 1] += 1;
-            }
-        }
-        for c in 0..cells {
-            wall_start[c + 1] += wall_start[c];
-        }
-        let mut cell_start = vec![0u32; cells + 1];
-        cell_start.extend_from_slice(&wall_start);
-
-        let vec4 = |v: glam::DVec3, w: f32| [v.x as f32, v.y as f32, v.z as f32, w];
-        let position: Vec<[f32; 4]> = moving
-            .iter()
-            .map(|&i| vec4(initial.position[i], initial.kind[i] as u32 as f32))
-            .collect();
-        let velocity: Vec<[f32; 4]> = moving
-            .iter()
-            .map(|&i| vec4(initial.velocity[i], 0.0))
-            .collect();
-        let id: Vec<u32> = moving.iter().map(|&i| i as u32).collect();
-        let walls: Vec<[f32; 4]> = wall_ids
-            .iter()
-            .map(|&i| vec4(initial.position[i], Kind::Wall as u32 as f32))
-            .collect();
-        let rest: Vec<[f32; 4]> = initial
-            .wheel
-            .iter()
-            .flat_map(|w| w.rest.iter().map(|&r| vec4(r, 0.0)))
-            .collect();
-        let wheel_state = initial
-            .wheel
-            .as_ref()
-            .map_or(WheelState::default(), |w| WheelState {
-                angle: w.angle as f32,
-                omega: w.omega as f32,
-                ..WheelState::default()
-            });
-        let n = moving.len() as u64;
-        let padded = |mut bytes: Vec<u8>| {
-            bytes.resize(bytes.len().max(16), 0);
-            bytes
-        };
+        let walls = WallTable::new(initial, grid);
+        let moving = MovingArrays::new(initial);
+        let cells = grid.cell_count() as u64;
+        let n = moving.id.len() as u64;
+        let w = walls.position.len() as u64;
         let block_count = (cells as u32 + 1).div_ceil(SCAN_BLOCK);
+        let init =
+            |label: &str, bytes: &[u8], extra: U| storage(device, label, &padded(bytes), extra);
+        let zero = |label: &str, bytes: u64| zeroed(device, label, bytes, U::empty());
         Buffers {
             scene: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some("scene"),
@@ -226,75 +214,46 @@ impl Buffers {
                 }),
                 usage: U::UNIFORM,
             }),
-            cell_start: storage(
-                device,
+            cell_start: init(
                 "cell start",
-                bytemuck::cast_slice(&cell_start),
+                bytemuck::cast_slice(&walls.cell_start),
                 U::empty(),
             ),
-            cell_counts: zeroed(device, "cell counts", 4 * (cells as u64 + 1), U::empty()),
-            block_sums: zeroed(device, "block sums", 4 * block_count as u64, U::empty()),
-            particle_cell: zeroed(device, "particle cell", 4 * n, U::empty()),
-            sorted_index: zeroed(device, "sorted index", 4 * n, U::empty()),
-            position: storage(
-                device,
+            cell_counts: zero("cell counts", 4 * (cells + 1)),
+            block_sums: zero("block sums", 4 * block_count as u64),
+            particle_cell: zero("particle cell", 4 * n),
+            sorted_index: zero("sorted index", 4 * n),
+            position: init(
                 "position",
-                &padded(bytemuck::cast_slice(&position).to_vec()),
+                bytemuck::cast_slice(&moving.position),
                 U::VERTEX,
             ),
-            velocity: storage(
-                device,
+            velocity: init(
                 "velocity",
-                &padded(bytemuck::cast_slice(&velocity).to_vec()),
+                bytemuck::cast_slice(&moving.velocity),
                 U::VERTEX,
             ),
-            id: storage(
-                device,
-                "id",
-                &padded(bytemuck::cast_slice(&id).to_vec()),
-                U::empty(),
-            ),
-            id_sorted: zeroed(device, "id sorted", 4 * n, U::empty()),
-            number_density: zeroed(device, "number density", 4 * n, U::empty()),
-            scratch: zeroed(device, "scratch", 32 * n, U::empty()),
-            wall_position: storage(
-                device,
+            id: init("id", bytemuck::cast_slice(&moving.id), U::empty()),
+            id_sorted: zero("id sorted", 4 * n),
+            number_density: zero("number density", 4 * n),
+            scratch: zero("scratch", 32 * n),
+            wall_position: init(
                 "wall position",
-                &padded(bytemuck::cast_slice(&walls).to_vec()),
+                bytemuck::cast_slice(&walls.position),
                 U::VERTEX,
             ),
-            wall_velocity: zeroed(device, "wall velocity", 16 * walls.len() as u64, U::VERTEX),
-            wall_state: zeroed(device, "wall state", 8 * walls.len() as u64, U::empty()),
-            wall_near_fluid: zeroed(
-                device,
-                "wall near fluid",
-                4 * walls.len() as u64,
-                U::empty(),
-            ),
-            neighbours: zeroed(device, "neighbours", 4 * NEIGHBOUR_SLOTS * n, U::empty()),
-            wheel_rest: storage(
-                device,
-                "wheel rest",
-                &padded(bytemuck::cast_slice(&rest).to_vec()),
-                U::empty(),
-            ),
+            wall_velocity: zeroed(device, "wall velocity", 16 * w, U::VERTEX),
+            wall_state: zero("wall state", 8 * w),
+            wall_near_fluid: zero("wall near fluid", 4 * w),
+            neighbours: zero("neighbours", 4 * NEIGHBOUR_SLOTS as u64 * n),
+            wheel_rest: init("wheel rest", bytemuck::cast_slice(&moving.rest), U::empty()),
             // Collision torques, then pressure torques, one per wheel particle.
-            wheel_torque: zeroed(device, "wheel torque", 8 * rest.len() as u64, U::empty()),
-            wheel_state: storage(
-                device,
-                "wheel state",
-                bytemuck::bytes_of(&wheel_state),
-                U::empty(),
-            ),
-            flow: zeroed(device, "flow", 16, U::empty()),
-            emission_schedule: zeroed(device, "emission schedule", 16 * EMISSION_SLOTS, U::empty()),
-            emission: zeroed(device, "emission", 16, U::empty()),
-            stats: zeroed(
-                device,
-                "frame stats",
-                std::mem::size_of::<FrameStats>() as u64,
-                U::empty(),
-            ),
+            wheel_torque: zero("wheel torque", 8 * moving.rest.len() as u64),
+            wheel_state: init("wheel state", bytemuck::bytes_of(&moving.wheel), U::empty()),
+            flow: zero("flow", 16),
+            emission_schedule: zero("emission schedule", 16 * EMISSION_SLOTS as u64),
+            emission: zero("emission", 16),
+            stats: zero("frame stats", std::mem::size_of::<FrameStats>() as u64),
             stats_readback: device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("frame stats readback"),
                 size: std::mem::size_of::<FrameStats>() as u64,
@@ -302,9 +261,113 @@ impl Buffers {
                 mapped_at_creation: false,
             }),
             dynamic_count: n as u32,
-            wall_count: walls.len() as u32,
+            wall_count: w as u32,
             cell_count: cells as u32,
-            wall_ids,
+            wall_ids: walls.ids,
+        }
+    }
+
+    /// Take the positions and velocities a pass wrote into the scratch buffer.
+    pub fn copy_scratch_back(&self, encoder: &mut wgpu::CommandEncoder) {
+        let bytes = 16 * self.dynamic_count as u64;
+        encoder.copy_buffer_to_buffer(&self.scratch, 0, &self.position, 0, bytes);
+        encoder.copy_buffer_to_buffer(&self.scratch, bytes, &self.velocity, 0, bytes);
+    }
+}
+
+/// At least 16 bytes, so that no buffer of an empty array is zero-sized.
+fn padded(bytes: &[u8]) -> Vec<u8> {
+    let mut bytes = bytes.to_vec();
+    bytes.resize(bytes.len().max(16), 0);
+    bytes
+}
+
+fn vec4(v: glam::DVec3, w: f32) -> [f32; 4] {
+    [v.x as f32, v.y as f32, v.z as f32, w]
+}
+
+/// The walls, sorted by cell once (they never move), and the cell table with the moving
+/// particles' part zero: [0, cell_count] for the moving particles, then the walls'.
+struct WallTable {
+    /// Index in the initial state of each wall particle, in cell order.
+    ids: Vec<usize>,
+    position: Vec<[f32; 4]>,
+    cell_start: Vec<u32>,
+}
+
+impl WallTable {
+    fn new(initial: &InitialState, grid: &Grid) -> WallTable {
+        let mut ids: Vec<usize> = (0..initial.position.len())
+            .filter(|&i| initial.kind[i] == Kind::Wall)
+            .collect();
+        let wall_cell = |i: usize| {
+            grid.cell_of(initial.position[i])
+                .unwrap_or(grid.cell_count())
+        };
+        ids.sort_by_key(|&i| wall_cell(i));
+        let cells = grid.cell_count() as usize;
+        let mut wall_start = vec![0u32; cells + 1];
+        for &i in &ids {
+            let c = wall_cell(i) as usize;
+            if c < cells {
+                wall_start[c + 1] += 1;
+            }
+        }
+        for c in 0..cells {
+            wall_start[c + 1] += wall_start[c];
+        }
+        let mut cell_start = vec![0u32; cells + 1];
+        cell_start.extend_from_slice(&wall_start);
+        let position = ids
+            .iter()
+            .map(|&i| vec4(initial.position[i], Kind::Wall as u32 as f32))
+            .collect();
+        WallTable {
+            ids,
+            position,
+            cell_start,
+        }
+    }
+}
+
+/// The moving particles' initial arrays (fluid, wheel, inactive), in the initial state's
+/// order, and the wheel's rest offsets and state.
+struct MovingArrays {
+    position: Vec<[f32; 4]>,
+    velocity: Vec<[f32; 4]>,
+    id: Vec<u32>,
+    rest: Vec<[f32; 4]>,
+    wheel: WheelState,
+}
+
+impl MovingArrays {
+    fn new(initial: &InitialState) -> MovingArrays {
+        let moving: Vec<usize> = (0..initial.position.len())
+            .filter(|&i| initial.kind[i] != Kind::Wall)
+            .collect();
+        MovingArrays {
+            position: moving
+                .iter()
+                .map(|&i| vec4(initial.position[i], initial.kind[i] as u32 as f32))
+                .collect(),
+            velocity: moving
+                .iter()
+                .map(|&i| vec4(initial.velocity[i], 0.0))
+                .collect(),
+            id: moving.iter().map(|&i| i as u32).collect(),
+            rest: initial
+                .wheel
+                .iter()
+                .flat_map(|w| w.rest.iter().map(|&r| vec4(r, 0.0)))
+                .collect(),
+            wheel: initial
+                .wheel
+                .as_ref()
+                .map_or(WheelState::default(), |w| WheelState {
+                    angle: w.angle as f32,
+                    omega: w.omega as f32,
+                    ..WheelState::default()
+                }),
         }
     }
 }

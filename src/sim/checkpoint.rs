@@ -2,8 +2,7 @@
 //! continues an interrupted run with bit-identical frames. The particle arrays are saved in
 //! their cell order with the cell table, since the next step's stable sort starts from them.
 
-use super::buffers::FrameStats;
-use super::Simulation;
+use super::buffers::{read_buffer, Buffers, FrameStats};
 use crate::gpu::Gpu;
 use std::path::Path;
 
@@ -23,7 +22,7 @@ pub struct Checkpoint {
     pub wall_count: u32,
     /// position, velocity, id, the moving particles' cell table, the wheel's state, the flow
     /// totals, and the wheel's torques (the pressure's act in the next step).
-    buffers: Vec<Vec<u8>>,
+    pub(super) buffers: Vec<Vec<u8>>,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -120,72 +119,57 @@ impl Checkpoint {
     }
 }
 
-impl Simulation {
-    /// The state after frame `next_frame - 1`, whose statistics were `stats` (blocking).
-    pub fn checkpoint(&self, gpu: &Gpu, next_frame: u32, stats: FrameStats) -> Checkpoint {
-        let b = &self.buffers;
-        let n = b.dynamic_count as u64;
-        let read = |buffer: &wgpu::Buffer, bytes: u64| {
-            let mut data = super::read_back(gpu, buffer, bytes);
-            data.truncate(bytes as usize);
-            data
-        };
-        Checkpoint {
-            next_frame,
-            steps: self.steps,
-            time: self.time,
-            inflow_layers: self.inflow.as_ref().map_or(0, |f| f.layers),
-            stats,
-            dynamic_count: b.dynamic_count,
-            wall_count: b.wall_count,
-            buffers: vec![
-                read(&b.position, 16 * n),
-                read(&b.velocity, 16 * n),
-                read(&b.id, 4 * n),
-                read(&b.cell_start, 4 * (b.cell_count as u64 + 1)),
-                read(&b.wheel_state, 32),
-                read(&b.flow, 16),
-                read(&b.wheel_torque, b.wheel_torque.size()),
-            ],
-        }
-    }
+/// Save the buffers a run continues from, with its progress (blocking).
+pub(super) fn save(gpu: &Gpu, b: &Buffers, mut progress: Checkpoint) -> Checkpoint {
+    let n = b.dynamic_count as u64;
+    let read = |buffer: &wgpu::Buffer, bytes: u64| {
+        let mut data = read_buffer(&gpu.device, &gpu.queue, buffer, bytes);
+        data.truncate(bytes as usize);
+        data
+    };
+    progress.dynamic_count = b.dynamic_count;
+    progress.wall_count = b.wall_count;
+    progress.buffers = vec![
+        read(&b.position, 16 * n),
+        read(&b.velocity, 16 * n),
+        read(&b.id, 4 * n),
+        read(&b.cell_start, 4 * (b.cell_count as u64 + 1)),
+        read(&b.wheel_state, 32),
+        read(&b.flow, 16),
+        read(&b.wheel_torque, b.wheel_torque.size()),
+    ];
+    progress
+}
 
-    /// Continue from a checkpoint of the same scene.
-    pub fn restore(&mut self, gpu: &Gpu, checkpoint: &Checkpoint) -> Result<(), CheckpointError> {
-        let b = &self.buffers;
-        if (checkpoint.dynamic_count, checkpoint.wall_count) != (b.dynamic_count, b.wall_count)
-            || checkpoint.buffers.len() != 7
-        {
-            return Err(CheckpointError::Mismatch {
-                saved: format!(
-                    "{} moving and {} wall",
-                    checkpoint.dynamic_count, checkpoint.wall_count
-                ),
-                built: format!("{} and {}", b.dynamic_count, b.wall_count),
-            });
-        }
-        for (buffer, data) in [
-            &b.position,
-            &b.velocity,
-            &b.id,
-            &b.cell_start,
-            &b.wheel_state,
-            &b.flow,
-            &b.wheel_torque,
-        ]
-        .into_iter()
-        .zip(&checkpoint.buffers)
-        {
-            if !data.is_empty() {
-                gpu.queue.write_buffer(buffer, 0, data);
-            }
-        }
-        gpu.queue.submit([]);
-        self.steps = checkpoint.steps;
-        self.time = checkpoint.time;
-        if let Some(inflow) = &mut self.inflow {
-            inflow.layers = checkpoint.inflow_layers;
-        }
-        Ok(())
+/// Write a checkpoint's buffers back, if it belongs to a scene of the same particles.
+pub(super) fn load(gpu: &Gpu, b: &Buffers, checkpoint: &Checkpoint) -> Result<(), CheckpointError> {
+    if (checkpoint.dynamic_count, checkpoint.wall_count) != (b.dynamic_count, b.wall_count)
+        || checkpoint.buffers.len() != 7
+    {
+        return Err(CheckpointError::Mismatch {
+            saved: format!(
+                "{} moving and {} wall",
+                checkpoint.dynamic_count, checkpoint.wall_count
+            ),
+            built: format!("{} and {}", b.dynamic_count, b.wall_count),
+        });
     }
+    for (buffer, data) in [
+        &b.position,
+        &b.velocity,
+        &b.id,
+        &b.cell_start,
+        &b.wheel_state,
+        &b.flow,
+        &b.wheel_torque,
+    ]
+    .into_iter()
+    .zip(&checkpoint.buffers)
+    {
+        if !data.is_empty() {
+            gpu.queue.write_buffer(buffer, 0, data);
+        }
+    }
+    gpu.queue.submit([]);
+    Ok(())
 }

@@ -1,41 +1,23 @@
 //! Once per frame: the run's health and the wheel's state in one small buffer.
 //! `shaders/frame_stats.wgsl`.
 
-use super::buffers::Buffers;
-use super::kernel::{module, Access::*, Kernel};
+use super::kernel::{Context, Kernel, Shader};
 
 pub struct FrameStatsPass {
     kernel: Kernel,
 }
 
 impl FrameStatsPass {
-    pub fn new(device: &wgpu::Device, b: &Buffers) -> FrameStatsPass {
-        let shader = module(
-            device,
-            "frame_stats",
-            include_str!("../../shaders/frame_stats.wgsl"),
-            true,
-        );
-        let kernel = Kernel::new(
-            device,
-            &shader,
-            "frame_stats",
-            &[
-                (&b.scene, Uniform),
-                (&b.cell_start, Read),
-                (&b.position, Read),
-                (&b.velocity, Read),
-                (&b.number_density, Read),
-                (&b.wheel_state, ReadWrite),
-                (&b.stats, ReadWrite),
-                (&b.flow, ReadWrite),
-            ],
-            &[],
-        );
-        FrameStatsPass { kernel }
+    pub fn new(context: &Context) -> FrameStatsPass {
+        let wgsl = include_str!("../../shaders/frame_stats.wgsl");
+        let shader = Shader::new(context, "frame_stats", wgsl);
+        FrameStatsPass {
+            kernel: shader.kernel(context, "frame_stats", &[]),
+        }
     }
 
     pub fn record(&self, pass: &mut wgpu::ComputePass) {
-        self.kernel.dispatch(pass, 1);
+        // One workgroup reduces in a fixed order.
+        self.kernel.dispatch_groups(pass, 1);
     }
 }

@@ -2,8 +2,9 @@
 //! count per cell, prefix sum, scatter, sort inside each cell, gather into cell order.
 //! Shaders `cell_count`, `prefix_sum`, `cell_scatter`, `cell_sort`, `reorder`.
 
-use super::buffers::{Buffers, SCAN_BLOCK};
-use super::kernel::{groups_for, module, Access::*, Kernel};
+use super::buffers::Buffers;
+use super::kernel::{Context, Kernel, Shader};
+use super::sizes::{REDUCTION_WORKGROUP, SCAN_BLOCK};
 
 pub struct NeighbourGrid {
     count_cells: Kernel,
@@ -13,132 +14,69 @@ pub struct NeighbourGrid {
     scatter: Kernel,
     sort_cells: Kernel,
     reorder: Kernel,
-    particle_groups: u32,
-    cell_groups: u32,
-    scan_groups: u32,
-    dynamic_count: u32,
+    particles: u32,
+    /// The cells and the tail cell of inactive particles.
+    cells: u32,
 }
 
 impl NeighbourGrid {
-    pub fn new(device: &wgpu::Device, b: &Buffers) -> NeighbourGrid {
-        let (scene, start) = ((&b.scene, Uniform), (&b.cell_start, Read));
-        let count = module(
-            device,
+    pub fn new(context: &Context) -> NeighbourGrid {
+        let count = Shader::new(
+            context,
             "cell_count",
             include_str!("../../shaders/cell_count.wgsl"),
-            true,
         );
-        let scan = module(
-            device,
+        let scan = Shader::standalone(
+            context,
             "prefix_sum",
             include_str!("../../shaders/prefix_sum.wgsl"),
-            false,
         );
-        let scatter = module(
-            device,
+        let scatter = Shader::new(
+            context,
             "cell_scatter",
             include_str!("../../shaders/cell_scatter.wgsl"),
-            true,
         );
-        let sort = module(
-            device,
+        let sort = Shader::new(
+            context,
             "cell_sort",
             include_str!("../../shaders/cell_sort.wgsl"),
-            true,
         );
-        let reorder = module(
-            device,
+        let reorder = Shader::new(
+            context,
             "reorder",
             include_str!("../../shaders/reorder.wgsl"),
-            true,
         );
-        let scan_buffers = [
-            (&b.scan_params, Uniform),
-            (&b.cell_counts, ReadWrite),
-            (&b.cell_start, ReadWrite),
-            (&b.block_sums, ReadWrite),
-        ];
-        let cells = b.cell_count + 1;
+        let b = context.buffers;
         NeighbourGrid {
-            count_cells: Kernel::new(
-                device,
-                &count,
-                "count_cells",
-                &[
-                    scene,
-                    start,
-                    (&b.position, Read),
-                    (&b.cell_counts, ReadWrite),
-                    (&b.particle_cell, ReadWrite),
-                ],
-                &[],
-            ),
-            scan_blocks: Kernel::new(device, &scan, "scan_blocks", &scan_buffers, &[]),
-            scan_block_sums: Kernel::new(device, &scan, "scan_block_sums", &scan_buffers, &[]),
-            add_block_offsets: Kernel::new(device, &scan, "add_block_offsets", &scan_buffers, &[]),
-            scatter: Kernel::new(
-                device,
-                &scatter,
-                "scatter",
-                &[
-                    scene,
-                    start,
-                    (&b.particle_cell, Read),
-                    (&b.cell_counts, ReadWrite),
-                    (&b.sorted_index, ReadWrite),
-                ],
-                &[],
-            ),
-            sort_cells: Kernel::new(
-                device,
-                &sort,
-                "sort_cells",
-                &[
-                    scene,
-                    start,
-                    (&b.sorted_index, ReadWrite),
-                    (&b.cell_counts, ReadWrite),
-                ],
-                &[],
-            ),
-            reorder: Kernel::new(
-                device,
-                &reorder,
-                "reorder",
-                &[
-                    scene,
-                    start,
-                    (&b.sorted_index, Read),
-                    (&b.position, Read),
-                    (&b.velocity, Read),
-                    (&b.id, Read),
-                    (&b.scratch, ReadWrite),
-                    (&b.id_sorted, ReadWrite),
-                ],
-                &[],
-            ),
-            particle_groups: groups_for(b.dynamic_count),
-            cell_groups: groups_for(cells),
-            scan_groups: cells.div_ceil(SCAN_BLOCK),
-            dynamic_count: b.dynamic_count,
+            count_cells: count.kernel(context, "count_cells", &[]),
+            scan_blocks: scan.kernel(context, "scan_blocks", &[]),
+            scan_block_sums: scan.kernel(context, "scan_block_sums", &[]),
+            add_block_offsets: scan.kernel(context, "add_block_offsets", &[]),
+            scatter: scatter.kernel(context, "scatter", &[]),
+            sort_cells: sort.kernel(context, "sort_cells", &[]),
+            reorder: reorder.kernel(context, "reorder", &[]),
+            particles: b.dynamic_count,
+            cells: b.cell_count + 1,
         }
     }
 
     /// Everything up to the gather into the scratch buffer; `finish` copies it back.
     pub fn record(&self, pass: &mut wgpu::ComputePass) {
-        self.count_cells.dispatch(pass, self.particle_groups);
-        self.scan_blocks.dispatch(pass, self.scan_groups);
-        self.scan_block_sums.dispatch(pass, 1);
+        let blocks = self.cells.div_ceil(SCAN_BLOCK);
+        self.count_cells.dispatch(pass, self.particles);
+        self.scan_blocks.dispatch_groups(pass, blocks);
+        // One workgroup scans the block totals.
+        self.scan_block_sums.dispatch_groups(pass, 1);
         self.add_block_offsets
-            .dispatch(pass, self.scan_groups * (SCAN_BLOCK / 256));
-        self.scatter.dispatch(pass, self.particle_groups);
-        self.sort_cells.dispatch(pass, self.cell_groups);
-        self.reorder.dispatch(pass, self.particle_groups);
+            .dispatch_groups(pass, blocks * (SCAN_BLOCK / REDUCTION_WORKGROUP));
+        self.scatter.dispatch(pass, self.particles);
+        self.sort_cells.dispatch(pass, self.cells);
+        self.reorder.dispatch(pass, self.particles);
     }
 
     /// Take the gathered arrays as the particle arrays.
     pub fn finish(&self, encoder: &mut wgpu::CommandEncoder, b: &Buffers) {
-        super::copy_scratch_back(encoder, b);
-        encoder.copy_buffer_to_buffer(&b.id_sorted, 0, &b.id, 0, 4 * self.dynamic_count as u64);
+        b.copy_scratch_back(encoder);
+        encoder.copy_buffer_to_buffer(&b.id_sorted, 0, &b.id, 0, 4 * self.particles as u64);
     }
 }

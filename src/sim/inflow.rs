@@ -1,43 +1,23 @@
 //! Beyond the seed, only built with an inflow: one layer of fluid emitted at the start of
 //! the steps it is due. `shaders/inflow.wgsl`.
 
-use super::buffers::{Buffers, EMISSION_SLOTS};
-use super::kernel::{groups_for, module, Access::*, Kernel};
+use super::buffers::Buffers;
+use super::kernel::{Context, Kernel, Shader};
+use super::sizes::EMISSION_SLOTS;
 use crate::scenario::InflowBody;
 
 pub struct Inflow {
     kernel: Kernel,
-    groups: u32,
     body: InflowBody,
     /// Layers emitted so far; the next leaves at start + layers period.
     pub layers: u64,
 }
 
 impl Inflow {
-    pub fn new(device: &wgpu::Device, b: &Buffers, body: InflowBody) -> Inflow {
-        let shader = module(
-            device,
-            "inflow",
-            include_str!("../../shaders/inflow.wgsl"),
-            true,
-        );
-        let kernel = Kernel::new(
-            device,
-            &shader,
-            "emit",
-            &[
-                (&b.scene, Uniform),
-                (&b.cell_start, Read),
-                (&b.position, ReadWrite),
-                (&b.velocity, ReadWrite),
-                (&b.emission, Read),
-                (&b.flow, ReadWrite),
-            ],
-            &[],
-        );
+    pub fn new(context: &Context, body: InflowBody) -> Inflow {
+        let shader = Shader::new(context, "inflow", include_str!("../../shaders/inflow.wgsl"));
         Inflow {
-            kernel,
-            groups: groups_for(body.layer),
+            kernel: shader.kernel(context, "emit", &[]),
             body,
             layers: 0,
         }
@@ -63,7 +43,7 @@ impl Inflow {
             return;
         }
         let offset = (self.body.velocity.length() * (time - due)) as f32;
-        let slot = 16 * (self.layers % EMISSION_SLOTS);
+        let slot = 16 * (self.layers % EMISSION_SLOTS as u64);
         queue.write_buffer(
             &b.emission_schedule,
             slot,
@@ -71,7 +51,7 @@ impl Inflow {
         );
         encoder.copy_buffer_to_buffer(&b.emission_schedule, slot, &b.emission, 0, 16);
         let mut pass = encoder.begin_compute_pass(&Default::default());
-        self.kernel.dispatch(&mut pass, self.groups);
+        self.kernel.dispatch(&mut pass, self.body.layer);
         self.layers += 1;
     }
 }

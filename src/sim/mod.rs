@@ -6,40 +6,46 @@ mod checkpoint;
 mod collision;
 mod frame_stats;
 mod grid;
+mod health;
 mod inflow;
 mod kernel;
 mod predict;
 mod pressure;
 mod pressure_gradient;
 mod scene;
+mod sizes;
+mod stepper;
 mod viscosity;
 mod wheel;
 mod wheel_pressure;
 
 pub use buffers::{bytes_needed, FrameStats, WheelState};
 pub use checkpoint::{Checkpoint, CheckpointError};
-
-/// Copy the first `bytes` of a buffer to the CPU (blocking; not for every step).
-pub fn read_back(gpu: &Gpu, buffer: &wgpu::Buffer, bytes: u64) -> Vec<u8> {
-    read_buffer(&gpu.device, &gpu.queue, buffer, bytes)
-}
+pub use health::{Bounds, Trouble};
 pub use scene::{Grid, Scene, CELL_FRACTION, SEARCH_MARGIN};
+pub use stepper::{EachFrame, Ending, Frame, FramePlan, FrameSink, NoSink, Stepper};
 
 use crate::gpu::Gpu;
 use crate::particle::Kind;
-use crate::physics::{frame_substeps, Constants};
-use crate::scenario::{Coupling, DensityWeight, InitialState, Physics, Time};
+use crate::physics::Constants;
+use crate::scenario::{Coupling, DensityWeight, InitialState, Physics};
 use buffers::{map_blocking, read_buffer, Buffers};
 use collision::Collision;
 use frame_stats::FrameStatsPass;
 use grid::NeighbourGrid;
 use inflow::Inflow;
+use kernel::{Context, Shared};
 use predict::Predict;
 use pressure::Pressure;
 use pressure_gradient::PressureGradient;
 use viscosity::Viscosity;
 use wheel::Wheel;
 use wheel_pressure::WheelPressure;
+
+/// Copy the first `bytes` of a buffer to the CPU (blocking; not for every step).
+pub fn read_back(gpu: &Gpu, buffer: &wgpu::Buffer, bytes: u64) -> Vec<u8> {
+    read_buffer(&gpu.device, &gpu.queue, buffer, bytes)
+}
 
 #[derive(Debug, thiserror::Error)]
 pub enum SimError {
@@ -62,7 +68,7 @@ pub fn check_capacity(gpu: &Gpu, moving: u64, walls: u64, cells: u64) -> Result<
         .max_storage_buffer_binding_size
         .min(limits.max_buffer_size);
     let largest = (32 * moving)
-        .max(4 * buffers::NEIGHBOUR_SLOTS * moving)
+        .max(4 * sizes::NEIGHBOUR_SLOTS as u64 * moving)
         .max(16 * walls)
         .max(8 * (cells + 1));
     if largest > limit || moving > u32::MAX as u64 / 2 {
@@ -137,13 +143,6 @@ pub struct Simulation {
     wheel_reach: f64,
 }
 
-/// Take the positions and velocities a pass wrote into the scratch buffer.
-fn copy_scratch_back(encoder: &mut wgpu::CommandEncoder, b: &Buffers) {
-    let bytes = 16 * b.dynamic_count as u64;
-    encoder.copy_buffer_to_buffer(&b.scratch, 0, &b.position, 0, bytes);
-    encoder.copy_buffer_to_buffer(&b.scratch, bytes, &b.velocity, 0, bytes);
-}
-
 impl Simulation {
     pub fn new(
         gpu: &Gpu,
@@ -158,25 +157,27 @@ impl Simulation {
         let scene = Scene::new(initial, &constants, &grid, moving as u32, walls as u32);
         let device = &gpu.device;
         let buffers = Buffers::new(device, initial, &scene, &grid);
+        let shared = Shared::new(device, &buffers);
+        let context = Context {
+            device,
+            buffers: &buffers,
+            shared: &shared,
+        };
         let smooth = physics.density_weight == DensityWeight::Smooth;
         let viscous = physics.viscosity > 0.0;
+        let wheel = initial.wheel.as_ref();
+        let coupled = wheel.is_some_and(|w| w.coupling == Coupling::ImpulsePressure);
         let simulation = Simulation {
-            viscosity: viscous.then(|| Viscosity::new(device, &buffers, smooth)),
-            predict: Predict::new(device, &buffers, viscous),
-            neighbour_grid: NeighbourGrid::new(device, &buffers),
-            collision: Collision::new(device, &buffers),
-            wheel: initial.wheel.as_ref().map(|_| Wheel::new(device, &buffers)),
-            wheel_pressure: initial
-                .wheel
-                .as_ref()
-                .filter(|w| w.coupling == Coupling::ImpulsePressure)
-                .map(|_| WheelPressure::new(device, &buffers)),
-            inflow: initial
-                .inflow
-                .map(|body| Inflow::new(device, &buffers, body)),
-            pressure: Pressure::new(device, &buffers, smooth),
-            pressure_gradient: PressureGradient::new(device, &buffers),
-            frame_stats: FrameStatsPass::new(device, &buffers),
+            viscosity: viscous.then(|| Viscosity::new(&context, smooth)),
+            predict: Predict::new(&context, viscous),
+            neighbour_grid: NeighbourGrid::new(&context),
+            collision: Collision::new(&context),
+            wheel: wheel.map(|_| Wheel::new(&context)),
+            wheel_pressure: coupled.then(|| WheelPressure::new(&context)),
+            inflow: initial.inflow.map(|body| Inflow::new(&context, body)),
+            pressure: Pressure::new(&context, smooth),
+            pressure_gradient: PressureGradient::new(&context),
+            frame_stats: FrameStatsPass::new(&context),
             buffers,
             scene,
             grid,
@@ -184,7 +185,7 @@ impl Simulation {
             time: 0.0,
             steps: 0,
             dt: 0.0,
-            wheel_reach: initial.wheel.as_ref().map_or(0.0, |w| w.reach()),
+            wheel_reach: wheel.map_or(0.0, |w| w.reach()),
         };
         // The viscosity pass of the first step searches the grid of the initial positions.
         let mut encoder = device.create_command_encoder(&Default::default());
@@ -199,7 +200,8 @@ impl Simulation {
         Ok(simulation)
     }
 
-    /// The time step of the steps recorded next (written before their submission).
+    /// The time step of the steps recorded next (written before their submission). Frames
+    /// take theirs from `Stepper`; tests of single passes set one directly.
     pub fn set_dt(&mut self, queue: &wgpu::Queue, dt: f64) {
         self.dt = dt;
         self.scene.dt = dt as f32;
@@ -251,7 +253,7 @@ impl Simulation {
         }
         match which {
             Pass::Grid => self.neighbour_grid.finish(encoder, &self.buffers),
-            Pass::Collision | Pass::PressureGradient => copy_scratch_back(encoder, &self.buffers),
+            Pass::Collision | Pass::PressureGradient => self.buffers.copy_scratch_back(encoder),
             _ => {}
         }
     }
@@ -304,31 +306,11 @@ impl Simulation {
 
     /// The speed the next frame's dt must respect: the fluid's |u|max, or the wheel's tip
     /// speed if that is larger (a spinning blade must not skip through the water either).
-    pub fn planning_speed(&self, stats: &FrameStats) -> f64 {
+    fn planning_speed(&self, stats: &FrameStats) -> f64 {
         let inflow = self.inflow.as_ref().map_or(0.0, |f| f.speed());
         (stats.max_speed as f64)
             .max((stats.wheel_omega as f64 * self.wheel_reach).abs())
             .max(inflow)
-    }
-
-    /// Run one frame of `time.frame_interval` in equal sub-steps chosen from the fluid's
-    /// |u|max at its start (`physics::frame_substeps`) and read back its statistics, without
-    /// drawing. Returns the statistics, the sub-steps and dt.
-    pub fn advance_frame(
-        &mut self,
-        gpu: &Gpu,
-        time: &Time,
-        max_speed: f64,
-    ) -> (FrameStats, u32, f64) {
-        let (substeps, dt) = frame_substeps(time, &self.constants, max_speed);
-        self.set_dt(&gpu.queue, dt);
-        let mut encoder = gpu.device.create_command_encoder(&Default::default());
-        for _ in 0..substeps {
-            self.encode_step(&gpu.queue, &mut encoder);
-        }
-        self.encode_frame_stats(&mut encoder);
-        gpu.queue.submit([encoder.finish()]);
-        (self.read_frame_stats(&gpu.device), substeps, dt)
     }
 
     /// The statistics of the current state (blocking).
@@ -382,5 +364,31 @@ impl Simulation {
             snapshot.pressure[i] = wall_state[k][1];
         }
         snapshot
+    }
+
+    /// The state after `frame`, to resume from (blocking).
+    pub fn checkpoint(&self, gpu: &Gpu, frame: &Frame) -> Checkpoint {
+        let progress = Checkpoint {
+            next_frame: frame.index + 1,
+            steps: self.steps,
+            time: self.time,
+            inflow_layers: self.inflow.as_ref().map_or(0, |f| f.layers),
+            stats: frame.stats,
+            dynamic_count: 0,
+            wall_count: 0,
+            buffers: Vec::new(),
+        };
+        checkpoint::save(gpu, &self.buffers, progress)
+    }
+
+    /// Continue from a checkpoint of the same scene.
+    fn restore(&mut self, gpu: &Gpu, checkpoint: &Checkpoint) -> Result<(), CheckpointError> {
+        checkpoint::load(gpu, &self.buffers, checkpoint)?;
+        self.steps = checkpoint.steps;
+        self.time = checkpoint.time;
+        if let Some(inflow) = &mut self.inflow {
+            inflow.layers = checkpoint.inflow_layers;
+        }
+        Ok(())
     }
 }

@@ -1,42 +1,27 @@
 //! Step 2: gravity (and viscosity) and the escape check. `shaders/predict.wgsl`.
 
-use super::buffers::Buffers;
-use super::kernel::{groups_for, module, Access::*, Kernel};
+use super::kernel::{Context, Kernel, Shader};
 
 pub struct Predict {
     kernel: Kernel,
-    groups: u32,
+    count: u32,
 }
 
 impl Predict {
-    pub fn new(device: &wgpu::Device, b: &Buffers, viscosity: bool) -> Predict {
-        let shader = module(
-            device,
+    pub fn new(context: &Context, viscosity: bool) -> Predict {
+        let shader = Shader::new(
+            context,
             "predict",
             include_str!("../../shaders/predict.wgsl"),
-            true,
         );
-        let kernel = Kernel::new(
-            device,
-            &shader,
-            "predict",
-            &[
-                (&b.scene, Uniform),
-                (&b.cell_start, Read),
-                (&b.position, ReadWrite),
-                (&b.velocity, ReadWrite),
-                (&b.scratch, Read),
-                (&b.flow, ReadWrite),
-            ],
-            &[("VISCOSITY", viscosity as u8 as f64)],
-        );
+        let viscosity = [("VISCOSITY", viscosity as u8 as f64)];
         Predict {
-            kernel,
-            groups: groups_for(b.dynamic_count),
+            kernel: shader.kernel(context, "predict", &viscosity),
+            count: context.buffers.dynamic_count,
         }
     }
 
     pub fn record(&self, pass: &mut wgpu::ComputePass) {
-        self.kernel.dispatch(pass, self.groups);
+        self.kernel.dispatch(pass, self.count);
     }
 }

@@ -2,44 +2,25 @@
 //! pressure, extrapolated from the water against them, and the force it exerts on them.
 //! `shaders/wheel_pressure.wgsl`.
 
-use super::buffers::Buffers;
-use super::kernel::{groups_for, module, Access::*, Kernel};
+use super::kernel::{Context, Kernel, Shader};
 
 pub struct WheelPressure {
     kernel: Kernel,
-    groups: u32,
+    count: u32,
 }
 
 impl WheelPressure {
-    pub fn new(device: &wgpu::Device, b: &Buffers) -> WheelPressure {
-        let shader = module(
-            device,
-            "wheel_pressure",
-            include_str!("../../shaders/wheel_pressure.wgsl"),
-            true,
-        );
-        let kernel = Kernel::new(
-            device,
-            &shader,
-            "wheel_pressure",
-            &[
-                (&b.scene, Uniform),
-                (&b.cell_start, Read),
-                (&b.position, Read),
-                (&b.velocity, ReadWrite),
-                (&b.id, Read),
-                (&b.wheel_torque, ReadWrite),
-            ],
-            &[],
-        );
+    pub fn new(context: &Context) -> WheelPressure {
+        let wgsl = include_str!("../../shaders/wheel_pressure.wgsl");
+        let shader = Shader::new(context, "wheel_pressure", wgsl);
         WheelPressure {
-            kernel,
-            groups: groups_for(b.dynamic_count),
+            kernel: shader.kernel(context, "wheel_pressure", &[]),
+            count: context.buffers.dynamic_count,
         }
     }
 
     /// After the pressure (step 5), before the pressure gradient (step 6).
     pub fn record(&self, pass: &mut wgpu::ComputePass) {
-        self.kernel.dispatch(pass, self.groups);
+        self.kernel.dispatch(pass, self.count);
     }
 }

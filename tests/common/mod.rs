@@ -59,6 +59,12 @@ impl Random {
 /// About 1500 fluid particles on a jittered lattice (±0.15 l0) with random velocities
 /// (±0.3 m/s) in a small tank, optionally around a wheel.
 pub fn random_state(seed: u64, with_wheel: bool) -> (InitialState, Physics) {
+    let (initial, scenario) = random_scene(seed, with_wheel);
+    (initial, scenario.physics)
+}
+
+/// The same with its scenario, for a run through the stepper.
+pub fn random_scene(seed: u64, with_wheel: bool) -> (InitialState, Scenario) {
     let wheel = if with_wheel {
         "[wheel]\nshape = \"cross\"\ncentre = [0.12, 0.1, 0.06]\nradius = 0.07\nblade_width = 10\nblade_thickness = 3\ndensity = 700.0\nomega = 2.0\ncoupling = \"impulse\"\n"
     } else {
@@ -79,5 +85,5 @@ pub fn random_state(seed: u64, with_wheel: bool) -> (InitialState, Physics) {
             }
         }
     }
-    (initial, s.physics)
+    (initial, s)
 }

@@ -4,7 +4,7 @@
 use crate::gpu::Gpu;
 use crate::particle::Kind;
 use crate::scenario::{self, InitialState};
-use crate::sim::{Pass, Simulation};
+use crate::sim::{NoSink, Pass, Simulation, Stepper};
 use anyhow::Context;
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -140,25 +140,23 @@ pub fn speed(options: &SpeedOptions) -> anyhow::Result<Vec<SpeedRecord>> {
         let (name, overrides) = parse_case(case);
         let (scenario, _) = scenario::load(&name, &overrides)?;
         let initial = InitialState::build(&scenario);
-        let mut sim = Simulation::new(&gpu, &initial, &scenario.physics)
-            .with_context(|| format!("case {case}"))?;
+        let mut stepper =
+            Stepper::new(&gpu, &scenario, &initial).with_context(|| format!("case {case}"))?;
         // Warm-up: pipelines compiled, the first splash under way.
-        let (mut stats, _, _) = sim.advance_frame(&gpu, &scenario.time, 0.0);
+        stepper.run(&gpu, 1, &mut NoSink)?;
         let mut times = Vec::new();
         let mut steps = 0;
         for _ in 0..options.repeats {
-            let before = sim.steps;
+            let before = stepper.sim.steps;
             let started = Instant::now();
-            for _ in 0..options.frames {
-                stats = sim
-                    .advance_frame(&gpu, &scenario.time, stats.max_speed as f64)
-                    .0;
-            }
+            let until = stepper.next_frame() + options.frames;
+            stepper.run(&gpu, until, &mut NoSink)?;
             times.push(started.elapsed().as_secs_f64());
-            steps = sim.steps - before;
+            steps = stepper.sim.steps - before;
         }
         let seconds = median(times);
-        let (passes, timing) = profile(&gpu, &mut sim, 5);
+        let sim = &mut stepper.sim;
+        let (passes, timing) = profile(&gpu, sim, 5);
         let fluid = initial.count(Kind::Fluid);
         let wheel = initial.count(Kind::Wheel);
         let walls = initial.count(Kind::Wall);

@@ -175,7 +175,7 @@ pub struct HardResult {
 pub fn run_case(gpu: &Gpu, case: HardCase, frames: u32) -> anyhow::Result<HardResult> {
     let (scenario, initial) = case.build();
     let constants = Constants::new(&scenario.physics, initial.spacing);
-    let speed_bound = crate::health::Bounds::for_scene(&scenario, &initial, &constants).max_speed;
+    let speed_bound = crate::sim::Bounds::for_scene(&scenario, &initial, &constants).max_speed;
     let mut omega = None;
     let outcome = run(gpu, &scenario, &initial, frames, |f| {
         omega = Some(f.stats.wheel_omega as f64);

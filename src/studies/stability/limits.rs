@@ -4,12 +4,13 @@
 use super::run::{run, Outcome};
 use super::scene;
 use crate::gpu::Gpu;
-use crate::physics::{frame_substeps, Constants};
+use crate::physics::Constants;
 use crate::scenario::{InitialState, Time};
+use crate::sim::FramePlan;
 use std::collections::HashMap;
 use std::ops::ControlFlow;
 
-/// Which Courant number of `physics::frame_substeps` is searched.
+/// Which Courant number of `sim::FramePlan` is searched.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Courant {
     /// dt |u|max / l0.
@@ -276,7 +277,7 @@ pub fn find_limit(
             courant_acoustic: value,
             ..base.time.clone()
         };
-        frame_substeps(&time, &constants, 0.0).0 as f64
+        FramePlan::new(&time, &constants, 0.0).substeps as f64
     };
     // Acoustic values step alike within each interval that gives the same n sub-steps per
     // frame, so only K / n (K = T c / l0) is tried, a hair above so that n is exact.

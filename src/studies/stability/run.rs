@@ -1,11 +1,9 @@
-//! A run of a scene checked on every frame: `health::Bounds` on the frame's statistics, the
+//! A run of a scene checked on every frame: `sim::Bounds` on the frame's statistics, the
 //! particles that escaped, and the Courant numbers the run actually stepped at.
 
 use crate::gpu::Gpu;
-use crate::health::{Bounds, Trouble};
-use crate::physics::frame_substeps;
-use crate::scenario::{InitialState, Scenario, Time};
-use crate::sim::{FrameStats, Simulation};
+use crate::scenario::{InitialState, Scenario};
+use crate::sim::{EachFrame, Ending, FrameStats, Stepper, Trouble};
 use std::ops::ControlFlow;
 use std::time::Instant;
 
@@ -53,9 +51,9 @@ impl Outcome {
     }
 }
 
-/// Run `frames` frames of the scene from `initial`, checking each frame's statistics against
-/// `Bounds::for_scene`. `each` sees every frame, the failing one too; the run stops after a
-/// failure, or when `each` breaks.
+/// Run `frames` frames of the scene from `initial` through the stepper, whose health check
+/// (`sim::Bounds`) stops the run at the first failure. `each` sees every frame, the failing
+/// one too; the run also stops when `each` breaks.
 pub fn run(
     gpu: &Gpu,
     scenario: &Scenario,
@@ -64,20 +62,10 @@ pub fn run(
     mut each: impl FnMut(&Frame) -> ControlFlow<()>,
 ) -> anyhow::Result<Outcome> {
     let started = Instant::now();
-    let mut sim = Simulation::new(gpu, initial, &scenario.physics)?;
-    let bounds = Bounds::for_scene(scenario, initial, &sim.constants);
-    let time = &scenario.time;
-    let flow_only = Time {
-        courant_acoustic: f64::INFINITY,
-        ..time.clone()
-    };
-    let acoustic_only = Time {
-        courant_flow: f64::INFINITY,
-        ..time.clone()
-    };
-    let start = sim.current_stats(gpu);
+    let mut stepper = Stepper::new(gpu, scenario, initial)?;
+    let start = *stepper.stats();
     let l0 = initial.spacing;
-    let c = sim.constants.sound_speed;
+    let c = stepper.sim.constants.sound_speed;
     let mut outcome = Outcome {
         frames: 0,
         steps: 0,
@@ -92,39 +80,35 @@ pub fn run(
         flow_limited: 0,
         seconds: 0.0,
     };
-    let mut speed = sim.planning_speed(&start);
-    for index in 0..frames {
-        let (flow_substeps, _) = frame_substeps(&flow_only, &sim.constants, speed);
-        let (acoustic_substeps, _) = frame_substeps(&acoustic_only, &sim.constants, speed);
-        let (stats, substeps, dt) = sim.advance_frame(gpu, time, speed);
+    let mut record = |frame: &crate::sim::Frame| {
+        let (plan, stats) = (&frame.plan, &frame.stats);
         outcome.frames += 1;
-        outcome.steps += substeps as u64;
+        outcome.steps += plan.substeps as u64;
         outcome.escaped = stats.escaped;
         outcome.max_speed = outcome.max_speed.max(stats.max_speed as f64);
         outcome.max_density_ratio = outcome
             .max_density_ratio
             .max(stats.max_density_ratio as f64);
-        outcome.acoustic_number = outcome.acoustic_number.max(dt * c / l0);
-        let fastest = speed.max(stats.max_speed as f64);
-        outcome.flow_number = outcome.flow_number.max(dt * fastest / l0);
-        outcome.acoustic_limited += (acoustic_substeps > flow_substeps) as u32;
-        outcome.flow_limited += (flow_substeps > acoustic_substeps) as u32;
-        let trouble = bounds.check(&stats).err();
-        let flow = each(&Frame {
-            index,
-            time: sim.time,
-            stats: &stats,
-            substeps,
-            dt,
-        });
-        if let Some(trouble) = trouble {
-            outcome.trouble = Some((index, trouble));
-            break;
-        }
-        if flow.is_break() {
-            break;
-        }
-        speed = sim.planning_speed(&stats);
+        outcome.acoustic_number = outcome.acoustic_number.max(plan.dt * c / l0);
+        let fastest = plan.speed.max(stats.max_speed as f64);
+        outcome.flow_number = outcome.flow_number.max(plan.dt * fastest / l0);
+        outcome.acoustic_limited += (plan.acoustic_substeps > plan.flow_substeps) as u32;
+        outcome.flow_limited += (plan.flow_substeps > plan.acoustic_substeps) as u32;
+        Ok(each(&Frame {
+            index: frame.index,
+            time: frame.time,
+            stats,
+            substeps: plan.substeps,
+            dt: plan.dt,
+        }))
+    };
+    let ending = stepper.run(
+        gpu,
+        frames,
+        &mut EachFrame(|_: &Gpu, _: &_, frame: &crate::sim::Frame| record(frame)),
+    )?;
+    if let Ending::Failed { index, trouble } = ending {
+        outcome.trouble = Some((index, trouble));
     }
     outcome.seconds = started.elapsed().as_secs_f64();
     Ok(outcome)

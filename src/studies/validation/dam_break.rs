@@ -49,7 +49,7 @@ pub fn run(gpu: &Gpu, columns: u32, overrides: &Overrides) -> anyhow::Result<Dam
     let mut all = case_overrides(columns);
     all.extend_from_slice(overrides);
     let mut run = Run::start(gpu, "dam-break", &all)?;
-    let g = run.simulation.constants.gravity.length();
+    let g = run.simulation().constants.gravity.length();
     let time_scale = (2.0 * g / COLUMN_WIDTH).sqrt();
     let end = EXPERIMENT[EXPERIMENT.len() - 1].0 / time_scale;
     let depth_layers = (run.initial.tank_size.z / spacing).round() as usize;
@@ -57,10 +57,10 @@ pub fn run(gpu: &Gpu, columns: u32, overrides: &Overrides) -> anyhow::Result<Dam
     let min_count = depth_layers.div_ceil(2).max(2);
     let front_at = |run: &Run| {
         let x = surge_front(&run.snapshot(gpu), spacing, min_count);
-        (run.simulation.time, x / COLUMN_WIDTH)
+        (run.simulation().time, x / COLUMN_WIDTH)
     };
     let mut front = vec![front_at(&run)];
-    while run.simulation.time < end {
+    while run.simulation().time < end {
         run.frame(gpu)?;
         front.push(front_at(&run));
     }

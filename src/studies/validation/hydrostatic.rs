@@ -73,7 +73,7 @@ pub fn run(
     let mut all = case_overrides(spacing);
     all.extend_from_slice(overrides);
     let mut run = Run::start(gpu, "hydrostatic", &all)?;
-    let constants = run.simulation.constants.clone();
+    let constants = run.simulation().constants.clone();
     let tank = run.initial.tank_size;
     let fluid = run.initial.count(Kind::Fluid);
     let depth = fluid as f64 * spacing.powi(3) / (tank.x * tank.z);
@@ -84,15 +84,15 @@ pub fn run(
     let (mut roughness, mut mean_speed, mut max_speed, mut samples) = (0.0, 0.0, 0.0, 0);
     let end = window.settle + window.average;
     let half_frame = 0.5 * run.scenario.time.frame_interval;
-    while run.simulation.time < end - half_frame {
+    while run.simulation().time < end - half_frame {
         run.frame(gpu)?;
-        if run.simulation.time < window.damped - half_frame {
-            damp(gpu, &run.simulation, FACTOR_PER_FRAME);
+        if run.simulation().time < window.damped - half_frame {
+            damp(gpu, run.simulation(), FACTOR_PER_FRAME);
         }
         let snapshot = run.snapshot(gpu);
         let (mean, max) = speeds(&snapshot);
-        speed_history.push((run.simulation.time, mean));
-        if run.simulation.time < window.settle - half_frame {
+        speed_history.push((run.simulation().time, mean));
+        if run.simulation().time < window.settle - half_frame {
             continue;
         }
         accumulate_layers(&snapshot, spacing, &mut layers);

@@ -1,5 +1,5 @@
 //! Validation cases (docs/ACCURACY.md): each runs one experiment or exact solution headless on
-//! the GPU (`Simulation::advance_frame`) and returns its measurements and its cost.
+//! the GPU (through `sim::Stepper`) and returns its measurements and its cost.
 
 pub mod dam_break;
 pub mod damping;

@@ -1,11 +1,10 @@
-//! One headless run of a shipped scenario: frames advanced with `Simulation::advance_frame`,
-//! each frame's statistics checked against the health bounds, wall time of the steps counted.
+//! One headless run of a shipped scenario: frames advanced by the stepper, each frame's
+//! statistics checked against the health bounds, wall time of the frames counted.
 
 use crate::gpu::Gpu;
-use crate::health::Bounds;
 use crate::particle::Kind;
 use crate::scenario::{load, InitialState, Scenario};
-use crate::sim::{FrameStats, Simulation, Snapshot};
+use crate::sim::{Ending, FrameStats, NoSink, Simulation, Snapshot, Stepper};
 use anyhow::{anyhow, Context};
 use std::time::{Duration, Instant};
 
@@ -37,8 +36,7 @@ impl Cost {
 pub struct Run {
     pub scenario: Scenario,
     pub initial: InitialState,
-    pub simulation: Simulation,
-    bounds: Bounds,
+    stepper: Stepper,
     /// Statistics of the last frame (of the initial state before the first).
     pub stats: FrameStats,
     wall: Duration,
@@ -49,47 +47,47 @@ impl Run {
     pub fn start(gpu: &Gpu, name: &str, overrides: &[(String, String)]) -> anyhow::Result<Run> {
         let (scenario, _) = load(name, overrides).map_err(|e| anyhow!("{e}"))?;
         let initial = InitialState::build(&scenario);
-        let simulation = Simulation::new(gpu, &initial, &scenario.physics)?;
-        let bounds = Bounds::for_scene(&scenario, &initial, &simulation.constants);
-        let stats = simulation.current_stats(gpu);
+        let stepper = Stepper::new(gpu, &scenario, &initial)?;
+        let stats = *stepper.stats();
         Ok(Run {
             scenario,
             initial,
-            simulation,
-            bounds,
+            stepper,
             stats,
             wall: Duration::ZERO,
         })
+    }
+
+    pub fn simulation(&self) -> &Simulation {
+        &self.stepper.sim
     }
 
     /// Advance one frame of `time.frame_interval`; a run that breaks a health bound stops
     /// here with the bound's message.
     pub fn frame(&mut self, gpu: &Gpu) -> anyhow::Result<FrameStats> {
         let start = Instant::now();
-        let speed = self.simulation.planning_speed(&self.stats);
-        let (stats, _, _) = self
-            .simulation
-            .advance_frame(gpu, &self.scenario.time, speed);
+        let next = self.stepper.next_frame() + 1;
+        let ending = self.stepper.run(gpu, next, &mut NoSink)?;
         self.wall += start.elapsed();
-        self.stats = stats;
-        self.bounds
-            .check(&stats)
-            .map_err(|t| anyhow!("{}: {} ({})", t.check, t.detail, t.advice))
-            .with_context(|| format!("at t = {:.4} s", self.simulation.time))?;
-        Ok(stats)
+        self.stats = *self.stepper.stats();
+        if let Ending::Failed { trouble: t, .. } = ending {
+            return Err(anyhow!("{}: {} ({})", t.check, t.detail, t.advice))
+                .with_context(|| format!("at t = {:.4} s", self.stepper.sim.time));
+        }
+        Ok(self.stats)
     }
 
     /// Advance frames until the simulated time reaches `until` (s).
     pub fn run_until(&mut self, gpu: &Gpu, until: f64) -> anyhow::Result<()> {
         let half_frame = 0.5 * self.scenario.time.frame_interval;
-        while self.simulation.time < until - half_frame {
+        while self.stepper.sim.time < until - half_frame {
             self.frame(gpu)?;
         }
         Ok(())
     }
 
     pub fn snapshot(&self, gpu: &Gpu) -> Snapshot {
-        self.simulation.snapshot(gpu)
+        self.stepper.sim.snapshot(gpu)
     }
 
     pub fn spacing(&self) -> f64 {
@@ -100,8 +98,8 @@ impl Run {
         Cost {
             fluid_particles: self.initial.count(Kind::Fluid),
             particles: self.initial.position.len(),
-            steps: self.simulation.steps,
-            simulated_seconds: self.simulation.time,
+            steps: self.stepper.sim.steps,
+            simulated_seconds: self.stepper.sim.time,
             wall_seconds: self.wall.as_secs_f64(),
         }
     }

@@ -46,9 +46,9 @@ pub fn run(
     all.extend_from_slice(overrides);
     let mut run = Run::start(gpu, "cross-drop", &all)?;
     let mut omega = vec![(0.0, run.stats.wheel_omega as f64)];
-    while run.simulation.time < duration - 0.5 * FRAME_INTERVAL {
+    while run.simulation().time < duration - 0.5 * FRAME_INTERVAL {
         let stats = run.frame(gpu)?;
-        omega.push((run.simulation.time, stats.wheel_omega as f64));
+        omega.push((run.simulation().time, stats.wheel_omega as f64));
     }
     Ok(WheelRun {
         spacing,

@@ -2,9 +2,9 @@
 //! one for the scene, crushed particles. Checked on every frame's statistics, before the
 //! frame is drawn from that state.
 
+use super::buffers::FrameStats;
 use crate::physics::Constants;
 use crate::scenario::{InitialState, Scenario};
-use crate::sim::FrameStats;
 
 /// Bounds that no healthy run of the scene crosses.
 #[derive(Debug, Clone, Copy, PartialEq)]

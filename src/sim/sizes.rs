@@ -1,0 +1,14 @@
+//! Sizes that the Rust side and the shaders share; `kernel::prelude` writes them into every
+//! shader, so each has one definition.
+
+/// Threads per workgroup of the per-particle passes.
+pub const PARTICLE_WORKGROUP: u32 = 128;
+/// Threads of the passes that reduce or scan inside one workgroup.
+pub const REDUCTION_WORKGROUP: u32 = 256;
+/// Cells per block of the prefix sum: each thread scans a pair.
+pub const SCAN_BLOCK: u32 = 2 * REDUCTION_WORKGROUP;
+/// Slots per fluid particle in the neighbour list of steps 5-6: a count, then indices.
+pub const NEIGHBOUR_SLOTS: u32 = 48;
+/// Emissions of the inflow that one submission may hold (scenario validation keeps the
+/// layers per frame well below it).
+pub const EMISSION_SLOTS: u32 = 256;
