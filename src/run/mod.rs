@@ -252,6 +252,51 @@ fn assemble_video(
     }
 }
 
+/// Frame 0 (the initial state, unless resuming), then every frame to `frames`, all on disk
+/// at the end; a failure or an interruption is an error that says what is on disk and how
+/// to go on.
+fn make_frames(
+    scene: &mut Scene,
+    mut recorder: Recorder,
+    folder: &OutputFolder,
+    frames: u32,
+) -> anyhow::Result<recorder::Work> {
+    let stepper = &mut scene.stepper;
+    let mut ending = if stepper.next_frame() == 0 {
+        stepper.show(&scene.gpu, &mut recorder)?
+    } else {
+        None
+    };
+    if ending.is_none() {
+        ending = Some(stepper.run(&scene.gpu, frames, &mut recorder)?);
+    }
+    match ending.expect("the run ended") {
+        Ending::Done => {
+            let work = recorder.work;
+            recorder.finish()?;
+            Ok(work)
+        }
+        Ending::Failed { index, trouble } => {
+            let kept = recorder.abandon().map_or(String::new(), |_| {
+                format!(
+                    "all {index} frames before it are in {}",
+                    folder.frames_dir().display()
+                )
+            });
+            Err(failure(scene, folder, index, &trouble, kept))
+        }
+        Ending::Stopped { index } => {
+            recorder.abandon()?;
+            bail!(
+                "interrupted after frame {index} of {frames}: the frames so far are in {}. \
+                 Continue with `render --resume --out {}`",
+                folder.frames_dir().display(),
+                folder.root().display()
+            );
+        }
+    }
+}
+
 pub fn run(options: &RunOptions) -> anyhow::Result<Summary> {
     if options.frames == Some(0) {
         bail!("--frames 0: there is nothing to render. Fix: ask for one frame or more");
@@ -281,41 +326,10 @@ pub fn run(options: &RunOptions) -> anyhow::Result<Summary> {
         quiet: options.quiet,
         stop: interrupted(),
     };
-    let mut recorder = Recorder::new(&scene.gpu, &scenario, &scene.initial, first_frame, settings)?;
+    let recorder = Recorder::new(&scene.gpu, &scenario, &scene.initial, first_frame, settings)?;
     let started = Instant::now();
     let (steps_at_start, time_at_start) = (scene.stepper.sim.steps, scene.stepper.sim.time);
-    let stepper = &mut scene.stepper;
-    let mut ending = if first_frame == 0 {
-        stepper.show(&scene.gpu, &mut recorder)?
-    } else {
-        None
-    };
-    if ending.is_none() {
-        ending = Some(stepper.run(&scene.gpu, frames, &mut recorder)?);
-    }
-    match ending.expect("the run ended") {
-        Ending::Done => {}
-        Ending::Failed { index, trouble } => {
-            let kept = recorder.abandon().map_or(String::new(), |_| {
-                format!(
-                    "all {index} frames before it are in {}",
-                    folder.frames_dir().display()
-                )
-            });
-            return Err(failure(&scene, &folder, index, &trouble, kept));
-        }
-        Ending::Stopped { index } => {
-            recorder.abandon()?;
-            bail!(
-                "interrupted after frame {index} of {frames}: the frames so far are in {}. \
-                 Continue with `render --resume --out {}`",
-                folder.frames_dir().display(),
-                folder.root().display()
-            );
-        }
-    }
-    let work = recorder.work;
-    recorder.finish()?;
+    let work = make_frames(&mut scene, recorder, &folder, frames)?;
     let wall_seconds = started.elapsed().as_secs_f64();
     let (video, video_note) = assemble_video(&folder, &scenario, options.no_video)?;
     let initial = &scene.initial;

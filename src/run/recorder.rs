@@ -241,14 +241,14 @@ impl<'a> Recorder<'a> {
         Ok(())
     }
 
-    /// Wait for the frames still being encoded: a note of how many are on disk, or the
-    /// first failure.
+    /// Wait for the frames still being encoded: how many were written since the last
+    /// checkpoint, or the first failure.
     pub fn finish(self) -> anyhow::Result<usize> {
         self.bar.finish_and_clear();
         Ok(self.pngs.finish()?)
     }
 
-    /// Stop the progress bar where it is (a failed or interrupted run).
+    /// The same, leaving the progress bar where it is (a failed or interrupted run).
     pub fn abandon(self) -> anyhow::Result<usize> {
         self.bar.abandon();
         Ok(self.pngs.finish()?)

@@ -68,6 +68,21 @@ pub struct ScanParams {
     pub block_count: u32,
 }
 
+impl ScanParams {
+    /// The prefix sum's uniform for `length` counts.
+    fn buffer(device: &wgpu::Device, length: u32) -> wgpu::Buffer {
+        let params = ScanParams {
+            length,
+            block_count: length.div_ceil(SCAN_BLOCK),
+        };
+        device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("scan params"),
+            contents: bytemuck::bytes_of(&params),
+            usage: U::UNIFORM,
+        })
+    }
+}
+
 /// `NAMES` and `named` from one list of fields.
 macro_rules! named_buffers {
     ($($field:ident),*) => {
@@ -206,14 +221,7 @@ impl Buffers {
                 contents: bytemuck::bytes_of(scene),
                 usage: U::UNIFORM | U::COPY_DST,
             }),
-            scan_params: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("scan params"),
-                contents: bytemuck::bytes_of(&ScanParams {
-                    length: cells as u32 + 1,
-                    block_count,
-                }),
-                usage: U::UNIFORM,
-            }),
+            scan_params: ScanParams::buffer(device, cells as u32 + 1),
             cell_start: init(
                 "cell start",
                 bytemuck::cast_slice(&walls.cell_start),
