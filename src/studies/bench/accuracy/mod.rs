@@ -1,15 +1,19 @@
 //! `render bench accuracy`: the validation cases over a grid of settings that trade run time
-//! for error (`grid.rs`). Writes `accuracy.csv` (one row per run) and `accuracy.png` (error
-//! against wall time per case, Pareto front marked) into the output folder.
+//! for error (`grid.rs`). Writes `accuracy.csv` (one row per run, `record.rs`) and
+//! `accuracy.png` (error against wall time per case, Pareto front marked, `chart.rs`) into the
+//! output folder.
 
-use super::chart;
+mod chart;
+mod record;
+
+pub use record::Record;
+
 use super::grid::{grid, Case, Point};
 use crate::gpu::Gpu;
-use crate::scenario::{load, DensityWeight, Scenario};
+use crate::scenario::{load, Scenario};
 use crate::studies::validation::{dam_break, hydrostatic, wheel, Cost, Overrides};
 use anyhow::{anyhow, Context};
-use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct AccuracyOptions {
@@ -18,27 +22,6 @@ pub struct AccuracyOptions {
     pub full: bool,
     /// Folder for accuracy.csv and accuracy.png (created if missing).
     pub out: PathBuf,
-}
-
-/// One run: its settings, cost and error.
-#[derive(Debug, Clone)]
-pub struct Record {
-    pub point: Point,
-    /// The resolved scenario the run used (physics and time as run).
-    pub scenario: Scenario,
-    pub cost: Option<Cost>,
-    /// The case's error measure (`Case::error_measure`); None when the run failed or is the
-    /// wheel's reference run.
-    pub error: Option<f64>,
-    /// Further measurements, "name=value" separated by spaces.
-    pub detail: String,
-    /// "ok", "reference", or why the run stopped.
-    pub status: String,
-    /// Median wall time over the repeats of these settings (this run's own without repeats).
-    pub median_wall_seconds: Option<f64>,
-    /// No other settings of the case are both faster (median wall time) and more accurate;
-    /// set on the first run of each settings only.
-    pub pareto: bool,
 }
 
 /// Run the grid, write the CSV and the chart, and return the records.
@@ -73,12 +56,12 @@ pub fn accuracy(options: &AccuracyOptions) -> anyhow::Result<Vec<Record>> {
             )),
         }
         // Rewritten after every run, so that an interrupted benchmark keeps what it measured.
-        write_csv(&records, &csv, &device)?;
+        record::write_csv(&records, &csv, &device)?;
     }
     records.extend(score_wheel(wheel_runs)?);
     mark_medians(&mut records);
     mark_pareto(&mut records);
-    write_csv(&records, &csv, &device)?;
+    record::write_csv(&records, &csv, &device)?;
     let png = options.out.join("accuracy.png");
     chart::draw(&records, &png)?;
     eprintln!("wrote {} and {}", csv.display(), png.display());
@@ -239,55 +222,6 @@ fn mark_pareto(records: &mut [Record]) {
             j != i && c == case && t <= time && e <= error && (t < time || e < error)
         });
     }
-}
-
-fn write_csv(records: &[Record], path: &Path, device: &str) -> anyhow::Result<()> {
-    std::fs::write(path, to_csv(records, device))
-        .with_context(|| format!("writing {}", path.display()))
-}
-
-fn to_csv(records: &[Record], device: &str) -> String {
-    let mut csv = String::from(
-        "case,variant,repeat,spacing,re_gradient,re_density,density_weight,courant_flow,\
-         courant_acoustic,sound_speed,fluid_particles,particles,steps,wall_s,\
-         median_wall_s,particle_steps_per_s,sim_s_per_wall_s,error,pareto,status,detail,device\n",
-    );
-    for r in records {
-        let p = &r.scenario.physics;
-        let t = &r.scenario.time;
-        let number = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6}"));
-        let _ = writeln!(
-            csv,
-            "{},{},{},{:.6},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},\"{}\",\"{}\",\"{}\"",
-            r.point.case.name(),
-            r.point.variant.name,
-            r.point.repeat,
-            r.point.spacing,
-            p.re_gradient,
-            p.re_density,
-            match p.density_weight {
-                DensityWeight::Smooth => "smooth",
-                DensityWeight::Standard => "standard",
-            },
-            t.courant_flow,
-            t.courant_acoustic,
-            p.sound_speed,
-            r.cost
-                .map_or(String::new(), |c| c.fluid_particles.to_string()),
-            r.cost.map_or(String::new(), |c| c.particles.to_string()),
-            r.cost.map_or(String::new(), |c| c.steps.to_string()),
-            number(r.cost.map(|c| c.wall_seconds)),
-            number(r.median_wall_seconds),
-            number(r.cost.map(|c| c.particle_steps_per_second())),
-            number(r.cost.map(|c| c.speed())),
-            number(r.error),
-            r.pareto,
-            r.status.replace('"', "'"),
-            r.detail,
-            device,
-        );
-    }
-    csv
 }
 
 #[cfg(test)]
