@@ -4,4 +4,5 @@
 
 pub mod bench;
 pub mod stability;
+mod table;
 pub mod validation;
