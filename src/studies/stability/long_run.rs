@@ -4,10 +4,11 @@
 
 use super::chart::{self, Panel, Scale};
 use super::run::{run, Outcome};
-use super::{scene, write_table};
+use super::scene;
 use crate::gpu::Gpu;
+use crate::output::csv::{number, write_table, CsvTable};
+use crate::output::names::{SCENARIO_FILE, STATS_LOG, WHEEL_LOG};
 use crate::scenario::InitialState;
-use anyhow::{bail, Context};
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 
@@ -31,20 +32,20 @@ const HEADER: &str = "frame,time_s,substeps,dt_s,max_speed_m_s,mean_density_rati
     max_density_ratio,escaped_particles,wheel_omega_rad_s,wheel_kinetic_energy_j";
 
 impl Sample {
-    fn row(&self) -> String {
-        format!(
-            "{},{:.6},{},{:.4e},{:.6},{:.6},{:.6},{},{:.6},{:.6e}",
-            self.frame,
-            self.time,
-            self.substeps,
-            self.dt,
-            self.max_speed,
-            self.mean_density_ratio,
-            self.max_density_ratio,
-            self.escaped,
-            self.wheel_omega,
-            self.wheel_energy
-        )
+    /// The CSV fields, in `HEADER`'s order.
+    fn fields(&self) -> Vec<String> {
+        vec![
+            self.frame.to_string(),
+            number(self.time),
+            self.substeps.to_string(),
+            number(self.dt),
+            number(self.max_speed),
+            number(self.mean_density_ratio),
+            number(self.max_density_ratio),
+            self.escaped.to_string(),
+            number(self.wheel_omega),
+            number(self.wheel_energy),
+        ]
     }
 }
 
@@ -141,7 +142,7 @@ fn write_record(
     out: &Path,
 ) -> anyhow::Result<Record> {
     let csv = out.join(format!("long-run-{name}.csv"));
-    write_table(&csv, HEADER, samples.iter().map(Sample::row))?;
+    write_table(&csv, HEADER, samples.iter().map(Sample::fields))?;
 
     let series = |value: fn(&Sample) -> f64| -> Vec<(f64, f64)> {
         samples.iter().map(|s| (s.time, value(s))).collect()
@@ -177,57 +178,45 @@ fn write_record(
 }
 
 /// The same record from a render's output folder (`scenario.toml`, `stats.csv`,
-/// `wheel.csv`), for a run made with `render`; frame 0, the initial state, is left out.
+/// `wheel.csv`, their columns by name), for a run made with `render`; frame 0, the initial
+/// state, is left out.
 pub fn from_output(folder: &Path, name: &str, out: &Path) -> anyhow::Result<(Vec<Sample>, Record)> {
-    let read = |file: &str| {
-        let path = folder.join(file);
-        std::fs::read_to_string(&path).with_context(|| format!("cannot read {}", path.display()))
-    };
-    let (scenario, _) =
-        crate::scenario::load(&folder.join("scenario.toml").to_string_lossy(), &[])?;
+    let (scenario, _) = crate::scenario::load(&folder.join(SCENARIO_FILE).to_string_lossy(), &[])?;
     let inertia = InitialState::build(&scenario)
         .wheel
         .map_or(0.0, |w| w.inertia);
-    let rows = |text: String| -> Vec<Vec<f64>> {
-        text.lines()
-            .skip(1)
-            .map(|l| {
-                l.split(',')
-                    .map(|v| v.parse().unwrap_or(f64::NAN))
-                    .collect()
-            })
-            .collect()
-    };
-    let stats = rows(read("stats.csv")?);
-    let wheel = if scenario.wheel.is_some() {
-        rows(read("wheel.csv")?)
+    let stats = CsvTable::read(&folder.join(STATS_LOG))?;
+    let omega = if scenario.wheel.is_some() {
+        CsvTable::read(&folder.join(WHEEL_LOG))?.numbers("omega_rad_s")?
     } else {
         Vec::new()
     };
-    let mut samples = Vec::new();
-    for (k, row) in stats.iter().enumerate().skip(1) {
-        if row.len() < 10 {
-            bail!(
-                "{}: line {} has {} fields, not 10 or more",
-                folder.join("stats.csv").display(),
-                k + 2,
-                row.len()
-            );
-        }
-        let omega = wheel.get(k).map_or(0.0, |w| w[2]);
-        samples.push(Sample {
-            frame: row[0] as u32,
-            time: row[1],
-            substeps: (row[2] - stats[k - 1][2]) as u32,
-            dt: row[3],
-            max_speed: row[4],
-            mean_density_ratio: row[6],
-            max_density_ratio: row[8],
-            escaped: row[7] as u32,
-            wheel_omega: omega,
-            wheel_energy: 0.5 * inertia * omega * omega,
-        });
-    }
+    let frame = stats.numbers("frame")?;
+    let time = stats.numbers("time_s")?;
+    let steps = stats.numbers("steps")?;
+    let dt = stats.numbers("dt_s")?;
+    let max_speed = stats.numbers("max_speed_m_s")?;
+    let mean_density_ratio = stats.numbers("mean_density_ratio")?;
+    let max_density_ratio = stats.numbers("max_density_ratio")?;
+    let escaped = stats.numbers("escaped_particles")?;
+    let samples: Vec<Sample> = (1..stats.rows.len())
+        .map(|k| {
+            let omega = omega.get(k).copied().unwrap_or(0.0);
+            Sample {
+                frame: frame[k] as u32,
+                time: time[k],
+                // The log counts the steps since the start.
+                substeps: (steps[k] - steps[k - 1]) as u32,
+                dt: dt[k],
+                max_speed: max_speed[k],
+                mean_density_ratio: mean_density_ratio[k],
+                max_density_ratio: max_density_ratio[k],
+                escaped: escaped[k] as u32,
+                wheel_omega: omega,
+                wheel_energy: 0.5 * inertia * omega * omega,
+            }
+        })
+        .collect();
     let duration = samples.last().map_or(0.0, |s| s.time);
     let record = write_record(name, &samples, duration, out)?;
     Ok((samples, record))

@@ -16,7 +16,7 @@ use detection::Detection;
 use hard_cases::{HardCase, HardResult};
 use limits::{Bisection, Courant, Limit, LimitCase, RunCache};
 use long_run::LongRun;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Instant;
 
 /// The shipped scenarios whose stability limits are measured (`cross-drop` stands for the
@@ -267,19 +267,4 @@ pub fn stability(options: &StabilityOptions) -> anyhow::Result<StabilityReport> 
     report.seconds = started.elapsed().as_secs_f64();
     summary::write(&report, &options.out)?;
     Ok(report)
-}
-
-/// Write a CSV: the header, then one line per row.
-fn write_table(
-    path: &Path,
-    header: &str,
-    rows: impl Iterator<Item = String>,
-) -> anyhow::Result<()> {
-    let mut text = format!("{header}\n");
-    for row in rows {
-        text.push_str(&row);
-        text.push('\n');
-    }
-    crate::output::write_atomic(path, text.as_bytes())?;
-    Ok(())
 }
