@@ -4,9 +4,11 @@
 
 use super::chart::{save_chart, Area};
 use crate::gpu::Gpu;
+use crate::output::csv::{number, text, CsvTable};
 use crate::physics::hydraulic_power;
 use crate::scenario::{self, InitialState};
 use crate::studies::stability::run::run;
+use crate::studies::table::{Column, Table};
 use anyhow::{anyhow, bail, Context};
 use glam::DVec3;
 use plotters::prelude::*;
@@ -40,8 +42,16 @@ pub struct PowerPoint {
     pub health: &'static str,
 }
 
-const HEADER: &str = "load_torque_n_m,omega_rad_s,shaft_power_w,inflow_power_w,\
-    tip_speed_ratio,efficiency,health";
+/// The columns of `power.csv` (`replot` reads them back by name).
+const CSV: [Column<PowerPoint>; 7] = [
+    ("load_torque_n_m", |p| number(p.load_torque)),
+    ("omega_rad_s", |p| number(p.omega)),
+    ("shaft_power_w", |p| number(p.shaft_power)),
+    ("inflow_power_w", |p| number(p.inflow_power)),
+    ("tip_speed_ratio", |p| number(p.tip_speed_ratio)),
+    ("efficiency", |p| number(p.efficiency)),
+    ("health", |p| text(p.health)),
+];
 
 /// Run the sweep; writes `power.csv` and `power.png` under `out`.
 pub fn power(options: &PowerOptions) -> anyhow::Result<Vec<PowerPoint>> {
@@ -117,39 +127,33 @@ fn tip_speed_ratio(initial: &InitialState, g: f64, omega: f64) -> f64 {
 /// Recompute the derived columns (tip-speed ratio, efficiency) of an earlier sweep's
 /// `power.csv` for `options.scenario`, and write the CSV and chart under `options.out`.
 pub fn replot(options: &PowerOptions, csv: &Path) -> anyhow::Result<Vec<PowerPoint>> {
-    let text =
-        std::fs::read_to_string(csv).with_context(|| format!("cannot read {}", csv.display()))?;
+    let table = CsvTable::read(csv)?;
     let (scenario, _) = scenario::load(&options.scenario, &options.overrides)?;
     let initial = InitialState::build(&scenario);
     let g = DVec3::from(scenario.physics.gravity).length();
-    let mut points = Vec::new();
-    for (k, line) in text.lines().enumerate().skip(1) {
-        let fields: Vec<&str> = line.split(',').collect();
-        let number = |i: usize| -> anyhow::Result<f64> {
-            fields.get(i).and_then(|f| f.parse().ok()).ok_or_else(|| {
-                anyhow!(
-                    "{} line {}: field {} is not a number",
-                    csv.display(),
-                    k + 1,
-                    i + 1
-                )
-            })
-        };
-        let (omega, shaft, inflow) = (number(1)?, number(2)?, number(3)?);
-        points.push(PowerPoint {
-            load_torque: number(0)?,
-            omega,
-            shaft_power: shaft,
-            inflow_power: inflow,
-            tip_speed_ratio: tip_speed_ratio(&initial, g, omega),
-            efficiency: if inflow > 0.0 { shaft / inflow } else { 0.0 },
-            health: if fields.get(6) == Some(&"-") {
-                "-"
+    let load = table.numbers("load_torque_n_m")?;
+    let omega = table.numbers("omega_rad_s")?;
+    let shaft = table.numbers("shaft_power_w")?;
+    let inflow = table.numbers("inflow_power_w")?;
+    let health = table.column("health")?;
+    let points: Vec<PowerPoint> = table
+        .rows
+        .iter()
+        .enumerate()
+        .map(|(k, row)| PowerPoint {
+            load_torque: load[k],
+            omega: omega[k],
+            shaft_power: shaft[k],
+            inflow_power: inflow[k],
+            tip_speed_ratio: tip_speed_ratio(&initial, g, omega[k]),
+            efficiency: if inflow[k] > 0.0 {
+                shaft[k] / inflow[k]
             } else {
-                "failed"
+                0.0
             },
-        });
-    }
+            health: if row[health] == "-" { "-" } else { "failed" },
+        })
+        .collect();
     std::fs::create_dir_all(&options.out)
         .with_context(|| format!("cannot create {}", options.out.display()))?;
     write(&points, &options.out)?;
@@ -158,45 +162,22 @@ pub fn replot(options: &PowerOptions, csv: &Path) -> anyhow::Result<Vec<PowerPoi
 
 /// `power.csv` and `power.png` under `out`.
 fn write(points: &[PowerPoint], out: &Path) -> anyhow::Result<()> {
-    let rows: Vec<String> = points
-        .iter()
-        .map(|p| {
-            format!(
-                "{},{:.6},{:.6},{:.6},{:.6},{:.6},{}",
-                p.load_torque,
-                p.omega,
-                p.shaft_power,
-                p.inflow_power,
-                p.tip_speed_ratio,
-                p.efficiency,
-                p.health
-            )
-        })
-        .collect();
-    let csv = out.join("power.csv");
-    std::fs::write(&csv, format!("{HEADER}\n{}\n", rows.join("\n")))
-        .with_context(|| format!("cannot write {}", csv.display()))?;
+    Table::of(&CSV, points).write_csv(&out.join("power.csv"))?;
     draw(points, &out.join("power.png"))
 }
 
 /// A Markdown table of the sweep.
 pub fn to_markdown(points: &[PowerPoint]) -> String {
-    let mut text = String::from(
-        "| load torque (N m) | omega (rad/s) | shaft power (W) | inflow power (W) | tip-speed ratio | efficiency | health |\n|---|---|---|---|---|---|---|\n",
-    );
-    for p in points {
-        text.push_str(&format!(
-            "| {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.1} % | {} |\n",
-            p.load_torque,
-            p.omega,
-            p.shaft_power,
-            p.inflow_power,
-            p.tip_speed_ratio,
-            100.0 * p.efficiency,
-            p.health
-        ));
-    }
-    text
+    let columns: [Column<PowerPoint>; 7] = [
+        ("load torque (N m)", |p| p.load_torque.to_string()),
+        ("omega (rad/s)", |p| format!("{:.3}", p.omega)),
+        ("shaft power (W)", |p| format!("{:.3}", p.shaft_power)),
+        ("inflow power (W)", |p| format!("{:.3}", p.inflow_power)),
+        ("tip-speed ratio", |p| format!("{:.3}", p.tip_speed_ratio)),
+        ("efficiency", |p| format!("{:.1} %", 100.0 * p.efficiency)),
+        ("health", |p| p.health.into()),
+    ];
+    Table::of(&columns, points).to_string()
 }
 
 /// A panel's title and value.
