@@ -3,8 +3,10 @@
 
 use super::chart::{save_chart, Area};
 use crate::gpu::Gpu;
+use crate::output::csv::{number, text, write_table};
 use crate::studies::stability::run::run;
 use crate::studies::stability::{scene, WHEEL_PATTERNS};
+use crate::studies::table::{Column, Table};
 use anyhow::Context;
 use plotters::prelude::*;
 use std::ops::ControlFlow;
@@ -69,34 +71,35 @@ pub fn coupling(options: &CouplingOptions) -> anyhow::Result<Vec<OmegaSeries>> {
             all.push(series);
         }
     }
-    let mut csv = String::from("scenario,coupling,time_s,omega_rad_s\n");
-    for s in &all {
-        for (t, w) in &s.omega {
-            csv.push_str(&format!("{},{},{t:.6},{w:.6}\n", s.scenario, s.coupling));
-        }
-    }
-    let path = options.out.join("coupling.csv");
-    std::fs::write(&path, csv).with_context(|| format!("cannot write {}", path.display()))?;
+    let rows = all.iter().flat_map(|s| {
+        s.omega
+            .iter()
+            .map(|&(t, w)| vec![text(s.scenario), text(s.coupling), number(t), number(w)])
+    });
+    write_table(
+        &options.out.join("coupling.csv"),
+        "scenario,coupling,time_s,omega_rad_s",
+        rows,
+    )?;
     draw(&all, &options.out.join("coupling.png"))?;
     Ok(all)
 }
 
 /// A Markdown table: late mean |omega| per pattern and coupling.
 pub fn to_markdown(all: &[OmegaSeries]) -> String {
-    let mut text = String::from(
-        "| pattern | impulse: late mean abs(omega) (rad/s) | impulse+pressure | health |\n|---|---|---|---|\n",
-    );
-    for pair in all.chunks(2) {
-        text.push_str(&format!(
-            "| {} | {:.3} | {:.3} | {}, {} |\n",
-            pair[0].scenario,
-            pair[0].late_speed(),
-            pair[1].late_speed(),
-            pair[0].health,
-            pair[1].health
-        ));
-    }
-    text
+    let columns: [Column<[OmegaSeries]>; 4] = [
+        ("pattern", |pair| pair[0].scenario.into()),
+        ("impulse: late mean abs(omega) (rad/s)", |pair| {
+            format!("{:.3}", pair[0].late_speed())
+        }),
+        ("impulse+pressure", |pair| {
+            format!("{:.3}", pair[1].late_speed())
+        }),
+        ("health", |pair| {
+            format!("{}, {}", pair[0].health, pair[1].health)
+        }),
+    ];
+    Table::of(&columns, all.chunks(2)).to_string()
 }
 
 const WIDTH: u32 = 1400;
