@@ -1,10 +1,11 @@
 //! The record of one accuracy run, and `accuracy.csv`: one row per run.
 
+use crate::output::csv::{number, text};
+use crate::output::OutputError;
 use crate::scenario::{DensityWeight, Scenario};
 use crate::studies::bench::grid::Point;
+use crate::studies::table::{Column, Table};
 use crate::studies::validation::Cost;
-use anyhow::Context;
-use std::fmt::Write as _;
 use std::path::Path;
 
 /// One run: its settings, cost and error.
@@ -28,52 +29,62 @@ pub struct Record {
     pub pareto: bool,
 }
 
-/// Write `accuracy.csv` at `path`.
-pub fn write_csv(records: &[Record], path: &Path, device: &str) -> anyhow::Result<()> {
-    std::fs::write(path, to_csv(records, device))
-        .with_context(|| format!("writing {}", path.display()))
+/// A number, or an empty field.
+fn optional(value: Option<f64>) -> String {
+    value.map_or(String::new(), number)
 }
 
-fn to_csv(records: &[Record], device: &str) -> String {
-    let mut csv = String::from(
-        "case,variant,repeat,spacing,re_gradient,re_density,density_weight,courant_flow,\
-         courant_acoustic,sound_speed,fluid_particles,particles,steps,wall_s,\
-         median_wall_s,particle_steps_per_s,sim_s_per_wall_s,error,pareto,status,detail,device\n",
-    );
-    for r in records {
-        let p = &r.scenario.physics;
-        let t = &r.scenario.time;
-        let number = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6}"));
-        let _ = writeln!(
-            csv,
-            "{},{},{},{:.6},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},\"{}\",\"{}\",\"{}\"",
-            r.point.case.name(),
-            r.point.variant.name,
-            r.point.repeat,
-            r.point.spacing,
-            p.re_gradient,
-            p.re_density,
-            match p.density_weight {
+/// Write `accuracy.csv` at `path`: one row per record, each with the device it ran on.
+pub fn write_csv(records: &[Record], path: &Path, device: &str) -> Result<(), OutputError> {
+    let columns: [Column<(&Record, &str)>; 22] = [
+        ("case", |(r, _)| text(r.point.case.name())),
+        ("variant", |(r, _)| text(r.point.variant.name)),
+        ("repeat", |(r, _)| r.point.repeat.to_string()),
+        ("spacing", |(r, _)| number(r.point.spacing)),
+        ("re_gradient", |(r, _)| {
+            number(r.scenario.physics.re_gradient)
+        }),
+        ("re_density", |(r, _)| number(r.scenario.physics.re_density)),
+        ("density_weight", |(r, _)| {
+            match r.scenario.physics.density_weight {
                 DensityWeight::Smooth => "smooth",
                 DensityWeight::Standard => "standard",
-            },
-            t.courant_flow,
-            t.courant_acoustic,
-            p.sound_speed,
+            }
+            .into()
+        }),
+        ("courant_flow", |(r, _)| {
+            number(r.scenario.time.courant_flow)
+        }),
+        ("courant_acoustic", |(r, _)| {
+            number(r.scenario.time.courant_acoustic)
+        }),
+        ("sound_speed", |(r, _)| {
+            number(r.scenario.physics.sound_speed)
+        }),
+        ("fluid_particles", |(r, _)| {
             r.cost
-                .map_or(String::new(), |c| c.fluid_particles.to_string()),
-            r.cost.map_or(String::new(), |c| c.particles.to_string()),
-            r.cost.map_or(String::new(), |c| c.steps.to_string()),
-            number(r.cost.map(|c| c.wall_seconds)),
-            number(r.median_wall_seconds),
-            number(r.cost.map(|c| c.particle_steps_per_second())),
-            number(r.cost.map(|c| c.speed())),
-            number(r.error),
-            r.pareto,
-            r.status.replace('"', "'"),
-            r.detail,
-            device,
-        );
-    }
-    csv
+                .map_or(String::new(), |c| c.fluid_particles.to_string())
+        }),
+        ("particles", |(r, _)| {
+            r.cost.map_or(String::new(), |c| c.particles.to_string())
+        }),
+        ("steps", |(r, _)| {
+            r.cost.map_or(String::new(), |c| c.steps.to_string())
+        }),
+        ("wall_s", |(r, _)| optional(r.cost.map(|c| c.wall_seconds))),
+        ("median_wall_s", |(r, _)| optional(r.median_wall_seconds)),
+        ("particle_steps_per_s", |(r, _)| {
+            optional(r.cost.map(|c| c.particle_steps_per_second()))
+        }),
+        ("sim_s_per_wall_s", |(r, _)| {
+            optional(r.cost.map(|c| c.speed()))
+        }),
+        ("error", |(r, _)| optional(r.error)),
+        ("pareto", |(r, _)| r.pareto.to_string()),
+        ("status", |(r, _)| text(&r.status)),
+        ("detail", |(r, _)| text(&r.detail)),
+        ("device", |(_, device)| text(device)),
+    ];
+    let rows: Vec<(&Record, &str)> = records.iter().map(|r| (r, device)).collect();
+    Table::of(&columns, &rows).write_csv(path)
 }
