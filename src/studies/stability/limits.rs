@@ -5,7 +5,7 @@ use super::run::{run, Outcome};
 use super::scene;
 use crate::gpu::Gpu;
 use crate::physics::{frame_substeps, Constants};
-use crate::scenario::{InitialState, Time};
+use crate::scenario::{InitialState, Scenario, Time};
 use std::collections::HashMap;
 use std::ops::ControlFlow;
 
@@ -184,24 +184,84 @@ pub fn find_limit(
     cache: &mut RunCache,
 ) -> anyhow::Result<Limit> {
     let courant = case.courant;
-    let base = scene::load(
-        &case.scenario,
-        case.coarsening,
-        &[("physics.sound_speed".into(), case.sound_speed.to_string())],
-    )?;
-    let initial = InitialState::build(&base);
-    let frames = (bisection.duration / base.time.frame_interval).ceil() as u32;
-    let fluid = initial.count(crate::particle::Kind::Fluid) as u32;
-    let mut limit = Limit {
-        case: case.clone(),
-        spacing: initial.spacing,
-        fluid,
-        criteria: Criteria::new(fluid),
-        stable: 0.0,
-        unstable: None,
-        trials: Vec::new(),
+    let mut search = Search::new(gpu, case, bisection, cache)?;
+    let mut limit = search.limit();
+    let default_stable = search.trial(courant.default_value(), &mut limit)?;
+    limit.criteria.max_speed = 2.0 * limit.trials[0].outcome.max_speed;
+    let (mut lo, mut hi) = if default_stable {
+        if search.trial(courant.ceiling(), &mut limit)? {
+            return Ok(limit);
+        }
+        (courant.default_value(), courant.ceiling())
+    } else {
+        (0.0, courant.default_value())
     };
-    let mut trial = |value: f64, limit: &mut Limit| -> anyhow::Result<bool> {
+    // Where even the default fails, give up below a sixteenth of it.
+    while hi > lo * (1.0 + bisection.tolerance) && hi > courant.default_value() / 16.0 {
+        let Some(mid) = search.between(lo, hi) else {
+            break;
+        };
+        if search.trial(mid, &mut limit)? {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Ok(limit)
+}
+
+/// One case's search: its scene at the case's sound speed, and the runs it makes.
+struct Search<'a> {
+    gpu: &'a Gpu,
+    case: &'a LimitCase,
+    base: Scenario,
+    initial: InitialState,
+    /// Frames per trial.
+    frames: u32,
+    cache: &'a mut RunCache,
+}
+
+impl<'a> Search<'a> {
+    fn new(
+        gpu: &'a Gpu,
+        case: &'a LimitCase,
+        bisection: &Bisection,
+        cache: &'a mut RunCache,
+    ) -> anyhow::Result<Search<'a>> {
+        let base = scene::load(
+            &case.scenario,
+            case.coarsening,
+            &[("physics.sound_speed".into(), case.sound_speed.to_string())],
+        )?;
+        let initial = InitialState::build(&base);
+        let frames = (bisection.duration / base.time.frame_interval).ceil() as u32;
+        Ok(Search {
+            gpu,
+            case,
+            base,
+            initial,
+            frames,
+            cache,
+        })
+    }
+
+    /// The limit before any trial.
+    fn limit(&self) -> Limit {
+        let fluid = self.initial.count(crate::particle::Kind::Fluid) as u32;
+        Limit {
+            case: self.case.clone(),
+            spacing: self.initial.spacing,
+            fluid,
+            criteria: Criteria::new(fluid),
+            stable: 0.0,
+            unstable: None,
+            trials: Vec::new(),
+        }
+    }
+
+    /// Try `value` and add the trial to `limit`; whether it was stable.
+    fn trial(&mut self, value: f64, limit: &mut Limit) -> anyhow::Result<bool> {
+        let courant = self.case.courant;
         let unchanged = limit
             .trials
             .iter()
@@ -213,35 +273,7 @@ pub fn find_limit(
                 ..t.clone()
             },
             None => {
-                let mut scenario = base.clone();
-                match courant {
-                    Courant::Flow => scenario.time.courant_flow = value,
-                    Courant::Acoustic => scenario.time.courant_acoustic = value,
-                }
-                let t = &scenario.time;
-                let key = format!(
-                    "{} {} {} {} {} {frames}",
-                    case.scenario,
-                    case.coarsening,
-                    case.sound_speed,
-                    t.courant_flow,
-                    t.courant_acoustic
-                );
-                let outcome = match cache.0.get(&key) {
-                    Some(outcome) => outcome.clone(),
-                    None => {
-                        let criteria = limit.criteria;
-                        let outcome = run(gpu, &scenario, &initial, frames, |f| {
-                            if criteria.exceeded(f.stats) {
-                                ControlFlow::Break(())
-                            } else {
-                                ControlFlow::Continue(())
-                            }
-                        })?;
-                        cache.0.insert(key, outcome.clone());
-                        outcome
-                    }
-                };
+                let outcome = self.outcome(value, limit.criteria)?;
                 Trial {
                     value,
                     stable: limit.criteria.failure(&outcome).is_none(),
@@ -258,54 +290,66 @@ pub fn find_limit(
         }
         limit.trials.push(trial);
         Ok(stable)
-    };
-    let default_stable = trial(courant.default_value(), &mut limit)?;
-    limit.criteria.max_speed = 2.0 * limit.trials[0].outcome.max_speed;
-    let (mut lo, mut hi) = if default_stable {
-        if trial(courant.ceiling(), &mut limit)? {
-            return Ok(limit);
+    }
+
+    /// The run at `value`, from the cache or run now (stopped once past `criteria`).
+    fn outcome(&mut self, value: f64, criteria: Criteria) -> anyhow::Result<Outcome> {
+        let mut scenario = self.base.clone();
+        match self.case.courant {
+            Courant::Flow => scenario.time.courant_flow = value,
+            Courant::Acoustic => scenario.time.courant_acoustic = value,
         }
-        (courant.default_value(), courant.ceiling())
-    } else {
-        (0.0, courant.default_value())
-    };
-    let constants = Constants::new(&base.physics, initial.spacing);
-    let acoustic_substeps = |value: f64| {
+        let t = &scenario.time;
+        let key = format!(
+            "{} {} {} {} {} {}",
+            self.case.scenario,
+            self.case.coarsening,
+            self.case.sound_speed,
+            t.courant_flow,
+            t.courant_acoustic,
+            self.frames
+        );
+        if let Some(outcome) = self.cache.0.get(&key) {
+            return Ok(outcome.clone());
+        }
+        let outcome = run(self.gpu, &scenario, &self.initial, self.frames, |f| {
+            if criteria.exceeded(f.stats) {
+                ControlFlow::Break(())
+            } else {
+                ControlFlow::Continue(())
+            }
+        })?;
+        self.cache.0.insert(key, outcome.clone());
+        Ok(outcome)
+    }
+
+    /// Sub-steps per frame at an acoustic number of `value`.
+    fn acoustic_substeps(&self, value: f64) -> f64 {
+        let constants = Constants::new(&self.base.physics, self.initial.spacing);
         let time = Time {
             courant_flow: f64::INFINITY,
             courant_acoustic: value,
-            ..base.time.clone()
+            ..self.base.time.clone()
         };
         frame_substeps(&time, &constants, 0.0).0 as f64
-    };
-    // Acoustic values step alike within each interval that gives the same n sub-steps per
-    // frame, so only K / n (K = T c / l0) is tried, a hair above so that n is exact.
-    let k = base.time.frame_interval * case.sound_speed / initial.spacing;
-    let between = |lo: f64, hi: f64| -> Option<f64> {
-        let mid = if lo > 0.0 { (lo * hi).sqrt() } else { 0.5 * hi };
-        match courant {
-            Courant::Flow => Some(mid),
-            Courant::Acoustic => {
-                let fewest = acoustic_substeps(hi) + 1.0;
-                let most = if lo > 0.0 {
-                    acoustic_substeps(lo) - 1.0
-                } else {
-                    f64::INFINITY
-                };
-                (fewest <= most).then(|| k / (k / mid).round().clamp(fewest, most) * (1.0 + 1e-9))
-            }
-        }
-    };
-    // Where even the default fails, give up below a sixteenth of it.
-    while hi > lo * (1.0 + bisection.tolerance) && hi > courant.default_value() / 16.0 {
-        let Some(mid) = between(lo, hi) else {
-            break;
-        };
-        if trial(mid, &mut limit)? {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
     }
-    Ok(limit)
+
+    /// The next value to try between `lo` (stable) and `hi` (unstable), or None where none
+    /// would step differently from both.
+    fn between(&self, lo: f64, hi: f64) -> Option<f64> {
+        let mid = if lo > 0.0 { (lo * hi).sqrt() } else { 0.5 * hi };
+        if self.case.courant == Courant::Flow {
+            return Some(mid);
+        }
+        // Acoustic values step alike within each interval that gives the same n sub-steps
+        // per frame, so only K / n (K = T c / l0) is tried, a hair above so that n is exact.
+        let k = self.base.time.frame_interval * self.case.sound_speed / self.initial.spacing;
+        let fewest = self.acoustic_substeps(hi) + 1.0;
+        let most = if lo > 0.0 {
+            self.acoustic_substeps(lo) - 1.0
+        } else {
+            f64::INFINITY
+        };
+        (fewest <= most).then(|| k / (k / mid).round().clamp(fewest, most) * (1.0 + 1e-9))
+    }
 }
