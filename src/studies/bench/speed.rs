@@ -2,6 +2,7 @@
 //! goes per pass (wgpu timestamp queries where the adapter has them, else wall-clock batches).
 
 use crate::gpu::Gpu;
+use crate::output::csv::{number, text};
 use crate::particle::Kind;
 use crate::scenario::{self, InitialState};
 use crate::sim::{Pass, Simulation};
@@ -219,8 +220,10 @@ pub fn to_markdown(records: &[SpeedRecord]) -> String {
     text
 }
 
+/// `speed.csv`: one row per record; text fields quoted where they need it (a case's
+/// overrides hold commas and quotes).
 fn to_csv(records: &[SpeedRecord]) -> String {
-    let mut text = String::from(
+    let mut csv = String::from(
         "case,device,fluid,wheel,walls,steps,seconds,fluid_steps_per_s,particle_steps_per_s,timing,pass_ms\n",
     );
     for r in records {
@@ -229,21 +232,20 @@ fn to_csv(records: &[SpeedRecord]) -> String {
             .iter()
             .map(|(p, ms)| format!("{p:?}={ms:.4}"))
             .collect();
-        let _ = writeln!(
-            text,
-            "\"{}\",\"{}\",{},{},{},{},{:.4},{:.4e},{:.4e},{},{}",
-            r.case,
-            r.device,
-            r.fluid,
-            r.wheel,
-            r.walls,
-            r.steps,
-            r.seconds,
-            r.fluid_steps_per_second,
-            r.particle_steps_per_second,
-            r.timing,
-            passes.join(";")
-        );
+        let fields = [
+            text(&r.case),
+            text(&r.device),
+            r.fluid.to_string(),
+            r.wheel.to_string(),
+            r.walls.to_string(),
+            r.steps.to_string(),
+            number(r.seconds),
+            number(r.fluid_steps_per_second),
+            number(r.particle_steps_per_second),
+            r.timing.to_string(),
+            passes.join(";"),
+        ];
+        let _ = writeln!(csv, "{}", fields.join(","));
     }
-    text
+    csv
 }
