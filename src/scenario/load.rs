@@ -1,7 +1,9 @@
 //! Reading a scenario: the TOML file, `--set` overrides, and checks whose errors name the
 //! file, the line and the fix.
 
-use super::Scenario;
+use super::{
+    Drain, Inflow, Particles, Physics, Render, Scenario, Tank, Time, Video, WaterBlock, WheelSpec,
+};
 use std::fmt;
 use std::path::{Path, PathBuf};
 
@@ -134,46 +136,9 @@ pub fn parse(source: &Source) -> Result<Scenario, ScenarioError> {
             fix: "use a dotted key of the scenario file, e.g. --set particles.spacing=0.015".into(),
         })?;
     }
-    let error_at = |key: String, message: String, fix: String| {
-        let from_override = source
-            .overrides
-            .iter()
-            .rev()
-            .find(|(k, _)| key == *k || key.starts_with(&format!("{k}.")));
-        match from_override {
-            Some((k, v)) => ScenarioError {
-                file: format!("--set {k}={v}"),
-                line: None,
-                key: Some(key),
-                message,
-                fix,
-            },
-            None => {
-                // An override elsewhere in the same table may be the cause: say so.
-                let table = key.split('.').next().unwrap_or_default();
-                let nearby: Vec<String> = source
-                    .overrides
-                    .iter()
-                    .filter(|(k, _)| k.split('.').next() == Some(table))
-                    .map(|(k, v)| format!("--set {k}={v}"))
-                    .collect();
-                let message = if nearby.is_empty() {
-                    message
-                } else {
-                    format!("{message} (with {})", nearby.join(", "))
-                };
-                ScenarioError {
-                    file: file.clone(),
-                    line: locate_key(&source.text, &key),
-                    key: Some(key),
-                    message,
-                    fix,
-                }
-            }
-        }
-    };
     if let Some(key) = first_non_finite(&table, "") {
-        return Err(error_at(
+        return Err(key_error(
+            source,
             key,
             "a value is NaN or infinite".into(),
             "give a finite number".into(),
@@ -183,10 +148,56 @@ pub fn parse(source: &Source) -> Result<Scenario, ScenarioError> {
         serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
             let key = e.path().to_string().replace('[', ".").replace(']', "");
             let message = e.inner().message().to_string();
-            error_at(key, message, "see the scenario format in README.md".into())
+            key_error(
+                source,
+                key,
+                message,
+                "see the scenario format in README.md".into(),
+            )
         })?;
-    validate(&scenario).map_err(|(key, message, fix)| error_at(key, message, fix))?;
+    validate(&scenario).map_err(|(key, message, fix)| key_error(source, key, message, fix))?;
     Ok(scenario)
+}
+
+/// An error about a dotted key: from the last `--set` of the key or a table above it, else
+/// at the key's line in the file.
+fn key_error(source: &Source, key: String, message: String, fix: String) -> ScenarioError {
+    let from_override = source
+        .overrides
+        .iter()
+        .rev()
+        .find(|(k, _)| key == *k || key.starts_with(&format!("{k}.")));
+    match from_override {
+        Some((k, v)) => ScenarioError {
+            file: format!("--set {k}={v}"),
+            line: None,
+            key: Some(key),
+            message,
+            fix,
+        },
+        None => {
+            // An override elsewhere in the same table may be the cause: say so.
+            let table = key.split('.').next().unwrap_or_default();
+            let nearby: Vec<String> = source
+                .overrides
+                .iter()
+                .filter(|(k, _)| k.split('.').next() == Some(table))
+                .map(|(k, v)| format!("--set {k}={v}"))
+                .collect();
+            let message = if nearby.is_empty() {
+                message
+            } else {
+                format!("{message} (with {})", nearby.join(", "))
+            };
+            ScenarioError {
+                file: source.path.display().to_string(),
+                line: locate_key(&source.text, &key),
+                key: Some(key),
+                message,
+                fix,
+            }
+        }
+    }
 }
 
 fn line_of_offset(text: &str, offset: usize) -> usize {
@@ -315,16 +326,45 @@ fn check(ok: bool, key: impl Into<String>, message: String, fix: &str) -> Result
     }
 }
 
-/// Range checks that serde cannot express.
+/// Slack (m) for water and a wheel that touch the tank's walls.
+const TOLERANCE: f64 = 1e-9;
+
+/// Range checks that serde cannot express, table by table in the file's order.
 fn validate(s: &Scenario) -> Result<(), Invalid> {
     let l0 = s.particles.spacing;
+    check_particles(&s.particles)?;
+    check_tank(&s.tank, l0)?;
+    check_not_empty(s)?;
+    check_water(&s.water, s.tank.size)?;
+    if let Some(w) = &s.wheel {
+        check_wheel(w, l0, s.tank.size)?;
+    }
+    if let Some(f) = &s.inflow {
+        check_inflow(f, l0, s.time.frame_interval, s.tank.size)?;
+    }
+    if let Some(d) = &s.drain {
+        check_drain(d)?;
+    }
+    check_physics(&s.physics)?;
+    check_time(&s.time)?;
+    check_render(&s.render)?;
+    check_video(&s.video)
+}
+
+/// `[particles]`: the spacing l0.
+fn check_particles(p: &Particles) -> Result<(), Invalid> {
+    let l0 = p.spacing;
     check(
         l0 > 0.0,
         "particles.spacing",
         format!("the particle spacing must be positive, got {l0}"),
         "give the spacing in metres, e.g. 0.02",
-    )?;
-    for (i, &size) in s.tank.size.iter().enumerate() {
+    )
+}
+
+/// `[tank]`: at least 4 spacings along every axis, few enough sites for a device, the walls.
+fn check_tank(tank: &Tank, l0: f64) -> Result<(), Invalid> {
+    for (i, &size) in tank.size.iter().enumerate() {
         check(
             size >= 4.0 * l0,
             "tank.size",
@@ -332,7 +372,7 @@ fn validate(s: &Scenario) -> Result<(), Invalid> {
             "make the tank at least 4 spacings wide along every axis",
         )?;
     }
-    let cells: f64 = s.tank.size.iter().map(|x| x / l0).product();
+    let cells: f64 = tank.size.iter().map(|x| x / l0).product();
     check(
         cells <= 5.0e8,
         "tank.size",
@@ -340,12 +380,12 @@ fn validate(s: &Scenario) -> Result<(), Invalid> {
         "use a larger particles.spacing or a smaller tank",
     )?;
     check(
-        (1..=8).contains(&s.tank.wall_layers),
+        (1..=8).contains(&tank.wall_layers),
         "tank.wall_layers",
-        format!("wall_layers must be 1 to 8, got {}", s.tank.wall_layers),
+        format!("wall_layers must be 1 to 8, got {}", tank.wall_layers),
         "use 3 (a full neighbourhood at re = 3.1 l0)",
     )?;
-    if let Some(h) = s.tank.headroom {
+    if let Some(h) = tank.headroom {
         check(
             h >= 0.0,
             "tank.headroom",
@@ -353,14 +393,22 @@ fn validate(s: &Scenario) -> Result<(), Invalid> {
             "give the free height above the rim in metres",
         )?;
     }
+    Ok(())
+}
+
+/// Across the tables: something to simulate, water, an inflow or a wheel.
+fn check_not_empty(s: &Scenario) -> Result<(), Invalid> {
     check(
         !s.water.is_empty() || s.wheel.is_some() || s.inflow.is_some(),
         "water",
         "the scenario has no water, no inflow and no wheel".into(),
         "add a [[water]] block or an [inflow]",
-    )?;
-    let tolerance = 1e-9;
-    for (i, block) in s.water.iter().enumerate() {
+    )
+}
+
+/// `[[water]]`: each block a box inside the tank.
+fn check_water(water: &[WaterBlock], tank_size: [f64; 3]) -> Result<(), Invalid> {
+    for (i, block) in water.iter().enumerate() {
         for a in 0..3 {
             check(
                 block.min[a] < block.max[a],
@@ -371,142 +419,160 @@ fn validate(s: &Scenario) -> Result<(), Invalid> {
                 ),
                 "give min < max along every axis",
             )?;
-            let bound = if block.min[a] < -tolerance {
+            let bound = if block.min[a] < -TOLERANCE {
                 "min"
             } else {
                 "max"
             };
             check(
-                block.min[a] >= -tolerance && block.max[a] <= s.tank.size[a] + tolerance,
+                block.min[a] >= -TOLERANCE && block.max[a] <= tank_size[a] + TOLERANCE,
                 format!("water.{i}.{bound}"),
                 format!(
                     "a water block [{:?}, {:?}] overlaps the walls of the tank [0, {:?}]",
-                    block.min, block.max, s.tank.size
+                    block.min, block.max, tank_size
                 ),
                 "keep water blocks inside the tank's inner size",
             )?;
         }
     }
-    if let Some(w) = &s.wheel {
+    Ok(())
+}
+
+/// `[wheel]`: its blades, torques and density, and the whole wheel inside the tank.
+fn check_wheel(w: &WheelSpec, l0: f64, tank_size: [f64; 3]) -> Result<(), Invalid> {
+    check(
+        w.radius >= 2.0 * l0,
+        "wheel.radius",
+        format!(
+            "the wheel's radius must be at least 2 spacings, got {}",
+            w.radius
+        ),
+        "give the blade tip radius in metres",
+    )?;
+    check(
+        (1..=64).contains(&w.blades),
+        "wheel.blades",
+        format!("blades must be 1 to 64, got {}", w.blades),
+        "use 4 as in the seed",
+    )?;
+    check(
+        w.blade_width >= 1 && w.blade_thickness >= 1 && w.blade_thickness <= 8,
+        "wheel.blade_width",
+        "blade width must be at least 1 particle and thickness 1 to 8".into(),
+        "give them in particles",
+    )?;
+    check(
+        (w.lip.unsigned_abs() as f64) * l0 <= w.radius,
+        "wheel.lip",
+        format!(
+            "a lip of {} particles is longer than the blade's radius",
+            w.lip
+        ),
+        "give the lip in particles, a fraction of the radius",
+    )?;
+    for (key, value) in [
+        ("wheel.friction_torque", w.friction_torque),
+        ("wheel.load_torque", w.load_torque),
+        ("wheel.load_coefficient", w.load_coefficient),
+    ] {
         check(
-            w.radius >= 2.0 * l0,
-            "wheel.radius",
-            format!(
-                "the wheel's radius must be at least 2 spacings, got {}",
-                w.radius
-            ),
-            "give the blade tip radius in metres",
-        )?;
-        check(
-            (1..=64).contains(&w.blades),
-            "wheel.blades",
-            format!("blades must be 1 to 64, got {}", w.blades),
-            "use 4 as in the seed",
-        )?;
-        check(
-            w.blade_width >= 1 && w.blade_thickness >= 1 && w.blade_thickness <= 8,
-            "wheel.blade_width",
-            "blade width must be at least 1 particle and thickness 1 to 8".into(),
-            "give them in particles",
-        )?;
-        check(
-            (w.lip.unsigned_abs() as f64) * l0 <= w.radius,
-            "wheel.lip",
-            format!(
-                "a lip of {} particles is longer than the blade's radius",
-                w.lip
-            ),
-            "give the lip in particles, a fraction of the radius",
-        )?;
-        for (key, value) in [
-            ("wheel.friction_torque", w.friction_torque),
-            ("wheel.load_torque", w.load_torque),
-            ("wheel.load_coefficient", w.load_coefficient),
-        ] {
-            check(
-                value >= 0.0,
-                key,
-                format!("{key} must not be negative, got {value}"),
-                "give the magnitude; it always opposes the rotation",
-            )?;
-        }
-        check(
-            w.density > 0.0,
-            "wheel.density",
-            format!("the wheel's density must be positive, got {}", w.density),
-            "give it in kg/m^3",
-        )?;
-        let axis = w.axis().index();
-        for a in 0..3 {
-            let half = if a == axis {
-                0.5 * w.blade_width as f64 * l0
-            } else {
-                w.radius + 0.5 * l0
-            };
-            check(
-                w.centre[a] - half >= -tolerance && w.centre[a] + half <= s.tank.size[a] + tolerance,
-                "wheel.centre",
-                format!(
-                    "the wheel (centre {:?}, radius {}, width {} particles) reaches outside the tank [0, {:?}] along {}",
-                    w.centre, w.radius, w.blade_width, s.tank.size, ["x", "y", "z"][a]
-                ),
-                "move the centre or make the wheel smaller",
-            )?;
-        }
-    }
-    if let Some(f) = &s.inflow {
-        let speed = f.velocity.iter().map(|v| v * v).sum::<f64>().sqrt();
-        // Layers leave every l0 / speed; a submission holds at most EMISSION_SLOTS of them.
-        let most = 100.0f64.min(200.0 * l0 / s.time.frame_interval);
-        check(
-            speed > 0.0 && speed <= most,
-            "inflow.velocity",
-            format!("the inflow's speed must be above 0 and at most {most:.3} m/s, got {speed}"),
-            "give the emitted water's velocity in m/s, e.g. [0.0, -1.0, 0.0]",
-        )?;
-        check(
-            f.size.iter().all(|&x| x >= l0),
-            "inflow.size",
-            format!("the outlet {:?} m is under one spacing across", f.size),
-            "give the outlet's width and depth in metres, at least particles.spacing each",
-        )?;
-        let inside = (0..3).all(|a| f.centre[a] >= 0.0 && f.centre[a] <= s.tank.size[a]);
-        check(
-            inside,
-            "inflow.centre",
-            format!(
-                "the outlet's centre {:?} is outside the tank [0, {:?}]",
-                f.centre, s.tank.size
-            ),
-            "put the outlet inside the tank (it may be above the water)",
-        )?;
-        check(
-            f.start >= 0.0,
-            "inflow.start",
-            format!("the inflow's start must not be negative, got {}", f.start),
-            "give the time the flow starts, in seconds",
-        )?;
-        if let Some(pool) = f.pool {
-            check(
-                pool >= 1,
-                "inflow.pool",
-                "the inflow's pool holds no particles".into(),
-                "leave pool out for 4 s of flow, or give a number of particles",
-            )?;
-        }
-    }
-    if let Some(d) = &s.drain {
-        check(
-            (0..3).all(|a| d.min[a] < d.max[a]),
-            "drain.max",
-            format!(
-                "the drain's min {:?} is not below its max {:?}",
-                d.min, d.max
-            ),
-            "give min < max along every axis",
+            value >= 0.0,
+            key,
+            format!("{key} must not be negative, got {value}"),
+            "give the magnitude; it always opposes the rotation",
         )?;
     }
-    let p = &s.physics;
+    check(
+        w.density > 0.0,
+        "wheel.density",
+        format!("the wheel's density must be positive, got {}", w.density),
+        "give it in kg/m^3",
+    )?;
+    let axis = w.axis().index();
+    for a in 0..3 {
+        let half = if a == axis {
+            0.5 * w.blade_width as f64 * l0
+        } else {
+            w.radius + 0.5 * l0
+        };
+        check(
+            w.centre[a] - half >= -TOLERANCE && w.centre[a] + half <= tank_size[a] + TOLERANCE,
+            "wheel.centre",
+            format!(
+                "the wheel (centre {:?}, radius {}, width {} particles) reaches outside the tank [0, {:?}] along {}",
+                w.centre, w.radius, w.blade_width, tank_size, ["x", "y", "z"][a]
+            ),
+            "move the centre or make the wheel smaller",
+        )?;
+    }
+    Ok(())
+}
+
+/// `[inflow]`: a speed the emission keeps up with, an outlet of whole spacings inside the
+/// tank, its start and pool.
+fn check_inflow(
+    f: &Inflow,
+    l0: f64,
+    frame_interval: f64,
+    tank_size: [f64; 3],
+) -> Result<(), Invalid> {
+    let speed = f.velocity.iter().map(|v| v * v).sum::<f64>().sqrt();
+    // Layers leave every l0 / speed; a submission holds at most EMISSION_SLOTS of them.
+    let most = 100.0f64.min(200.0 * l0 / frame_interval);
+    check(
+        speed > 0.0 && speed <= most,
+        "inflow.velocity",
+        format!("the inflow's speed must be above 0 and at most {most:.3} m/s, got {speed}"),
+        "give the emitted water's velocity in m/s, e.g. [0.0, -1.0, 0.0]",
+    )?;
+    check(
+        f.size.iter().all(|&x| x >= l0),
+        "inflow.size",
+        format!("the outlet {:?} m is under one spacing across", f.size),
+        "give the outlet's width and depth in metres, at least particles.spacing each",
+    )?;
+    let inside = (0..3).all(|a| f.centre[a] >= 0.0 && f.centre[a] <= tank_size[a]);
+    check(
+        inside,
+        "inflow.centre",
+        format!(
+            "the outlet's centre {:?} is outside the tank [0, {:?}]",
+            f.centre, tank_size
+        ),
+        "put the outlet inside the tank (it may be above the water)",
+    )?;
+    check(
+        f.start >= 0.0,
+        "inflow.start",
+        format!("the inflow's start must not be negative, got {}", f.start),
+        "give the time the flow starts, in seconds",
+    )?;
+    if let Some(pool) = f.pool {
+        check(
+            pool >= 1,
+            "inflow.pool",
+            "the inflow's pool holds no particles".into(),
+            "leave pool out for 4 s of flow, or give a number of particles",
+        )?;
+    }
+    Ok(())
+}
+
+/// `[drain]`: a box.
+fn check_drain(d: &Drain) -> Result<(), Invalid> {
+    check(
+        (0..3).all(|a| d.min[a] < d.max[a]),
+        "drain.max",
+        format!(
+            "the drain's min {:?} is not below its max {:?}",
+            d.min, d.max
+        ),
+        "give min < max along every axis",
+    )
+}
+
+/// `[physics]`: rho0, c, nu, the radii re of eqs. 2-3 (in l0) and the collision.
+fn check_physics(p: &Physics) -> Result<(), Invalid> {
     check(
         p.density > 0.0,
         "physics.density",
@@ -557,8 +623,11 @@ fn validate(s: &Scenario) -> Result<(), Invalid> {
         "physics.restitution",
         format!("restitution must be in [0, 1], got {}", p.restitution),
         "use 0.2",
-    )?;
-    let t = &s.time;
+    )
+}
+
+/// `[time]`: frames, the frame interval and the two Courant numbers.
+fn check_time(t: &Time) -> Result<(), Invalid> {
     check(
         t.frames >= 1,
         "time.frames",
@@ -590,8 +659,11 @@ fn validate(s: &Scenario) -> Result<(), Invalid> {
             t.courant_acoustic
         ),
         "use 0.5",
-    )?;
-    let r = &s.render;
+    )
+}
+
+/// `[render]`: image size, camera, sprites and colours.
+fn check_render(r: &Render) -> Result<(), Invalid> {
     check(
         (16..=8192).contains(&r.width) && (16..=8192).contains(&r.height),
         "render.width",
@@ -633,17 +705,21 @@ fn validate(s: &Scenario) -> Result<(), Invalid> {
             "give sRGB channels between 0 and 1",
         )?;
     }
+    Ok(())
+}
+
+/// `[video]`: frame rate and x264's crf.
+fn check_video(v: &Video) -> Result<(), Invalid> {
     check(
-        (1..=240).contains(&s.video.fps),
+        (1..=240).contains(&v.fps),
         "video.fps",
-        format!("fps must be 1 to 240, got {}", s.video.fps),
+        format!("fps must be 1 to 240, got {}", v.fps),
         "use 30",
     )?;
     check(
-        s.video.crf <= 51,
+        v.crf <= 51,
         "video.crf",
-        format!("crf must be 0 to 51, got {}", s.video.crf),
+        format!("crf must be 0 to 51, got {}", v.crf),
         "use 20",
-    )?;
-    Ok(())
+    )
 }
