@@ -14,7 +14,8 @@ mod wheel_pressure;
 
 use crate::particle::Kind;
 use crate::physics::{frame_substeps, Constants};
-use crate::scenario::{Coupling, InitialState, Physics, Time, WheelBody};
+use crate::scenario::{Coupling, InitialState, Physics, Time};
+use crate::wheel::WheelBody;
 use glam::DVec3;
 use neighbours::Grid;
 

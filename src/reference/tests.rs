@@ -2,9 +2,8 @@
 
 use super::Reference;
 use crate::particle::Kind;
-use crate::scenario::{
-    InitialState, Particles, Physics, Scenario, Tank, Time, WaterBlock, WheelBody,
-};
+use crate::scenario::{InitialState, Particles, Physics, Scenario, Tank, Time, WaterBlock};
+use crate::wheel::WheelBody;
 use glam::DVec3;
 
 const L0: f64 = 0.01;

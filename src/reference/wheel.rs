@@ -1,7 +1,7 @@
 //! Step 4: the rigid wheel turned by the impulses of the collisions (seed eqs. 10-12).
 
 use super::Reference;
-use crate::scenario::resisting_impulses;
+use crate::wheel::resisting_impulses;
 use glam::DVec3;
 
 impl Reference {

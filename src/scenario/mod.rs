@@ -6,7 +6,8 @@
 mod generate;
 mod load;
 
-pub use generate::{estimate_counts, resisting_impulses, InflowBody, InitialState, WheelBody};
+pub use crate::wheel::Coupling;
+pub use generate::{estimate_counts, InflowBody, InitialState};
 pub use load::{load, locate_key, resolve_path, shipped_names, ScenarioError, Source};
 
 use serde::{Deserialize, Serialize};
@@ -172,17 +173,6 @@ pub struct WheelSpec {
     /// A load proportional to omega, like a generator (N m s).
     #[serde(default)]
     pub load_coefficient: f64,
-}
-
-#[derive(Debug, Clone, Copy, Default, Serialize, Deserialize, PartialEq, Eq)]
-pub enum Coupling {
-    /// Collision impulses only (seed sec. 4).
-    #[serde(rename = "impulse")]
-    Impulse,
-    /// Collision impulses and the force of the water's pressure on the wheel (docs/WHEEL.md).
-    #[default]
-    #[serde(rename = "impulse+pressure")]
-    ImpulsePressure,
 }
 
 impl WheelSpec {
