@@ -64,7 +64,7 @@ impl InflowBody {
     }
 }
 
-/// Every particle of a scenario at time zero. Order: fluid, wheel, wall.
+/// Every particle of a scenario at time zero. Order: fluid, wheel, the inflow's pool, wall.
 #[derive(Debug, Clone)]
 pub struct InitialState {
     pub spacing: f64,
@@ -133,112 +133,20 @@ impl InitialState {
         self.kind.iter().filter(|&&k| k == kind).count()
     }
 
+    /// The particles of `s` in their order, the wheel and inflow bodies and the domain.
     pub fn build(s: &Scenario) -> InitialState {
         let l0 = s.particles.spacing;
         let n: [i64; 3] = s.tank.size.map(|x| (x / l0).round().max(1.0) as i64);
         let tank_size = DVec3::new(n[0] as f64, n[1] as f64, n[2] as f64) * l0;
-        let site = |i: i64, j: i64, k: i64| {
-            DVec3::new(i as f64 + 0.5, j as f64 + 0.5, k as f64 + 0.5) * l0
-        };
-
-        let (wheel_rest, wheel) = match &s.wheel {
-            Some(spec) => {
-                let rest = wheel_particles(spec, l0);
-                let axis = unit(spec.axis());
-                let centre = DVec3::from(spec.centre);
-                let particle_mass = spec.density * l0.powi(3);
-                let inertia = rest
-                    .iter()
-                    .map(|r| particle_mass * (*r - axis * axis.dot(*r)).length_squared())
-                    .sum();
-                let body = WheelBody {
-                    centre,
-                    axis,
-                    angle: 0.0,
-                    // A fixed wheel is held still, whatever its initial omega.
-                    omega: if spec.fixed { 0.0 } else { spec.omega },
-                    fixed: spec.fixed,
-                    particle_mass,
-                    inertia,
-                    rest: rest.clone(),
-                    first: 0,
-                    coupling: spec.coupling,
-                    friction_torque: spec.friction_torque,
-                    load_torque: spec.load_torque,
-                    load_coefficient: spec.load_coefficient,
-                };
-                (rest.into_iter().map(|r| r + centre).collect(), Some(body))
-            }
-            None => (Vec::new(), None),
-        };
-
-        let mut position = Vec::new();
-        let mut velocity = Vec::new();
-        let mut kind = Vec::new();
-        let clearance2 = (0.9 * l0).powi(2);
-        for k in 0..n[2] {
-            for j in 0..n[1] {
-                for i in 0..n[0] {
-                    let p = site(i, j, k);
-                    let Some(block) = s
-                        .water
-                        .iter()
-                        .find(|b| (0..3).all(|a| p[a] >= b.min[a] && p[a] <= b.max[a]))
-                    else {
-                        continue;
-                    };
-                    if wheel_rest
-                        .iter()
-                        .any(|w| w.distance_squared(p) < clearance2)
-                    {
-                        continue;
-                    }
-                    position.push(p);
-                    velocity.push(DVec3::from(block.velocity));
-                    kind.push(Kind::Fluid);
-                }
-            }
-        }
-        let wheel = wheel.map(|mut body| {
-            body.first = position.len();
-            for &p in &wheel_rest {
-                position.push(p);
-                velocity.push(body.axis.cross(p - body.centre) * body.omega);
-                kind.push(Kind::Wheel);
-            }
-            body
-        });
-        let inflow = s.inflow.as_ref().map(|spec| {
-            let body = InflowBody::new(spec, l0);
-            for _ in 0..body.pool(spec) {
-                position.push(DVec3::from(spec.centre));
-                velocity.push(DVec3::ZERO);
-                kind.push(Kind::Inactive);
-            }
-            body
-        });
-        let layers = s.tank.wall_layers as i64;
-        for k in -layers..n[2] + layers {
-            for j in -layers..n[1] {
-                for i in -layers..n[0] + layers {
-                    let inside = (0..n[0]).contains(&i) && j >= 0 && (0..n[2]).contains(&k);
-                    if !inside {
-                        position.push(site(i, j, k));
-                        velocity.push(DVec3::ZERO);
-                        kind.push(Kind::Wall);
-                    }
-                }
-            }
-        }
-        let outer = layers as f64 * l0;
+        let outer = s.tank.wall_layers as f64 * l0;
         let headroom = s.tank.headroom.unwrap_or(0.5 * tank_size.y);
-        InitialState {
+        let mut state = InitialState {
             spacing: l0,
-            position,
-            velocity,
-            kind,
-            wheel,
-            inflow,
+            position: Vec::new(),
+            velocity: Vec::new(),
+            kind: Vec::new(),
+            wheel: None,
+            inflow: None,
             drain: s
                 .drain
                 .as_ref()
@@ -246,7 +154,122 @@ impl InitialState {
             domain_min: DVec3::splat(-outer - l0),
             domain_max: tank_size + DVec3::new(outer + l0, headroom, outer + l0),
             tank_size,
+        };
+        let wheel = s.wheel.as_ref().map(|spec| wheel_body(spec, l0));
+        let wheel_sites: Vec<DVec3> = wheel
+            .iter()
+            .flat_map(|body| body.rest.iter().map(|&r| r + body.centre))
+            .collect();
+        state.add_water(s, n, &wheel_sites);
+        state.wheel = wheel.map(|body| state.add_wheel(body, &wheel_sites));
+        state.inflow = s.inflow.as_ref().map(|spec| state.add_pool(spec));
+        state.add_walls(n, s.tank.wall_layers as i64);
+        state
+    }
+
+    /// One more particle, in every array.
+    fn push(&mut self, position: DVec3, velocity: DVec3, kind: Kind) {
+        self.position.push(position);
+        self.velocity.push(velocity);
+        self.kind.push(kind);
+    }
+
+    /// Fluid on the lattice sites of the tank's n cells inside a water block, with its
+    /// velocity, except within 0.9 l0 of a wheel particle.
+    fn add_water(&mut self, s: &Scenario, n: [i64; 3], wheel_sites: &[DVec3]) {
+        let l0 = self.spacing;
+        let clearance2 = (0.9 * l0).powi(2);
+        for k in 0..n[2] {
+            for j in 0..n[1] {
+                for i in 0..n[0] {
+                    let p = site(i, j, k, l0);
+                    let Some(block) = s
+                        .water
+                        .iter()
+                        .find(|b| (0..3).all(|a| p[a] >= b.min[a] && p[a] <= b.max[a]))
+                    else {
+                        continue;
+                    };
+                    if wheel_sites
+                        .iter()
+                        .any(|w| w.distance_squared(p) < clearance2)
+                    {
+                        continue;
+                    }
+                    self.push(p, DVec3::from(block.velocity), Kind::Fluid);
+                }
+            }
         }
+    }
+
+    /// The wheel's particles at `sites`, moving as omega a x (r - c) (eq. 10), from index
+    /// `body.first` on.
+    fn add_wheel(&mut self, mut body: WheelBody, sites: &[DVec3]) -> WheelBody {
+        body.first = self.position.len();
+        for &p in sites {
+            self.push(
+                p,
+                body.axis.cross(p - body.centre) * body.omega,
+                Kind::Wheel,
+            );
+        }
+        body
+    }
+
+    /// The inflow's pool: inactive particles at rest at the outlet's centre.
+    fn add_pool(&mut self, spec: &super::Inflow) -> InflowBody {
+        let body = InflowBody::new(spec, self.spacing);
+        for _ in 0..body.pool(spec) {
+            self.push(DVec3::from(spec.centre), DVec3::ZERO, Kind::Inactive);
+        }
+        body
+    }
+
+    /// `layers` of wall particles around the tank's n cells: the floor and the four sides.
+    fn add_walls(&mut self, n: [i64; 3], layers: i64) {
+        for k in -layers..n[2] + layers {
+            for j in -layers..n[1] {
+                for i in -layers..n[0] + layers {
+                    let inside = (0..n[0]).contains(&i) && j >= 0 && (0..n[2]).contains(&k);
+                    if !inside {
+                        self.push(site(i, j, k, self.spacing), DVec3::ZERO, Kind::Wall);
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// The centre of lattice cell (i, j, k); cell (0, 0, 0) is the tank's inner corner.
+fn site(i: i64, j: i64, k: i64, l0: f64) -> DVec3 {
+    DVec3::new(i as f64 + 0.5, j as f64 + 0.5, k as f64 + 0.5) * l0
+}
+
+/// The wheel at rest at angle 0: its particles, mass m = density l0^3 each and
+/// I = sum m r^2 about the axle (eq. 11).
+fn wheel_body(spec: &super::WheelSpec, l0: f64) -> WheelBody {
+    let rest = wheel_particles(spec, l0);
+    let axis = unit(spec.axis());
+    let particle_mass = spec.density * l0.powi(3);
+    let inertia = rest
+        .iter()
+        .map(|r| particle_mass * (*r - axis * axis.dot(*r)).length_squared())
+        .sum();
+    WheelBody {
+        centre: DVec3::from(spec.centre),
+        axis,
+        angle: 0.0,
+        // A fixed wheel is held still, whatever its initial omega.
+        omega: if spec.fixed { 0.0 } else { spec.omega },
+        fixed: spec.fixed,
+        particle_mass,
+        inertia,
+        rest,
+        first: 0,
+        coupling: spec.coupling,
+        friction_torque: spec.friction_torque,
+        load_torque: spec.load_torque,
+        load_coefficient: spec.load_coefficient,
     }
 }
 
