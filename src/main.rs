@@ -239,6 +239,136 @@ fn long_run_command(
     ))
 }
 
+/// `bench speed`: the median of `repeats` timed runs of each case, as a Markdown table.
+fn speed_command(
+    cases: Vec<String>,
+    frames: u32,
+    repeats: u32,
+    out: PathBuf,
+) -> anyhow::Result<String> {
+    let options = SpeedOptions {
+        scenarios: if cases.is_empty() {
+            default_cases()
+        } else {
+            cases
+        },
+        frames,
+        repeats: repeats.max(1),
+        out,
+    };
+    speed(&options).map(|records| to_markdown(&records))
+}
+
+/// `bench accuracy`: the run count and where the CSV and chart went.
+fn accuracy_command(full: bool, out: PathBuf) -> anyhow::Result<String> {
+    let folder = out.clone();
+    accuracy(&AccuracyOptions { full, out }).map(|records| {
+        format!(
+            "{} runs; accuracy.csv and accuracy.png in {}",
+            records.len(),
+            folder.display()
+        )
+    })
+}
+
+/// `bench stability`: where the report went, and its problems.
+fn stability_command(full: bool, out: PathBuf) -> anyhow::Result<String> {
+    stability(&StabilityOptions { full, out }).map(|report| {
+        let mut text = format!(
+            "stability report ({:.0} s on {}): {}",
+            report.seconds,
+            report.device,
+            report.summary.display()
+        );
+        for problem in report.problems() {
+            text.push_str(&format!("\nproblem: {problem}"));
+        }
+        text
+    })
+}
+
+/// `bench coupling`: omega(t) under both couplings, as a Markdown table.
+fn coupling_command(frames: u32, coarsening: f64, out: PathBuf) -> anyhow::Result<String> {
+    let folder = out.clone();
+    coupling(&CouplingOptions {
+        frames,
+        coarsening,
+        out,
+    })
+    .map(|all| {
+        format!(
+            "{}coupling.csv and coupling.png in {}",
+            to_markdown_coupling(&all),
+            folder.display()
+        )
+    })
+}
+
+/// `bench power`: a load sweep, or an earlier sweep's CSV replotted, as a Markdown table.
+fn power_command(options: PowerOptions, from: Option<&Path>) -> anyhow::Result<String> {
+    let folder = options.out.clone();
+    match from {
+        Some(csv) => replot(&options, csv),
+        None => power(&options),
+    }
+    .map(|points| {
+        format!(
+            "{}power.csv and power.png in {}",
+            to_markdown_power(&points),
+            folder.display()
+        )
+    })
+}
+
+/// Run a `bench` subcommand; its report for the terminal.
+fn bench_command(bench: Bench) -> anyhow::Result<String> {
+    match bench {
+        Bench::Speed {
+            cases,
+            frames,
+            repeats,
+            out,
+        } => speed_command(cases, frames, repeats, out),
+        Bench::Accuracy { full, out } => accuracy_command(full, out),
+        Bench::Stability { full, out } => stability_command(full, out),
+        Bench::LongRun {
+            scenario,
+            frames,
+            from,
+            out,
+        } => long_run_command(&scenario, frames, from.as_deref(), &out),
+        Bench::Limits {
+            scenarios,
+            coarsening,
+            sound_speed,
+        } => limits_command(&scenarios, coarsening, sound_speed),
+        Bench::Coupling {
+            frames,
+            coarsening,
+            out,
+        } => coupling_command(frames, coarsening, out),
+        Bench::Power {
+            scenario,
+            loads,
+            frames,
+            settle,
+            overrides,
+            from,
+            out,
+        } => power_command(
+            PowerOptions {
+                scenario,
+                overrides,
+                loads,
+                frames,
+                settle,
+                out,
+            },
+            from.as_deref(),
+        ),
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let options = RunOptions {
@@ -255,108 +385,7 @@ fn main() -> ExitCode {
     };
     let outcome = match cli.command {
         None => run(&options).map(|summary| summary.to_string()),
-        Some(Command::Bench(Bench::Speed {
-            cases,
-            frames,
-            repeats,
-            out,
-        })) => {
-            let options = SpeedOptions {
-                scenarios: if cases.is_empty() {
-                    default_cases()
-                } else {
-                    cases
-                },
-                frames,
-                repeats: repeats.max(1),
-                out,
-            };
-            speed(&options).map(|records| to_markdown(&records))
-        }
-        Some(Command::Bench(Bench::Accuracy { full, out })) => {
-            let folder = out.clone();
-            accuracy(&AccuracyOptions { full, out }).map(|records| {
-                format!(
-                    "{} runs; accuracy.csv and accuracy.png in {}",
-                    records.len(),
-                    folder.display()
-                )
-            })
-        }
-        Some(Command::Bench(Bench::Stability { full, out })) => {
-            stability(&StabilityOptions { full, out }).map(|report| {
-                let mut text = format!(
-                    "stability report ({:.0} s on {}): {}",
-                    report.seconds,
-                    report.device,
-                    report.summary.display()
-                );
-                for problem in report.problems() {
-                    text.push_str(&format!("\nproblem: {problem}"));
-                }
-                text
-            })
-        }
-        Some(Command::Bench(Bench::LongRun {
-            scenario,
-            frames,
-            from,
-            out,
-        })) => long_run_command(&scenario, frames, from.as_deref(), &out),
-        Some(Command::Bench(Bench::Limits {
-            scenarios,
-            coarsening,
-            sound_speed,
-        })) => limits_command(&scenarios, coarsening, sound_speed),
-        Some(Command::Bench(Bench::Coupling {
-            frames,
-            coarsening,
-            out,
-        })) => {
-            let folder = out.clone();
-            coupling(&CouplingOptions {
-                frames,
-                coarsening,
-                out,
-            })
-            .map(|all| {
-                format!(
-                    "{}coupling.csv and coupling.png in {}",
-                    to_markdown_coupling(&all),
-                    folder.display()
-                )
-            })
-        }
-        Some(Command::Bench(Bench::Power {
-            scenario,
-            loads,
-            frames,
-            settle,
-            overrides,
-            from,
-            out,
-        })) => {
-            let folder = out.clone();
-            let options = PowerOptions {
-                scenario,
-                overrides,
-                loads,
-                frames,
-                settle,
-                out,
-            };
-            match &from {
-                Some(csv) => replot(&options, csv),
-                None => power(&options),
-            }
-            .map(|points| {
-                format!(
-                    "{}power.csv and power.png in {}",
-                    to_markdown_power(&points),
-                    folder.display()
-                )
-            })
-        }
+        Some(Command::Bench(bench)) => bench_command(bench),
     };
     match outcome {
         Ok(text) => {
