@@ -14,8 +14,9 @@ mod wheel_pressure;
 
 use crate::particle::Kind;
 use crate::physics::Constants;
-use crate::scenario::{Coupling, InitialState, Physics, Time, WheelBody};
+use crate::scenario::{Coupling, InitialState, Physics, Time};
 use crate::sim::FramePlan;
+use crate::wheel::WheelBody;
 use glam::DVec3;
 use neighbours::Grid;
 
