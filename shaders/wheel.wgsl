@@ -56,7 +56,7 @@ fn turn(@builtin(local_invocation_id) lid: vec3<u32>) {
 }
 
 // Friction and load angular impulses of a step, opposing omega; they may stop the wheel
-// but never turn it backwards (as `scenario::resisting_impulses`).
+// but never turn it backwards (as `wheel::resisting_impulses`).
 fn resisting_impulses(omega: f32) -> vec2<f32> {
     let direction = sign(omega);
     let friction = -scene.wheel_friction * direction * scene.dt;

@@ -65,7 +65,7 @@ impl Row for WheelRow {
 pub struct StatsRow {
     pub frame: u32,
     pub time_s: f64,
-    /// Time steps taken during the frame.
+    /// Time steps since the start.
     pub steps: u32,
     /// The frame's time step.
     pub dt_s: f64,

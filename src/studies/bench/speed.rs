@@ -2,7 +2,7 @@
 //! goes per pass (wgpu timestamp queries where the adapter has them, else wall-clock batches).
 
 use crate::gpu::Gpu;
-use crate::output::csv::{number, text};
+use crate::output::csv::{number, text, write_table};
 use crate::particle::Kind;
 use crate::scenario::{self, InitialState};
 use crate::sim::{NoSink, Pass, Simulation, Stepper};
@@ -184,7 +184,7 @@ pub fn speed(options: &SpeedOptions) -> anyhow::Result<Vec<SpeedRecord>> {
     std::fs::create_dir_all(&options.out)
         .with_context(|| format!("creating {}", options.out.display()))?;
     let csv = options.out.join("speed.csv");
-    crate::output::write_atomic(&csv, to_csv(&records).as_bytes())?;
+    write_table(&csv, HEADER, records.iter().map(csv_row))?;
     Ok(records)
 }
 
@@ -218,32 +218,29 @@ pub fn to_markdown(records: &[SpeedRecord]) -> String {
     text
 }
 
-/// `speed.csv`: one row per record; text fields quoted where they need it (a case's
+/// `speed.csv`'s columns.
+const HEADER: &str = "case,device,fluid,wheel,walls,steps,seconds,fluid_steps_per_s,\
+    particle_steps_per_s,timing,pass_ms";
+
+/// A record as a row of `speed.csv`; text fields quoted where they need it (a case's
 /// overrides hold commas and quotes).
-fn to_csv(records: &[SpeedRecord]) -> String {
-    let mut csv = String::from(
-        "case,device,fluid,wheel,walls,steps,seconds,fluid_steps_per_s,particle_steps_per_s,timing,pass_ms\n",
-    );
-    for r in records {
-        let passes: Vec<String> = r
-            .passes
-            .iter()
-            .map(|(p, ms)| format!("{p:?}={ms:.4}"))
-            .collect();
-        let fields = [
-            text(&r.case),
-            text(&r.device),
-            r.fluid.to_string(),
-            r.wheel.to_string(),
-            r.walls.to_string(),
-            r.steps.to_string(),
-            number(r.seconds),
-            number(r.fluid_steps_per_second),
-            number(r.particle_steps_per_second),
-            r.timing.to_string(),
-            passes.join(";"),
-        ];
-        let _ = writeln!(csv, "{}", fields.join(","));
-    }
-    csv
+fn csv_row(r: &SpeedRecord) -> Vec<String> {
+    let passes: Vec<String> = r
+        .passes
+        .iter()
+        .map(|(p, ms)| format!("{p:?}={ms:.4}"))
+        .collect();
+    vec![
+        text(&r.case),
+        text(&r.device),
+        r.fluid.to_string(),
+        r.wheel.to_string(),
+        r.walls.to_string(),
+        r.steps.to_string(),
+        number(r.seconds),
+        number(r.fluid_steps_per_second),
+        number(r.particle_steps_per_second),
+        r.timing.to_string(),
+        passes.join(";"),
+    ]
 }
