@@ -11,4 +11,5 @@ pub mod run;
 pub mod scenario;
 pub mod sim;
 pub mod studies;
+pub mod walls;
 pub mod wheel;

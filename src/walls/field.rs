@@ -1,0 +1,168 @@
+//! What the walls give a fluid particle, as fields of its position, sampled once per scene
+//! on a grid of l0 / 4 over the walls and interpolated trilinearly (`shaders/common.wgsl`
+//! does the same on the GPU). For a particle at x and wall sites r_j, with x_j = r_j - x:
+//!
+//! - `density`: n_w(x) = sum_j w(|x_j|), the walls' share of the number density (eq. 4);
+//! - `gradient`: V(x) = sum_j x_j / |x_j|^2 w_grad(|x_j|);
+//! - `hydrostatic`: H(x) = sum_j (g . x_j) x_j / |x_j|^2 w_grad(|x_j|).
+//!
+//! With the wall's pressure extrapolated from the particle, P_j = P_i + rho0 g . x_j (Adami
+//! et al. 2012; higher below the particle), the walls' terms of eq. 9 are linear in those
+//! sums: sum_j (P_j - Pmin_i) x_j / r^2 w = (P_i - Pmin_i) V + rho0 H. The long axes of the
+//! tank are folded (`TankLattice::folded`), so the grid is the same size for any tank.
+
+use super::{Fold, TankLattice};
+use crate::physics::Constants;
+use glam::DVec3;
+
+/// Samples per lattice unit.
+pub const SAMPLES_PER_SPACING: f64 = 4.0;
+
+/// The walls' sums at one point, in lattice units (V in 1 / l0).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct WallSample {
+    pub density: f64,
+    pub gradient: DVec3,
+    pub hydrostatic: DVec3,
+}
+
+impl WallSample {
+    fn scaled_add(&mut self, other: &WallSample, weight: f64) {
+        self.density += weight * other.density;
+        self.gradient += weight * other.gradient;
+        self.hydrostatic += weight * other.hydrostatic;
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct WallField {
+    pub fold: Fold,
+    /// The first sample's position (lattice units, in the folded tank).
+    pub origin: DVec3,
+    /// Samples along x, y, z; x fastest.
+    pub dims: [usize; 3],
+    pub samples: Vec<WallSample>,
+}
+
+/// The walls' sums at `x` by the sites themselves (what wall particles would give).
+pub fn exact(tank: &TankLattice, constants: &Constants, x: DVec3) -> WallSample {
+    let l0 = constants.spacing;
+    let (re_n, re_g) = (constants.re_density / l0, constants.re_gradient / l0);
+    let g = constants.gravity;
+    let mut s = WallSample::default();
+    tank.for_each_site_near(x, re_n.max(re_g), |site| {
+        let offset = site - x;
+        let r = offset.length();
+        // Weights are scale-free: w(r l0; re l0) = w(r; re).
+        s.density += crate::physics::density_weight(constants.density_weight, r, re_n);
+        let w = crate::physics::gradient_weight(r, re_g);
+        if w > 0.0 {
+            s.gradient += offset * (w / (r * r));
+            s.hydrostatic += offset * (g.dot(offset) * w / (r * r));
+        }
+    });
+    s
+}
+
+impl WallField {
+    /// Sample the walls of `tank` for a method with these constants.
+    pub fn new(tank: &TankLattice, constants: &Constants) -> WallField {
+        let l0 = constants.spacing;
+        let reach = constants.re_density.max(constants.re_gradient) / l0;
+        // Sums within `reach` of a point are the same in the folded tank (fold - 1/2 >= reach).
+        let (short, fold) = tank.folded((reach + 0.5).ceil() as i64);
+        let margin = short.layers as f64 + 1.0;
+        let origin = DVec3::splat(-margin);
+        let top = DVec3::new(
+            short.cells[0] as f64 + margin,
+            short.cells[1] as f64 + reach.ceil() + 1.0,
+            short.cells[2] as f64 + margin,
+        );
+        let dims = [0, 1, 2].map(|a| ((top[a] - origin[a]) * SAMPLES_PER_SPACING) as usize + 1);
+        let point = |n: usize| {
+            let (x, y, z) = (n % dims[0], n / dims[0] % dims[1], n / (dims[0] * dims[1]));
+            origin + DVec3::new(x as f64, y as f64, z as f64) / SAMPLES_PER_SPACING
+        };
+        let count = dims.iter().product::<usize>();
+        let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let chunk = count.div_ceil(threads);
+        let mut samples = vec![WallSample::default(); count];
+        std::thread::scope(|scope| {
+            for (k, part) in samples.chunks_mut(chunk).enumerate() {
+                scope.spawn(move || {
+                    for (n, sample) in part.iter_mut().enumerate() {
+                        *sample = exact(&short, constants, point(k * chunk + n));
+                    }
+                });
+            }
+        });
+        WallField {
+            fold,
+            origin,
+            dims,
+            samples,
+        }
+    }
+
+    /// The sums at `x` (lattice units, in the real tank), interpolated; zero off the grid.
+    pub fn sample(&self, x: DVec3) -> WallSample {
+        let u = (self.fold.apply(x) - self.origin) * SAMPLES_PER_SPACING;
+        let base = u.floor();
+        let t = u - base;
+        let mut s = WallSample::default();
+        for corner in 0..8 {
+            let offset = [corner & 1, (corner >> 1) & 1, corner >> 2];
+            let mut weight = 1.0;
+            let mut index = 0;
+            let mut stride = 1;
+            for a in 0..3 {
+                let i = base[a] as i64 + offset[a] as i64;
+                if i < 0 || i >= self.dims[a] as i64 {
+                    return WallSample::default();
+                }
+                weight *= if offset[a] == 1 { t[a] } else { 1.0 - t[a] };
+                index += i as usize * stride;
+                stride *= self.dims[a];
+            }
+            s.scaled_add(&self.samples[index], weight);
+        }
+        s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::Physics;
+
+    #[test]
+    fn samples_at_grid_points_are_the_exact_sums() {
+        let constants = Constants::new(&Physics::default(), 0.01);
+        let tank = TankLattice {
+            cells: [30, 20, 12],
+            layers: 3,
+        };
+        let field = WallField::new(&tank, &constants);
+        assert!(field.samples.len() < 300_000, "{:?}", field.dims);
+        // Off the fold's cut, on grid points: exact up to rounding.
+        for x in [
+            DVec3::new(0.5, 0.5, 0.5),
+            DVec3::new(1.25, 0.75, 6.0),
+            DVec3::new(29.5, 19.75, 11.5),
+        ] {
+            let (a, b) = (field.sample(x), exact(&tank, &constants, x));
+            assert!((a.density - b.density).abs() < 1e-9, "{x}: {a:?} vs {b:?}");
+            assert!((a.gradient - b.gradient).length() < 1e-9, "{x}");
+            assert!((a.hydrostatic - b.hydrostatic).length() < 1e-9, "{x}");
+        }
+        // A lattice site on the floor, away from the sides: the walls are the layers below
+        // it, under half of its neighbourhood (measured 7.18 of n0 = 24.33).
+        let floor = exact(&tank, &constants, DVec3::new(15.5, 0.5, 6.5));
+        assert!(
+            floor.density > 0.25 * constants.n0_density
+                && floor.density < 0.5 * constants.n0_density,
+            "{floor:?}"
+        );
+        assert!(floor.gradient.y < 0.0 && floor.gradient.x.abs() < 1e-12);
+    }
+}
