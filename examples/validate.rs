@@ -1,13 +1,28 @@
 //! Prints every measurement of the validation cases at the shipped resolutions, for
 //! docs/ACCURACY.md: `cargo run --release --example validate -- [dam-break] [hydrostatic]
-//! [wheel] [precision]` (all four without arguments).
+//! [wheel] [precision] [--set KEY=VALUE]...` (all four cases without names; the overrides
+//! apply to every case, e.g. `--set tank.boundary=particles`).
 
 use mps_wheel::gpu::Gpu;
 use mps_wheel::studies::validation::{dam_break, hydrostatic, precision, wheel};
 
 fn main() -> anyhow::Result<()> {
     let gpu = Gpu::new()?;
-    let mut cases: Vec<String> = std::env::args().skip(1).collect();
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let mut cases = Vec::new();
+    let mut overrides = Vec::new();
+    let mut words = args.iter();
+    while let Some(word) = words.next() {
+        if word == "--set" {
+            let set = words.next().map_or("", String::as_str);
+            let (key, value) = set
+                .split_once('=')
+                .ok_or_else(|| anyhow::anyhow!("--set takes KEY=VALUE, got `{set}`"))?;
+            overrides.push((key.to_string(), value.to_string()));
+        } else {
+            cases.push(word.clone());
+        }
+    }
     if cases.is_empty() {
         cases = ["dam-break", "hydrostatic", "wheel", "precision"]
             .map(String::from)
@@ -17,7 +32,7 @@ fn main() -> anyhow::Result<()> {
         match case.as_str() {
             "dam-break" => {
                 // 20 particles across: the shipped scenarios/dam-break.toml (l0 = 7.3 mm).
-                let d = dam_break::run(&gpu, 20, &[])?;
+                let d = dam_break::run(&gpu, 20, &overrides)?;
                 println!(
                     "dam break, l0 = {} m: RMS relative error {:.4}",
                     d.spacing, d.rms_relative_error
@@ -33,7 +48,7 @@ fn main() -> anyhow::Result<()> {
                         damped,
                         ..Default::default()
                     };
-                    let h = hydrostatic::run(&gpu, 0.02, window, &[])?;
+                    let h = hydrostatic::run(&gpu, 0.02, window, &overrides)?;
                     println!(
                         "hydrostatic, l0 = {} m, damped for the first {damped} s: h = {:.4} m, \
                          slope {:.4} rho g, offset {:.1} Pa, fit residual {:.1} Pa, bottom {:.1} Pa \
@@ -67,7 +82,12 @@ fn main() -> anyhow::Result<()> {
                 }
             }
             "wheel" => {
-                let c = wheel::convergence(&gpu, &[0.02, 0.04 / 3.0, 0.01], wheel::DURATION, &[])?;
+                let c = wheel::convergence(
+                    &gpu,
+                    &[0.02, 0.04 / 3.0, 0.01],
+                    wheel::DURATION,
+                    &overrides,
+                )?;
                 for r in &c.runs {
                     let omega: Vec<String> = r
                         .omega
@@ -90,7 +110,7 @@ fn main() -> anyhow::Result<()> {
                 println!("  observed order {:?}", c.observed_order);
             }
             "precision" => {
-                for d in precision::run(&gpu, 30, &[])? {
+                for d in precision::run(&gpu, 30, &overrides)? {
                     println!(
                         "step {:3}: positions {:.2e} l0 RMS, {:.2e} l0 max; pressure {:.2e} Pa RMS \
                          ({:.1e} of rho g h); wheel angle {:+.2e} rad, omega {:+.2e} rad/s",

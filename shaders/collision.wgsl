@@ -24,6 +24,28 @@ fn collision_impulse(ri: vec3<f32>, ui: vec3<f32>, mi: f32, rj: vec3<f32>, uj: v
     return -(1.0 + scene.restitution) * mj / (mi + mj) * approach * normal;
 }
 
+// The wall sites within the collision distance (at most two along each axis), as wall
+// particles at rest of the fluid's mass (walls/mod.rs `for_each_site_near`).
+fn wall_collisions(r: vec3<f32>, u: vec3<f32>) -> vec3<f32> {
+    let x = r * scene.inverse_spacing;
+    let reach = scene.collision_distance * scene.inverse_spacing;
+    let lo = ceil(x - reach - 0.5);
+    let hi = floor(x + reach - 0.5);
+    var du = vec3<f32>(0.0);
+    for (var k = lo.z; k <= hi.z; k += 1.0) {
+        for (var j = lo.y; j <= hi.y; j += 1.0) {
+            for (var i = lo.x; i <= hi.x; i += 1.0) {
+                let site = vec3<f32>(i, j, k);
+                if is_wall_site(site) {
+                    let centre = (site + 0.5) / scene.inverse_spacing;
+                    du += collision_impulse(r, u, scene.fluid_mass, centre, vec3<f32>(0.0), scene.fluid_mass);
+                }
+            }
+        }
+    }
+    return du;
+}
+
 fn mass_of(kind: u32) -> f32 {
     if kind == WHEEL {
         return scene.wheel_mass;
@@ -60,13 +82,16 @@ fn collide(@builtin(global_invocation_id) gid: vec3<u32>) {
                     du += collision_impulse(p.xyz, u.xyz, mi, q.xyz, velocity[j].xyz, mass_of(other));
                 }
             }
-            if kind == FLUID {
+            if kind == FLUID && WALL_PARTICLES {
                 let walls = row_span(box, y, z, 1u);
                 for (var j = walls.x; j < walls.y; j++) {
                     du += collision_impulse(p.xyz, u.xyz, mi, wall_position[j].xyz, vec3<f32>(0.0), scene.fluid_mass);
                 }
             }
         }
+    }
+    if kind == FLUID && !WALL_PARTICLES {
+        du += wall_collisions(p.xyz, u.xyz);
     }
     if kind == FLUID {
         scratch[i] = vec4<f32>(p.xyz + scene.dt * du, p.w);

@@ -49,6 +49,13 @@ struct Scene {
     _pad2: f32,
     drain_max: vec3<f32>,
     _pad3: f32,
+    // The walls as fields (walls/field.rs), in lattice units (l0, tank's inner corner at 0).
+    field_origin: vec3<f32>,
+    field_fold: f32,
+    field_dims: vec3<u32>,
+    wall_layers: f32,
+    tank_cells: vec3<f32>,
+    inverse_spacing: f32,
 }
 
 // Fluid particles the inflow has emitted, the drain has taken and that left the domain
@@ -80,12 +87,17 @@ const WALL_BIT: u32 = 0x80000000u;
 
 // Number density weight: eq. 3 (re/r + r/re - 2) when true, re/r - 1 otherwise.
 override SMOOTH_WEIGHT: bool = true;
+// The walls are the seed's wall particles when true, fields of position otherwise.
+override WALL_PARTICLES: bool = true;
 
 // Group 0: what every pass reads and none writes (kept small: all bindings of a pipeline
 // count against wgpu's default limit of 8 storage buffers). Each pass's own are group 1.
 @group(0) @binding(0) var<uniform> scene: Scene;
 // Start index of each cell: [0, cell_count] for the moving particles, then the same for walls.
 @group(0) @binding(1) var<storage, read> cell_start: array<u32>;
+// Without wall particles, the walls' sums on a grid of 1 / WALL_FIELD_SAMPLES l0: per
+// sample (V in 1/m, n_w), (H, 0) (walls/field.rs).
+@group(0) @binding(2) var<storage, read> wall_field: array<vec4<f32>>;
 
 fn kind_of(p: vec4<f32>) -> u32 {
     return u32(p.w);
@@ -129,10 +141,77 @@ fn density_weight(r: f32) -> f32 {
     return scene.re_density / r - 1.0;
 }
 
+// Eq. 8: the explicit pressure of number density n, negative values clamped to zero.
+fn pressure_of(n: f32) -> f32 {
+    let c2 = scene.sound_speed * scene.sound_speed;
+    return max(0.0, c2 * scene.density / scene.n0_density * (n - scene.n0_density));
+}
+
 // Eq. 2: weight of the pressure gradient.
 fn gradient_weight(r: f32) -> f32 {
     if r <= 0.0 || r >= scene.re_gradient {
         return 0.0;
     }
     return scene.re_gradient / r - 1.0;
+}
+
+// The walls' sums at a point: n_w, V = sum x_j / r^2 w_grad and H = sum (g . x_j) x_j /
+// r^2 w_grad over the wall sites (x_j = r_j - r), as walls/field.rs defines them.
+struct WallSums {
+    density: f32,
+    gradient: vec3<f32>,
+    hydrostatic: vec3<f32>,
+}
+
+// walls/mod.rs `fold_axis`: the middle of a long axis onto one cell, its far end next to it.
+fn fold_axis(x: f32, n: f32) -> f32 {
+    let k = scene.field_fold;
+    if n <= 2.0 * k || x < k {
+        return x;
+    }
+    if x > n - k {
+        return x - (n - 2.0 * k);
+    }
+    return k - 1.0 + fract(x);
+}
+
+// The walls' sums at r (m), interpolated trilinearly (`WallField::sample`); zero off the
+// field's grid. H only `with_hydrostatic`.
+fn wall_sums(r: vec3<f32>, with_hydrostatic: bool) -> WallSums {
+    var sums = WallSums(0.0, vec3<f32>(0.0), vec3<f32>(0.0));
+    let x = r * scene.inverse_spacing;
+    let n = scene.tank_cells;
+    let folded = vec3<f32>(fold_axis(x.x, n.x), fold_axis(x.y, n.y), fold_axis(x.z, n.z));
+    let u = (folded - scene.field_origin) * WALL_FIELD_SAMPLES;
+    let base = floor(u);
+    let t = u - base;
+    let b = vec3<i32>(base);
+    let dims = vec3<i32>(scene.field_dims);
+    if any(b < vec3<i32>(0)) || any(b + vec3<i32>(1) >= dims) {
+        return sums;
+    }
+    for (var corner = 0u; corner < 8u; corner++) {
+        let o = vec3<u32>(corner & 1u, (corner >> 1u) & 1u, corner >> 2u);
+        let f = vec3<f32>(o);
+        let w = (f.x * t.x + (1.0 - f.x) * (1.0 - t.x)) * (f.y * t.y + (1.0 - f.y) * (1.0 - t.y))
+            * (f.z * t.z + (1.0 - f.z) * (1.0 - t.z));
+        let c = vec3<u32>(b) + o;
+        let index = 2u * ((c.z * scene.field_dims.y + c.y) * scene.field_dims.x + c.x);
+        let a = wall_field[index];
+        sums.density += w * a.w;
+        sums.gradient += w * a.xyz;
+        if with_hydrostatic {
+            sums.hydrostatic += w * wall_field[index + 1u].xyz;
+        }
+    }
+    return sums;
+}
+
+// Whether lattice site s (whole numbers) is one of the walls' (walls/mod.rs `is_wall`).
+fn is_wall_site(s: vec3<f32>) -> bool {
+    let n = scene.tank_cells;
+    let l = scene.wall_layers;
+    let within = all(s >= vec3<f32>(-l)) && s.x < n.x + l && s.y < n.y && s.z < n.z + l;
+    let inside = all(s >= vec3<f32>(0.0)) && s.x < n.x && s.z < n.z;
+    return within && !inside;
 }

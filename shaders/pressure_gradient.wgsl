@@ -2,7 +2,8 @@
 // grad P_i = d / n0 sum_j (P_j - Pmin_i) r_ij / |r_ij|^2 w(r_ij), with Pmin_i the smallest
 // pressure among i and its neighbours; u' = -dt grad P / rho; u += u'; r += dt u'.
 // The neighbours come from the list step 5 made (positions have not moved since), or from
-// the grid when the list overflowed. Written into the scratch buffer, since neighbours still
+// the grid when the list overflowed. Walls that are fields join with their sites at the
+// water's pressure extrapolated to them (`wall_terms`, walls/field.rs). Written into the scratch buffer, since neighbours still
 // read the old positions.
 
 @group(1) @binding(0) var<storage, read> position: array<vec4<f32>>;
@@ -13,11 +14,15 @@
 @group(1) @binding(5) var<storage, read> wall_position: array<vec4<f32>>;
 
 // sum P_j x w / r^2, sum x w / r^2 and min P_j, so that sum (P_j - Pmin) x w / r^2 needs
-// one pass over the neighbours.
+// one pass over the neighbours; and, for walls that are fields, what the water's pressure
+// around the particle is extrapolated from: sum P_j w, sum x w, sum w.
 struct GradientSums {
     weighted_pressure: vec3<f32>,
     weighted: vec3<f32>,
     smallest: f32,
+    pressure_weighted: f32,
+    offset_weighted: vec3<f32>,
+    weights: f32,
 }
 
 fn add_neighbour(sums: ptr<function, GradientSums>, x: vec3<f32>, pressure: f32) {
@@ -27,7 +32,31 @@ fn add_neighbour(sums: ptr<function, GradientSums>, x: vec3<f32>, pressure: f32)
         (*sums).weighted_pressure += pressure * term;
         (*sums).weighted += term;
         (*sums).smallest = min((*sums).smallest, pressure);
+        if !WALL_PARTICLES {
+            let w = gradient_weight(sqrt(r2));
+            (*sums).pressure_weighted += pressure * w;
+            (*sums).offset_weighted += x * w;
+            (*sums).weights += w;
+        }
     }
+}
+
+// The walls' terms of eq. 9 where the walls are fields: their sites at the water's pressure
+// extrapolated to them, not in Pmin. With P-_i the mean pressure of the water around i (i
+// counted as a neighbour at l0, w(l0) = re/l0 - 1) and f_i = P-_i / (rho0 |g| re), clamped
+// to [0, 1], the part of the hydrostatic gradient the water there carries (none in a free
+// jet or at the free surface, all under a head of re), the sites take
+// P_j = P~_i + f_i rho0 g . x_j with P~_i = P-_i - f_i rho0 g . x-_i, the mean extrapolated
+// to r_i (in the manner of Adami et al. 2012): (P~_i - Pmin_i) V + f_i rho0 H.
+fn wall_terms(r: vec3<f32>, pressure: f32, sums: ptr<function, GradientSums>) -> vec3<f32> {
+    let own = scene.re_gradient * scene.inverse_spacing - 1.0;
+    let weights = own + (*sums).weights;
+    let mean = (own * pressure + (*sums).pressure_weighted) / weights;
+    let weight = scene.density * scene.gravity;
+    let head = clamp(mean / (length(weight) * scene.re_gradient), 0.0, 1.0);
+    let base = mean - head * dot(weight, (*sums).offset_weighted) / weights;
+    let walls = wall_sums(r, true);
+    return (base - (*sums).smallest) * walls.gradient + head * scene.density * walls.hydrostatic;
 }
 
 @compute @workgroup_size(PARTICLE_WORKGROUP)
@@ -43,7 +72,7 @@ fn correct(@builtin(global_invocation_id) gid: vec3<u32>) {
     if kind_of(p) != FLUID {
         return;
     }
-    var sums = GradientSums(vec3<f32>(0.0), vec3<f32>(0.0), u.w);
+    var sums = GradientSums(vec3<f32>(0.0), vec3<f32>(0.0), u.w, 0.0, vec3<f32>(0.0), 0.0);
     let list = i * NEIGHBOUR_SLOTS;
     let listed = neighbours[list];
     if listed < NEIGHBOUR_SLOTS {
@@ -64,14 +93,20 @@ fn correct(@builtin(global_invocation_id) gid: vec3<u32>) {
                 for (var j = moving.x; j < moving.y; j++) {
                     add_neighbour(&sums, position[j].xyz - p.xyz, velocity[j].w);
                 }
-                let walls = row_span(box, y, z, 1u);
-                for (var j = walls.x; j < walls.y; j++) {
-                    add_neighbour(&sums, wall_position[j].xyz - p.xyz, wall_state[j].y);
+                if WALL_PARTICLES {
+                    let walls = row_span(box, y, z, 1u);
+                    for (var j = walls.x; j < walls.y; j++) {
+                        add_neighbour(&sums, wall_position[j].xyz - p.xyz, wall_state[j].y);
+                    }
                 }
             }
         }
     }
-    let gradient = 3.0 / scene.n0_gradient * (sums.weighted_pressure - sums.smallest * sums.weighted);
+    var sum = sums.weighted_pressure - sums.smallest * sums.weighted;
+    if !WALL_PARTICLES {
+        sum += wall_terms(p.xyz, u.w, &sums);
+    }
+    let gradient = 3.0 / scene.n0_gradient * sum;
     let correction = -scene.dt / scene.density * gradient;
     scratch[i] = vec4<f32>(p.xyz + scene.dt * correction, p.w);
     scratch[scene.dynamic_count + i] = vec4<f32>(u.xyz + correction, u.w);

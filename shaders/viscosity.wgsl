@@ -29,11 +29,16 @@ fn viscosity(@builtin(global_invocation_id) gid: vec3<u32>) {
                     sum += (velocity[j].xyz - u) * density_weight(distance(q.xyz, p.xyz));
                 }
             }
-            let walls = row_span(box, y, z, 1u);
-            for (var j = walls.x; j < walls.y; j++) {
-                sum -= u * density_weight(distance(wall_position[j].xyz, p.xyz));
+            if WALL_PARTICLES {
+                let walls = row_span(box, y, z, 1u);
+                for (var j = walls.x; j < walls.y; j++) {
+                    sum -= u * density_weight(distance(wall_position[j].xyz, p.xyz));
+                }
             }
         }
+    }
+    if !WALL_PARTICLES {
+        sum -= u * wall_sums(p.xyz, false).density;
     }
     scratch[i] = vec4<f32>(2.0 * 3.0 / (scene.lambda0 * scene.n0_density) * sum, 0.0);
 }

@@ -5,12 +5,12 @@
 
 mod common;
 
-use common::{gpu, random_scene, random_state};
+use common::{gpu, random_scene, random_state, BOUNDARIES};
 use glam::DVec3;
 use mps_wheel::gpu::Gpu;
 use mps_wheel::particle::Kind;
 use mps_wheel::reference::Reference;
-use mps_wheel::scenario::{InitialState, Scenario};
+use mps_wheel::scenario::{Boundary, InitialState, Scenario};
 use mps_wheel::sim::{Frame, NoSink, Pass, Simulation, Snapshot, Stepper};
 
 const DT: f64 = 4e-4;
@@ -47,121 +47,131 @@ fn run_pass(sim: &mut Simulation, gpu: &mps_wheel::gpu::Gpu, pass: Pass) {
 
 #[test]
 fn number_density_and_pressure_match_the_reference() {
-    let gpu = gpu();
-    let (initial, physics) = random_state(1, false);
-    let sim = Simulation::new(&gpu, &initial, &physics).unwrap();
-    let mut reference = Reference::new(&initial, &physics);
-    reference.update_pressure();
-    let s = sim.snapshot(&gpu);
-    let c = &reference.constants;
-    // n is a sum of ~100 weights of size ~1: f32 gives ~1e-5; P = c^2 rho0 / n0 (n - n0).
-    let pressure_tolerance = c.sound_speed.powi(2) * c.density / c.n0_density * 1e-4;
-    let mut compared = 0;
-    for i in 0..reference.position.len() {
-        if reference.kind[i] != Kind::Wall {
+    for boundary in BOUNDARIES {
+        let gpu = gpu();
+        let (initial, physics) = random_state(1, false, boundary);
+        let sim = Simulation::new(&gpu, &initial, &physics).unwrap();
+        let mut reference = Reference::new(&initial, &physics);
+        reference.update_pressure();
+        let s = sim.snapshot(&gpu);
+        let c = &reference.constants;
+        // n is a sum of ~100 weights of size ~1: f32 gives ~1e-5; P = c^2 rho0 / n0 (n - n0).
+        let pressure_tolerance = c.sound_speed.powi(2) * c.density / c.n0_density * 1e-4;
+        let mut compared = 0;
+        for i in 0..reference.position.len() {
+            if reference.kind[i] != Kind::Wall {
+                assert!(
+                    (s.number_density[i] as f64 - reference.number_density[i]).abs() < 1e-4,
+                    "n of {i}: {} vs {}",
+                    s.number_density[i],
+                    reference.number_density[i]
+                );
+            }
             assert!(
-                (s.number_density[i] as f64 - reference.number_density[i]).abs() < 1e-4,
-                "n of {i}: {} vs {}",
-                s.number_density[i],
-                reference.number_density[i]
+                (s.pressure[i] as f64 - reference.pressure[i]).abs() < pressure_tolerance,
+                "P of {i} ({:?}): {} vs {}",
+                reference.kind[i],
+                s.pressure[i],
+                reference.pressure[i]
             );
+            compared += (reference.pressure[i] > 0.0) as usize;
         }
-        assert!(
-            (s.pressure[i] as f64 - reference.pressure[i]).abs() < pressure_tolerance,
-            "P of {i} ({:?}): {} vs {}",
-            reference.kind[i],
-            s.pressure[i],
-            reference.pressure[i]
-        );
-        compared += (reference.pressure[i] > 0.0) as usize;
+        assert!(compared > 100, "only {compared} particles under pressure");
     }
-    assert!(compared > 100, "only {compared} particles under pressure");
 }
 
 #[test]
 fn predict_matches_the_reference() {
-    let gpu = gpu();
-    let (initial, physics) = random_state(2, false);
-    let mut sim = Simulation::new(&gpu, &initial, &physics).unwrap();
-    let mut reference = Reference::new(&initial, &physics);
-    run_pass(&mut sim, &gpu, Pass::Predict);
-    reference.predict(DT, None);
-    let (dr, du) = differences(&sim.snapshot(&gpu), &reference);
-    assert!(
-        dr < 1e-5 && du < 1e-5,
-        "position {dr} l0, velocity {du} m/s"
-    );
+    for boundary in BOUNDARIES {
+        let gpu = gpu();
+        let (initial, physics) = random_state(2, false, boundary);
+        let mut sim = Simulation::new(&gpu, &initial, &physics).unwrap();
+        let mut reference = Reference::new(&initial, &physics);
+        run_pass(&mut sim, &gpu, Pass::Predict);
+        reference.predict(DT, None);
+        let (dr, du) = differences(&sim.snapshot(&gpu), &reference);
+        assert!(
+            dr < 1e-5 && du < 1e-5,
+            "position {dr} l0, velocity {du} m/s"
+        );
+    }
 }
 
 #[test]
 fn collision_and_wheel_match_the_reference() {
-    let gpu = gpu();
-    let (mut initial, physics) = random_state(3, true);
-    // Turn the blades into the water around them, so that many pairs are close.
-    let wheel = initial.wheel.as_mut().unwrap();
-    wheel.angle = 0.3;
-    for (k, rest) in wheel.rest.iter().enumerate() {
-        initial.position[wheel.first + k] = wheel.centre + wheel.rotate(*rest, 0.3);
+    for boundary in BOUNDARIES {
+        let gpu = gpu();
+        let (mut initial, physics) = random_state(3, true, boundary);
+        // Turn the blades into the water around them, so that many pairs are close.
+        let wheel = initial.wheel.as_mut().unwrap();
+        wheel.angle = 0.3;
+        for (k, rest) in wheel.rest.iter().enumerate() {
+            initial.position[wheel.first + k] = wheel.centre + wheel.rotate(*rest, 0.3);
+        }
+        let mut sim = Simulation::new(&gpu, &initial, &physics).unwrap();
+        let mut reference = Reference::new(&initial, &physics);
+        run_pass(&mut sim, &gpu, Pass::Collision);
+        run_pass(&mut sim, &gpu, Pass::Wheel);
+        let impulses = reference.collide(DT);
+        reference.move_wheel(&impulses, DT);
+        let collided = impulses.iter().filter(|j| j.length() > 0.0).count();
+        assert!(
+            collided > 0,
+            "no wheel particle was hit: the test checks nothing"
+        );
+        let s = sim.snapshot(&gpu);
+        let (dr, du) = differences(&s, &reference);
+        assert!(
+            dr < 1e-5 && du < 1e-4,
+            "position {dr} l0, velocity {du} m/s"
+        );
+        let wheel = reference.wheel.as_ref().unwrap();
+        assert!(
+            (s.wheel.omega as f64 - wheel.omega).abs() < 1e-4 * wheel.omega.abs().max(1e-3),
+            "omega {} vs {}",
+            s.wheel.omega,
+            wheel.omega
+        );
     }
-    let mut sim = Simulation::new(&gpu, &initial, &physics).unwrap();
-    let mut reference = Reference::new(&initial, &physics);
-    run_pass(&mut sim, &gpu, Pass::Collision);
-    run_pass(&mut sim, &gpu, Pass::Wheel);
-    let impulses = reference.collide(DT);
-    reference.move_wheel(&impulses, DT);
-    let collided = impulses.iter().filter(|j| j.length() > 0.0).count();
-    assert!(
-        collided > 0,
-        "no wheel particle was hit: the test checks nothing"
-    );
-    let s = sim.snapshot(&gpu);
-    let (dr, du) = differences(&s, &reference);
-    assert!(
-        dr < 1e-5 && du < 1e-4,
-        "position {dr} l0, velocity {du} m/s"
-    );
-    let wheel = reference.wheel.as_ref().unwrap();
-    assert!(
-        (s.wheel.omega as f64 - wheel.omega).abs() < 1e-4 * wheel.omega.abs().max(1e-3),
-        "omega {} vs {}",
-        s.wheel.omega,
-        wheel.omega
-    );
 }
 
 #[test]
 fn pressure_gradient_matches_the_reference() {
-    let gpu = gpu();
-    let (initial, physics) = random_state(4, false);
-    let mut sim = Simulation::new(&gpu, &initial, &physics).unwrap();
-    let mut reference = Reference::new(&initial, &physics);
-    reference.update_pressure();
-    run_pass(&mut sim, &gpu, Pass::PressureGradient);
-    reference.correct(DT);
-    // u' = dt grad P / rho: with P ~ 1e3 Pa over l0, |u'| ~ 0.1 m/s, f32 relative 1e-5.
-    let (dr, du) = differences(&sim.snapshot(&gpu), &reference);
-    assert!(
-        dr < 1e-5 && du < 1e-5,
-        "position {dr} l0, velocity {du} m/s"
-    );
+    for boundary in BOUNDARIES {
+        let gpu = gpu();
+        let (initial, physics) = random_state(4, false, boundary);
+        let mut sim = Simulation::new(&gpu, &initial, &physics).unwrap();
+        let mut reference = Reference::new(&initial, &physics);
+        reference.update_pressure();
+        run_pass(&mut sim, &gpu, Pass::PressureGradient);
+        reference.correct(DT);
+        // u' = dt grad P / rho: with P ~ 1e3 Pa over l0, |u'| ~ 0.1 m/s, f32 relative 1e-5.
+        let (dr, du) = differences(&sim.snapshot(&gpu), &reference);
+        assert!(
+            dr < 1e-5 && du < 1e-5,
+            "position {dr} l0, velocity {du} m/s"
+        );
+    }
 }
 
 #[test]
 fn viscosity_matches_the_reference() {
-    let gpu = gpu();
-    let (initial, mut physics) = random_state(5, false);
-    physics.viscosity = 1e-2;
-    let mut sim = Simulation::new(&gpu, &initial, &physics).unwrap();
-    let mut reference = Reference::new(&initial, &physics);
-    run_pass(&mut sim, &gpu, Pass::Viscosity);
-    run_pass(&mut sim, &gpu, Pass::Predict);
-    let laplacian = reference.viscosity_laplacian();
-    reference.predict(DT, Some(&laplacian));
-    let (dr, du) = differences(&sim.snapshot(&gpu), &reference);
-    assert!(
-        dr < 1e-5 && du < 1e-5,
-        "position {dr} l0, velocity {du} m/s"
-    );
+    for boundary in BOUNDARIES {
+        let gpu = gpu();
+        let (initial, mut physics) = random_state(5, false, boundary);
+        physics.viscosity = 1e-2;
+        let mut sim = Simulation::new(&gpu, &initial, &physics).unwrap();
+        let mut reference = Reference::new(&initial, &physics);
+        run_pass(&mut sim, &gpu, Pass::Viscosity);
+        run_pass(&mut sim, &gpu, Pass::Predict);
+        let laplacian = reference.viscosity_laplacian();
+        reference.predict(DT, Some(&laplacian));
+        let (dr, du) = differences(&sim.snapshot(&gpu), &reference);
+        assert!(
+            dr < 1e-5 && du < 1e-5,
+            "position {dr} l0, velocity {du} m/s"
+        );
+    }
 }
 
 /// One frame of `steps` steps of DT through the stepper on a copy of `scenario`.
@@ -181,10 +191,11 @@ fn one_frame(
     (stepper, frame)
 }
 
-/// Largest and RMS position differences (in l0) after `steps` whole steps on both.
-fn run_both(steps: u32) -> (f64, f64, f64) {
+/// Largest and 99th-percentile position differences (in l0) after `steps` whole steps on
+/// both, and the wheel angles' difference.
+fn run_both(steps: u32, boundary: Boundary) -> (f64, f64, f64) {
     let gpu = gpu();
-    let (initial, scenario) = random_scene(6, true);
+    let (initial, scenario) = random_scene(6, true, boundary);
     let mut reference = Reference::new(&initial, &scenario.physics);
     let (stepper, frame) = one_frame(&gpu, &initial, &scenario, steps);
     reference.advance(&frame.plan);
@@ -193,23 +204,30 @@ fn run_both(steps: u32) -> (f64, f64, f64) {
     let moving: Vec<usize> = (0..reference.position.len())
         .filter(|&i| reference.kind[i] != Kind::Wall)
         .collect();
-    let squares: f64 = moving
+    let mut distances: Vec<f64> = moving
         .iter()
-        .map(|&i| ((position(&s, i) - reference.position[i]).length() / l0).powi(2))
-        .sum();
+        .map(|&i| (position(&s, i) - reference.position[i]).length() / l0)
+        .collect();
+    distances.sort_by(f64::total_cmp);
     let wheel = reference.wheel.as_ref().unwrap();
     let angle = (s.wheel.angle as f64 - wheel.angle).abs();
     (
         differences(&s, &reference).0,
-        (squares / moving.len() as f64).sqrt(),
+        distances[distances.len() * 99 / 100],
         angle,
     )
 }
 
 #[test]
 fn a_short_simulation_tracks_the_reference() {
-    // Ten steps: rounding differences grow smoothly (measured 7e-6 l0 at most).
-    let (largest, _, angle) = run_both(10);
+    for boundary in BOUNDARIES {
+        a_short_simulation_tracks_the_reference_with(boundary);
+    }
+}
+
+fn a_short_simulation_tracks_the_reference_with(boundary: Boundary) {
+    // Ten steps: rounding differences grow smoothly (measured 8e-6 l0 at most).
+    let (largest, _, angle) = run_both(10, boundary);
     assert!(
         largest < 1e-4,
         "positions differ by up to {largest} l0 after 10 steps"
@@ -217,70 +235,72 @@ fn a_short_simulation_tracks_the_reference() {
     assert!(angle < 1e-5, "wheel angles differ by {angle} rad");
     // Twenty steps: a pair at the collision distance may collide in one solver and not the
     // other (a threshold), which moves that particle by up to ~0.01 l0 a step; the bulk
-    // still agrees to rounding.
-    let (largest, rms, angle) = run_both(20);
+    // (99 % of the particles) still agrees to rounding.
+    let (largest, bulk, angle) = run_both(20, boundary);
     assert!(
         largest < 0.05,
         "positions differ by up to {largest} l0 after 20 steps"
     );
     assert!(
-        rms < 1e-4,
-        "RMS position difference {rms} l0 after 20 steps"
+        bulk < 1e-4,
+        "99 % of the positions agree to {bulk} l0 after 20 steps"
     );
     assert!(angle < 1e-4, "wheel angles differ by {angle} rad");
 }
 
 #[test]
 fn pressure_coupling_friction_and_load_match_the_reference() {
-    let gpu = gpu();
-    let (mut initial, scenario) = random_scene(7, true);
-    let wheel = initial.wheel.as_mut().unwrap();
-    wheel.coupling = mps_wheel::scenario::Coupling::ImpulsePressure;
-    wheel.friction_torque = 2e-4;
-    wheel.load_coefficient = 1e-4;
-    // Squeeze the water towards the axle by 5 %, so that the blades are under pressure.
-    let centre = wheel.centre;
-    for i in 0..initial.position.len() {
-        if initial.kind[i] == Kind::Fluid {
-            initial.position[i] = centre + (initial.position[i] - centre) * 0.95;
+    for boundary in BOUNDARIES {
+        let gpu = gpu();
+        let (mut initial, scenario) = random_scene(7, true, boundary);
+        let wheel = initial.wheel.as_mut().unwrap();
+        wheel.coupling = mps_wheel::scenario::Coupling::ImpulsePressure;
+        wheel.friction_torque = 2e-4;
+        wheel.load_coefficient = 1e-4;
+        // Squeeze the water towards the axle by 5 %, so that the blades are under pressure.
+        let centre = wheel.centre;
+        for i in 0..initial.position.len() {
+            if initial.kind[i] == Kind::Fluid {
+                initial.position[i] = centre + (initial.position[i] - centre) * 0.95;
+            }
         }
+        let mut reference = Reference::new(&initial, &scenario.physics);
+        let (stepper, frame) = one_frame(&gpu, &initial, &scenario, 10);
+        let mut pressure = 0.0;
+        for _ in 0..frame.plan.substeps {
+            reference.step(frame.plan.dt);
+            pressure += reference.pressure_angular_impulse;
+        }
+        let sim = &stepper.sim;
+        assert!(
+            pressure.abs() > 1e-7,
+            "no pressure impulse on the wheel: the test checks nothing"
+        );
+        let stats = frame.stats;
+        let wheel = reference.wheel.as_ref().unwrap();
+        // omega ~ 2 rad/s; the impulses are sums of ~100 f32 terms (relative 1e-5).
+        assert!(
+            (stats.wheel_omega as f64 - wheel.omega).abs() < 1e-4,
+            "omega {} vs {}",
+            stats.wheel_omega,
+            wheel.omega
+        );
+        assert!(
+            (stats.wheel_angle as f64 - wheel.angle).abs() < 1e-5,
+            "angle {} vs {}",
+            stats.wheel_angle,
+            wheel.angle
+        );
+        // The GPU's frame sum holds the pressure impulses of steps 0..9 applied in steps 1..10
+        // (the first applied one is zero); the reference's sum covers steps 0..9 as computed.
+        let applied = pressure - reference.pressure_angular_impulse;
+        assert!(
+            (stats.wheel_pressure_impulse as f64 - applied).abs() < 1e-3 * applied.abs() + 1e-9,
+            "pressure impulse {} vs {applied}",
+            stats.wheel_pressure_impulse
+        );
+        // The water feels the wheel's extrapolated pressure in step 6.
+        let (largest, _) = differences(&sim.snapshot(&gpu), &reference);
+        assert!(largest < 1e-4, "positions differ by up to {largest} l0");
     }
-    let mut reference = Reference::new(&initial, &scenario.physics);
-    let (stepper, frame) = one_frame(&gpu, &initial, &scenario, 10);
-    let mut pressure = 0.0;
-    for _ in 0..frame.plan.substeps {
-        reference.step(frame.plan.dt);
-        pressure += reference.pressure_angular_impulse;
-    }
-    let sim = &stepper.sim;
-    assert!(
-        pressure.abs() > 1e-7,
-        "no pressure impulse on the wheel: the test checks nothing"
-    );
-    let stats = frame.stats;
-    let wheel = reference.wheel.as_ref().unwrap();
-    // omega ~ 2 rad/s; the impulses are sums of ~100 f32 terms (relative 1e-5).
-    assert!(
-        (stats.wheel_omega as f64 - wheel.omega).abs() < 1e-4,
-        "omega {} vs {}",
-        stats.wheel_omega,
-        wheel.omega
-    );
-    assert!(
-        (stats.wheel_angle as f64 - wheel.angle).abs() < 1e-5,
-        "angle {} vs {}",
-        stats.wheel_angle,
-        wheel.angle
-    );
-    // The GPU's frame sum holds the pressure impulses of steps 0..9 applied in steps 1..10
-    // (the first applied one is zero); the reference's sum covers steps 0..9 as computed.
-    let applied = pressure - reference.pressure_angular_impulse;
-    assert!(
-        (stats.wheel_pressure_impulse as f64 - applied).abs() < 1e-3 * applied.abs() + 1e-9,
-        "pressure impulse {} vs {applied}",
-        stats.wheel_pressure_impulse
-    );
-    // The water feels the wheel's extrapolated pressure in step 6.
-    let (largest, _) = differences(&sim.snapshot(&gpu), &reference);
-    assert!(largest < 1e-4, "positions differ by up to {largest} l0");
 }

@@ -274,6 +274,7 @@ mod tests {
                 size: [0.5, 0.3, 0.2],
                 wall_layers: 3,
                 headroom: Some(0.1),
+                boundary: Default::default(),
             },
             water: vec![WaterBlock {
                 min: [0.0, 0.0, 0.0],

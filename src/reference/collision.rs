@@ -7,7 +7,8 @@ use glam::DVec3;
 impl Reference {
     /// For each approaching pair (v_n = (u_i - u_j) . x / |x| > 0, x = r_j - r_i) closer than
     /// the collision distance: du_i -= (1 + e) m_j / (m_i + m_j) v_n x / |x|, for fluid i
-    /// against every active j and for wheel i against fluid j. All du come from the velocities
+    /// against every active j (and every wall site, where the walls are fields) and for wheel
+    /// i against fluid j. All du come from the velocities
     /// before the pass; then fluid takes u += du, r += dt du, and each wheel particle keeps
     /// its impulse J_i = m_w du_i, returned (zero for every other particle), without moving.
     pub fn collide(&mut self, dt: f64) -> Vec<DVec3> {
@@ -21,20 +22,34 @@ impl Reference {
                 continue;
             }
             let m_i = self.mass(i);
-            grid.for_each_neighbour(&self.position, i, reach, |j, x, distance| {
-                if kind == Kind::Wheel && self.kind[j] != Kind::Fluid {
-                    return;
-                }
+            let u_i = self.velocity[i];
+            let impulse = |x: DVec3, u_j: DVec3, m_j: f64| {
+                let distance = x.length();
                 // Coincident particles have no normal: they cannot collide.
-                if distance == 0.0 {
-                    return;
-                }
-                let v_n = (self.velocity[i] - self.velocity[j]).dot(x) / distance;
+                let v_n = if distance > 0.0 {
+                    (u_i - u_j).dot(x) / distance
+                } else {
+                    0.0
+                };
                 if v_n > 0.0 {
-                    let m_j = self.mass(j);
-                    *du -= (1.0 + restitution) * m_j / (m_i + m_j) * v_n * x / distance;
+                    -(1.0 + restitution) * m_j / (m_i + m_j) * v_n * x / distance
+                } else {
+                    DVec3::ZERO
+                }
+            };
+            grid.for_each_neighbour(&self.position, i, reach, |j, x, _| {
+                if kind == Kind::Fluid || self.kind[j] == Kind::Fluid {
+                    *du += impulse(x, self.velocity[j], self.mass(j));
                 }
             });
+            if let (Some(walls), Kind::Fluid) = (&self.walls, kind) {
+                // The wall sites within reach collide as wall particles at rest would.
+                let l0 = self.constants.spacing;
+                let p = self.position[i];
+                walls.tank.for_each_site_near(p / l0, reach / l0, |site| {
+                    *du += impulse(site * l0 - p, DVec3::ZERO, self.constants.fluid_mass);
+                });
+            }
         }
         let mut impulse = vec![DVec3::ZERO; self.len()];
         for (i, du) in change.into_iter().enumerate() {

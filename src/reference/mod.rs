@@ -16,9 +16,11 @@ use crate::particle::Kind;
 use crate::physics::Constants;
 use crate::scenario::{Coupling, InitialState, Physics, Time};
 use crate::sim::FramePlan;
+use crate::walls::{TankLattice, WallField, WallSample};
 use crate::wheel::WheelBody;
 use glam::DVec3;
 use neighbours::Grid;
+use std::sync::Arc;
 
 /// The whole particle state of one simulation, in f64.
 #[derive(Debug, Clone)]
@@ -39,16 +41,41 @@ pub struct Reference {
     pub pressure_angular_impulse: f64,
     pub domain_min: DVec3,
     pub domain_max: DVec3,
+    /// With `tank.boundary = "fields"`: the tank's walls as fields (`walls/`); otherwise the
+    /// walls are particles of kind `Wall`.
+    pub walls: Option<Walls>,
     pub time: f64,
     pub steps: u64,
+}
+
+/// The walls as functions of position: their sums (`WallField`) and their lattice, whose
+/// sites within the collision distance collide as wall particles would.
+#[derive(Debug, Clone)]
+pub struct Walls {
+    pub tank: TankLattice,
+    pub field: Arc<WallField>,
+}
+
+impl Walls {
+    /// The walls' sums at `p` (m), in SI: V in 1/m.
+    pub(super) fn at(&self, p: DVec3, spacing: f64) -> WallSample {
+        let mut s = self.field.sample(p / spacing);
+        s.gradient /= spacing;
+        s
+    }
 }
 
 impl Reference {
     /// The state at time zero; number density and pressure start at zero.
     pub fn new(initial: &InitialState, physics: &Physics) -> Reference {
         let count = initial.position.len();
+        let constants = Constants::new(physics, initial.spacing);
+        let walls = initial.wall_field_for(&constants).map(|field| Walls {
+            tank: initial.tank,
+            field,
+        });
         Reference {
-            constants: Constants::new(physics, initial.spacing),
+            constants,
             position: initial.position.clone(),
             velocity: initial.velocity.clone(),
             kind: initial.kind.clone(),
@@ -59,6 +86,7 @@ impl Reference {
             pressure_angular_impulse: 0.0,
             domain_min: initial.domain_min,
             domain_max: initial.domain_max,
+            walls,
             time: 0.0,
             steps: 0,
         }

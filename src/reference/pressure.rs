@@ -6,8 +6,9 @@ use crate::particle::Kind;
 
 impl Reference {
     /// At the positions after steps 3-4, for every fluid and wheel particle and every wall
-    /// particle with a fluid particle within re_n: n_i = sum_{j within re_n} w(r_ij) (eq. 4)
-    /// and P_i = max(0, c^2 rho0 / n0 (n_i - n0)) (eq. 8). Every other particle (inactive, or
+    /// particle with a fluid particle within re_n: n_i = sum_{j within re_n} w(r_ij) (eq. 4),
+    /// plus the walls' field n_w(r_i) where the walls are fields, and
+    /// P_i = max(0, c^2 rho0 / n0 (n_i - n0)) (eq. 8). Every other particle (inactive, or
     /// a wall that no fluid particle sees) gets n_i = 0 and P_i = 0.
     pub fn update_pressure(&mut self) {
         let grid = self.grid();
@@ -33,9 +34,11 @@ impl Reference {
             sees_fluid |= self.kind[j] == Kind::Fluid;
         });
         if self.kind[i] == Kind::Wall && !sees_fluid {
-            0.0
-        } else {
-            number_density
+            return 0.0;
+        }
+        match &self.walls {
+            Some(walls) => number_density + walls.at(self.position[i], c.spacing).density,
+            None => number_density,
         }
     }
 }

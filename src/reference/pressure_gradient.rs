@@ -22,6 +22,9 @@ impl Reference {
 
     /// Eq. 9 for every fluid i (zero for the others), with Pmin_i = min(P_i, min_j P_j):
     /// grad P_i = d / n0_grad sum_{j within re_g} (P_j - Pmin_i) (r_j - r_i) / r_ij^2 w_grad(r_ij).
+    /// Where the walls are fields, their sites join the sum (not Pmin_i) at the water's
+    /// pressure extrapolated to them, P_j = P~_i + f_i rho0 g . x_j: (P~_i - Pmin_i) V(r_i)
+    /// + f_i rho0 H(r_i) (walls/field.rs, `water_pressure_around`).
     pub(super) fn pressure_gradient(&self) -> Vec<DVec3> {
         let c = &self.constants;
         let grid = self.grid();
@@ -42,8 +45,38 @@ impl Reference {
                         sum += (self.pressure[j] - p_min) * x / (r * r) * c.gradient_weight(r);
                     }
                 });
+                if let Some(walls) = &self.walls {
+                    let s = walls.at(self.position[i], c.spacing);
+                    let (base, head) = self.water_pressure_around(&grid, i);
+                    sum += (base - p_min) * s.gradient + head * c.density * s.hydrostatic;
+                }
                 coefficient * sum
             })
             .collect()
+    }
+
+    /// The water's pressure around fluid particle i, for the walls that are fields
+    /// (`wall_terms` in `shaders/pressure_gradient.wgsl`): P~_i and f_i, with P-_i the
+    /// mean pressure over i (counted as a neighbour at l0) and the moving j within re_g,
+    /// weighted by w_grad; f_i = clamp(P-_i / (rho0 |g| re_g), 0, 1); P~_i = P-_i - f_i rho0
+    /// g . x-_i, x-_i the mean offset.
+    pub(super) fn water_pressure_around(
+        &self,
+        grid: &super::neighbours::Grid,
+        i: usize,
+    ) -> (f64, f64) {
+        let c = &self.constants;
+        let own = c.gradient_weight(c.spacing);
+        let (mut pressure, mut offset, mut weights) = (own * self.pressure[i], DVec3::ZERO, own);
+        grid.for_each_neighbour(&self.position, i, c.re_gradient, |j, x, r| {
+            let w = c.gradient_weight(r);
+            pressure += self.pressure[j] * w;
+            offset += x * w;
+            weights += w;
+        });
+        let mean = pressure / weights;
+        let weight = c.density * c.gravity;
+        let head = (mean / (weight.length() * c.re_gradient)).clamp(0.0, 1.0);
+        (mean - head * weight.dot(offset) / weights, head)
     }
 }

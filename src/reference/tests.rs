@@ -2,7 +2,9 @@
 
 use super::Reference;
 use crate::particle::Kind;
-use crate::scenario::{InitialState, Particles, Physics, Scenario, Tank, Time, WaterBlock};
+use crate::scenario::{
+    Boundary, InitialState, Particles, Physics, Scenario, Tank, Time, WaterBlock,
+};
 use crate::wheel::WheelBody;
 use glam::DVec3;
 
@@ -52,6 +54,12 @@ fn scene(
         domain_min: DVec3::splat(-1.0),
         domain_max: DVec3::splat(1.0),
         tank_size: DVec3::splat(2.0),
+        // Walls, where a test has any, are its particles.
+        tank: crate::walls::TankLattice {
+            cells: [1; 3],
+            layers: 0,
+        },
+        wall_field: None,
     };
     Reference::new(&initial, physics)
 }
@@ -328,14 +336,15 @@ fn viscosity_laplacian_of_a_quadratic_shear_is_two() {
     assert_eq!(laplacian[0], DVec3::ZERO);
 }
 
-#[test]
-fn hydrostatic_block_stays_calm() {
-    let scenario = Scenario {
+/// A block of still water 10 l0 deep in a tank 6 x 12 x 6 l0, walls as `boundary`.
+fn still_block(boundary: Boundary) -> Scenario {
+    Scenario {
         particles: Particles { spacing: L0 },
         tank: Tank {
             size: [6.0 * L0, 12.0 * L0, 6.0 * L0],
             wall_layers: 3,
             headroom: None,
+            boundary,
         },
         water: vec![WaterBlock {
             min: [0.0; 3],
@@ -349,7 +358,12 @@ fn hydrostatic_block_stays_calm() {
         time: Time::default(),
         render: Default::default(),
         video: Default::default(),
-    };
+    }
+}
+
+#[test]
+fn hydrostatic_block_stays_calm() {
+    let scenario = still_block(Boundary::Particles);
     let initial = InitialState::build(&scenario);
     assert_eq!(initial.count(Kind::Fluid), 360);
     let mut r = Reference::new(&initial, &scenario.physics);
@@ -374,6 +388,34 @@ fn hydrostatic_block_stays_calm() {
         (0.0, 0.0)
     );
     assert!(r.pressure.iter().any(|&p| p > 0.0));
+}
+
+#[test]
+fn walls_as_fields_give_a_linear_pressure_its_exact_gradient() {
+    // P = rho0 g (h - y) on the lattice: eq. 9 with the walls' extrapolated pressure gives
+    // grad P = rho0 g wherever the neighbourhood is full of water or walls (not at the top).
+    let scenario = still_block(Boundary::Fields);
+    let initial = InitialState::build(&scenario);
+    assert_eq!(initial.count(Kind::Wall), 0);
+    let mut r = Reference::new(&initial, &scenario.physics);
+    let c = r.constants.clone();
+    let depth = 10.0 * L0;
+    for i in 0..r.len() {
+        r.pressure[i] = c.density * c.gravity.length() * (depth - r.position[i].y);
+    }
+    let gradient = r.pressure_gradient();
+    let expected = c.density * c.gravity;
+    let mut checked = 0;
+    for i in (0..r.len()).filter(|&i| r.position[i].y < depth - 2.5 * L0) {
+        assert!(
+            (gradient[i] - expected).length() < 1e-9 * expected.length(),
+            "at {}: {} (expected {expected})",
+            r.position[i] / L0,
+            gradient[i]
+        );
+        checked += 1;
+    }
+    assert_eq!(checked, 6 * 6 * 8);
 }
 
 #[test]

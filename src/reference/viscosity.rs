@@ -21,6 +21,10 @@ impl Reference {
                 grid.for_each_neighbour(&self.position, i, c.re_density, |j, _, r| {
                     sum += (self.velocity[j] - self.velocity[i]) * c.density_weight(r);
                 });
+                if let Some(walls) = &self.walls {
+                    // Walls at rest: sum over the sites of (0 - u_i) w = -u_i n_w.
+                    sum -= self.velocity[i] * walls.at(self.position[i], c.spacing).density;
+                }
                 coefficient * sum
             })
             .collect()

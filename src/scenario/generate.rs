@@ -1,10 +1,14 @@
-//! Particle generation: tank walls, water blocks and the wheel, on a simple cubic lattice.
+//! Particle generation: water blocks, the wheel, the inflow's pool and the tank's walls (as
+//! particles, or as fields), on a simple cubic lattice.
 
-use super::{Axis, Scenario, WheelShape};
+use super::{Axis, Boundary, Scenario, WheelShape};
 use crate::particle::Kind;
+use crate::physics::Constants;
+use crate::walls::{TankLattice, WallField};
 use crate::wheel::WheelBody;
 use glam::DVec3;
 use std::f64::consts::TAU;
+use std::sync::Arc;
 
 /// The inflow's outlet as a lattice: layer particle k sits at
 /// `origin + (k % columns) across + (k / columns) along`, and a layer leaves every `period`.
@@ -80,6 +84,11 @@ pub struct InitialState {
     pub domain_max: DVec3,
     /// The tank's inner size after rounding to whole spacings.
     pub tank_size: DVec3,
+    /// The tank's cells and wall layers.
+    pub tank: TankLattice,
+    /// With `tank.boundary = "fields"`: what the walls give a particle, sampled for the
+    /// scenario's physics (`walls::WallField`); the walls are then no particles.
+    pub wall_field: Option<Arc<WallField>>,
 }
 
 /// About how many moving (fluid and wheel) and wall particles `InitialState::build` makes,
@@ -102,14 +111,15 @@ pub fn estimate_counts(s: &Scenario) -> (u64, u64) {
     });
     let layers = s.tank.wall_layers as f64;
     let outer = (n[0] + 2.0 * layers) * (n[1] + layers) * (n[2] + 2.0 * layers);
+    let walls = match s.tank.boundary {
+        Boundary::Fields => 0.0,
+        Boundary::Particles => (outer - n[0] * n[1] * n[2]).max(0.0),
+    };
     let pool = s
         .inflow
         .as_ref()
         .map_or(0.0, |spec| InflowBody::new(spec, l0).pool(spec) as f64);
-    (
-        (fluid + wheel + pool) as u64,
-        (outer - n[0] * n[1] * n[2]).max(0.0) as u64,
-    )
+    ((fluid + wheel + pool) as u64, walls as u64)
 }
 
 impl InitialState {
@@ -140,6 +150,10 @@ impl InitialState {
         let tank_size = DVec3::new(n[0] as f64, n[1] as f64, n[2] as f64) * l0;
         let outer = s.tank.wall_layers as f64 * l0;
         let headroom = s.tank.headroom.unwrap_or(0.5 * tank_size.y);
+        let tank = TankLattice {
+            cells: n,
+            layers: s.tank.wall_layers as i64,
+        };
         let mut state = InitialState {
             spacing: l0,
             position: Vec::new(),
@@ -154,6 +168,8 @@ impl InitialState {
             domain_min: DVec3::splat(-outer - l0),
             domain_max: tank_size + DVec3::new(outer + l0, headroom, outer + l0),
             tank_size,
+            tank,
+            wall_field: None,
         };
         let wheel = s.wheel.as_ref().map(|spec| wheel_body(spec, l0));
         let wheel_sites: Vec<DVec3> = wheel
@@ -163,8 +179,25 @@ impl InitialState {
         state.add_water(s, n, &wheel_sites);
         state.wheel = wheel.map(|body| state.add_wheel(body, &wheel_sites));
         state.inflow = s.inflow.as_ref().map(|spec| state.add_pool(spec));
-        state.add_walls(n, s.tank.wall_layers as i64);
+        match s.tank.boundary {
+            Boundary::Particles => state.add_walls(),
+            Boundary::Fields => {
+                let constants = Constants::new(&s.physics, l0);
+                state.wall_field = Some(Arc::new(WallField::new(&tank, &constants)));
+            }
+        }
         state
+    }
+
+    /// The wall field for a method with these constants: the one built for the scenario's
+    /// physics if they agree on everything the field depends on, else a new one.
+    pub fn wall_field_for(&self, constants: &Constants) -> Option<Arc<WallField>> {
+        let field = self.wall_field.as_ref()?;
+        Some(if field.built_for(constants) {
+            Arc::clone(field)
+        } else {
+            Arc::new(WallField::new(&self.tank, constants))
+        })
     }
 
     /// One more particle, in every array.
@@ -225,17 +258,10 @@ impl InitialState {
         body
     }
 
-    /// `layers` of wall particles around the tank's n cells: the floor and the four sides.
-    fn add_walls(&mut self, n: [i64; 3], layers: i64) {
-        for k in -layers..n[2] + layers {
-            for j in -layers..n[1] {
-                for i in -layers..n[0] + layers {
-                    let inside = (0..n[0]).contains(&i) && j >= 0 && (0..n[2]).contains(&k);
-                    if !inside {
-                        self.push(site(i, j, k, self.spacing), DVec3::ZERO, Kind::Wall);
-                    }
-                }
-            }
+    /// A wall particle on every site of the tank's wall lattice: the floor and the four sides.
+    fn add_walls(&mut self) {
+        for [i, j, k] in self.tank.sites() {
+            self.push(site(i, j, k, self.spacing), DVec3::ZERO, Kind::Wall);
         }
     }
 }

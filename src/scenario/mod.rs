@@ -53,6 +53,21 @@ pub struct Tank {
     /// Free space above the tank's rim (m) before a particle counts as escaped.
     #[serde(default)]
     pub headroom: Option<f64>,
+    /// How the walls act on the water: as fields of position sampled from the wall lattice
+    /// (no wall particles), or as the seed's layers of wall particles.
+    #[serde(default)]
+    pub boundary: Boundary,
+}
+
+#[derive(Debug, Clone, Copy, Default, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum Boundary {
+    /// The walls' number density, pressure gradient and collisions as functions of a
+    /// particle's position (`walls/`): the steps carry only the water and the wheel.
+    #[default]
+    Fields,
+    /// `wall_layers` layers of wall particles, as the seed.
+    Particles,
 }
 
 fn default_wall_layers() -> u32 {

@@ -124,6 +124,9 @@ pub struct Buffers {
     pub wall_state: wgpu::Buffer,
     /// Set by fluid particles within re of a wall particle, cleared by the wall's pressure.
     pub wall_near_fluid: wgpu::Buffer,
+    /// Without wall particles: the walls' sums per sample of the wall field, two vec4 each
+    /// (V in 1/m and n_w; H and 0).
+    pub wall_field: wgpu::Buffer,
     /// Per moving particle, NEIGHBOUR_SLOTS u32: a count, then neighbours within re_gradient.
     pub neighbours: wgpu::Buffer,
     pub wheel_rest: wgpu::Buffer,
@@ -190,6 +193,7 @@ impl Buffers {
         wall_velocity,
         wall_state,
         wall_near_fluid,
+        wall_field,
         neighbours,
         wheel_rest,
         wheel_torque,
@@ -253,6 +257,11 @@ impl Buffers {
             wall_velocity: zeroed(device, "wall velocity", 16 * w, U::VERTEX),
             wall_state: zero("wall state", 8 * w),
             wall_near_fluid: zero("wall near fluid", 4 * w),
+            wall_field: init(
+                "wall field",
+                bytemuck::cast_slice(&wall_field_samples(initial)),
+                U::empty(),
+            ),
             neighbours: zero("neighbours", 4 * NEIGHBOUR_SLOTS as u64 * n),
             wheel_rest: init("wheel rest", bytemuck::cast_slice(&moving.rest), U::empty()),
             // Collision torques, then pressure torques, one per wheel particle.
@@ -281,6 +290,25 @@ impl Buffers {
         encoder.copy_buffer_to_buffer(&self.scratch, 0, &self.position, 0, bytes);
         encoder.copy_buffer_to_buffer(&self.scratch, bytes, &self.velocity, 0, bytes);
     }
+}
+
+/// The wall field as the shaders read it (`wall_sums` in `shaders/common.wgsl`).
+fn wall_field_samples(initial: &InitialState) -> Vec<[f32; 4]> {
+    let Some(field) = &initial.wall_field else {
+        return Vec::new();
+    };
+    let l0 = initial.spacing;
+    field
+        .samples
+        .iter()
+        .flat_map(|s| {
+            let (v, h) = (s.gradient / l0, s.hydrostatic);
+            [
+                [v.x as f32, v.y as f32, v.z as f32, s.density as f32],
+                [h.x as f32, h.y as f32, h.z as f32, 0.0],
+            ]
+        })
+        .collect()
 }
 
 /// At least 16 bytes, so that no buffer of an empty array is zero-sized.

@@ -9,6 +9,7 @@
 use super::buffers::Buffers;
 use super::sizes::{NEIGHBOUR_SLOTS, PARTICLE_WORKGROUP, REDUCTION_WORKGROUP, SCAN_BLOCK};
 use crate::particle::Kind;
+use crate::walls::SAMPLES_PER_SPACING;
 
 /// The scene constants and the neighbour search every simulation pass starts with.
 pub const COMMON: &str = include_str!("../../shaders/common.wgsl");
@@ -33,7 +34,8 @@ pub fn prelude() -> String {
          const PARTICLE_WORKGROUP: u32 = {PARTICLE_WORKGROUP}u;\n\
          const REDUCTION_WORKGROUP: u32 = {REDUCTION_WORKGROUP}u;\n\
          const SCAN_BLOCK: u32 = {SCAN_BLOCK}u;\n\
-         const NEIGHBOUR_SLOTS: u32 = {NEIGHBOUR_SLOTS}u;\n{kinds}\n"
+         const NEIGHBOUR_SLOTS: u32 = {NEIGHBOUR_SLOTS}u;\n\
+         const WALL_FIELD_SAMPLES: f32 = {SAMPLES_PER_SPACING:?};\n{kinds}\n"
     )
 }
 
@@ -155,12 +157,14 @@ pub struct Shared {
     group: wgpu::BindGroup,
 }
 
-/// What building a pass needs: the device, the buffers and group 0.
+/// What building a pass needs: the device, the buffers, group 0 and the scene's settings of
+/// the override constants `common.wgsl` declares (the weight, the walls' kind).
 #[derive(Clone, Copy)]
 pub struct Context<'a> {
     pub device: &'a wgpu::Device,
     pub buffers: &'a Buffers,
     pub shared: &'a Shared,
+    pub overrides: &'a [(&'static str, f64)],
 }
 
 impl Shared {
@@ -223,7 +227,10 @@ impl Shader {
             device,
             buffers: b,
             shared,
+            overrides,
         } = *context;
+        let scene_wide = if self.shared { overrides } else { &[] };
+        let constants: Vec<(&str, f64)> = scene_wide.iter().chain(constants).copied().collect();
         let own: Vec<&Binding> = self.reflection.in_group(PASS_GROUP).collect();
         assert!(
             self.reflection
@@ -252,7 +259,7 @@ impl Shader {
             module: &self.module,
             entry_point: Some(entry),
             compilation_options: wgpu::PipelineCompilationOptions {
-                constants,
+                constants: &constants,
                 zero_initialize_workgroup_memory: false,
             },
             cache: None,
@@ -296,7 +303,7 @@ mod tests {
     use super::*;
 
     /// Every compute shader of the simulation, as the passes build them.
-    const SHADERS: [(&str, &str, bool); 14] = [
+    const SHADERS: [(&str, &str, bool); 15] = [
         (
             "cell_count",
             include_str!("../../shaders/cell_count.wgsl"),
@@ -333,6 +340,11 @@ mod tests {
         (
             "pressure",
             include_str!("../../shaders/pressure.wgsl"),
+            true,
+        ),
+        (
+            "wall_pressure",
+            include_str!("../../shaders/wall_pressure.wgsl"),
             true,
         ),
         (

@@ -158,24 +158,30 @@ impl Simulation {
         let device = &gpu.device;
         let buffers = Buffers::new(device, initial, &scene, &grid);
         let shared = Shared::new(device, &buffers);
+        let smooth = physics.density_weight == DensityWeight::Smooth;
+        let wall_particles = initial.wall_field.is_none();
+        let overrides = [
+            ("SMOOTH_WEIGHT", smooth as u8 as f64),
+            ("WALL_PARTICLES", wall_particles as u8 as f64),
+        ];
         let context = Context {
             device,
             buffers: &buffers,
             shared: &shared,
+            overrides: &overrides,
         };
-        let smooth = physics.density_weight == DensityWeight::Smooth;
         let viscous = physics.viscosity > 0.0;
         let wheel = initial.wheel.as_ref();
         let coupled = wheel.is_some_and(|w| w.coupling == Coupling::ImpulsePressure);
         let simulation = Simulation {
-            viscosity: viscous.then(|| Viscosity::new(&context, smooth)),
+            viscosity: viscous.then(|| Viscosity::new(&context)),
             predict: Predict::new(&context, viscous),
             neighbour_grid: NeighbourGrid::new(&context),
             collision: Collision::new(&context),
             wheel: wheel.map(|_| Wheel::new(&context)),
             wheel_pressure: coupled.then(|| WheelPressure::new(&context)),
             inflow: initial.inflow.map(|body| Inflow::new(&context, body)),
-            pressure: Pressure::new(&context, smooth),
+            pressure: Pressure::new(&context, !coupled),
             pressure_gradient: PressureGradient::new(&context),
             frame_stats: FrameStatsPass::new(&context),
             buffers,

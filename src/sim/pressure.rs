@@ -1,40 +1,55 @@
-//! Step 5: number density and explicit pressure (eqs. 4, 8), for the moving particles and for
-//! the walls near fluid. `shaders/pressure.wgsl`.
+//! Step 5: number density and explicit pressure (eqs. 4, 8) of the moving particles
+//! (`shaders/pressure.wgsl`), and of the wall particles near fluid where the walls are
+//! particles (`shaders/wall_pressure.wgsl`).
 
 use super::kernel::{Context, Kernel, Shader};
 
 pub struct Pressure {
     moving: Kernel,
-    walls: Kernel,
-    wall_base: Kernel,
+    /// With wall particles: their pressure, and their own part of their number density.
+    walls: Option<(Kernel, Kernel)>,
     moving_count: u32,
     wall_count: u32,
 }
 
 impl Pressure {
-    pub fn new(context: &Context, smooth_weight: bool) -> Pressure {
+    /// `wheel_density`: the wheel's pressure comes from its own number density (the seed's
+    /// impulse coupling), so it is summed.
+    pub fn new(context: &Context, wheel_density: bool) -> Pressure {
         let shader = Shader::new(
             context,
             "pressure",
             include_str!("../../shaders/pressure.wgsl"),
         );
-        let weight = [("SMOOTH_WEIGHT", smooth_weight as u8 as f64)];
+        let wheel = [("WHEEL_DENSITY", wheel_density as u8 as f64)];
+        let wall_count = context.buffers.wall_count;
+        let walls = (wall_count > 0).then(|| {
+            let wgsl = include_str!("../../shaders/wall_pressure.wgsl");
+            let walls = Shader::new(context, "wall_pressure", wgsl);
+            (
+                walls.kernel(context, "wall_pressures", &[]),
+                walls.kernel(context, "wall_base_density", &[]),
+            )
+        });
         Pressure {
-            moving: shader.kernel(context, "moving_pressure", &weight),
-            walls: shader.kernel(context, "wall_pressures", &weight),
-            wall_base: shader.kernel(context, "wall_base_density", &weight),
+            moving: shader.kernel(context, "moving_pressure", &wheel),
+            walls,
             moving_count: context.buffers.dynamic_count,
-            wall_count: context.buffers.wall_count,
+            wall_count,
         }
     }
 
     /// The walls' own part of their number density; once, before the first step.
     pub fn record_wall_base(&self, pass: &mut wgpu::ComputePass) {
-        self.wall_base.dispatch(pass, self.wall_count);
+        if let Some((_, base)) = &self.walls {
+            base.dispatch(pass, self.wall_count);
+        }
     }
 
     pub fn record(&self, pass: &mut wgpu::ComputePass) {
         self.moving.dispatch(pass, self.moving_count);
-        self.walls.dispatch(pass, self.wall_count);
+        if let Some((pressures, _)) = &self.walls {
+            pressures.dispatch(pass, self.wall_count);
+        }
     }
 }

@@ -63,6 +63,13 @@ pub struct Scene {
     pub _pad2: f32,
     pub drain_max: [f32; 3],
     pub _pad3: f32,
+    /// The walls as fields (`walls::WallField`), in lattice units; unused with wall particles.
+    pub field_origin: [f32; 3],
+    pub field_fold: f32,
+    pub field_dims: [u32; 3],
+    pub wall_layers: f32,
+    pub tank_cells: [f32; 3],
+    pub inverse_spacing: f32,
 }
 
 /// The uniform grid of cells over the domain.
@@ -113,6 +120,7 @@ impl Scene {
         let v = |d: DVec3| d.as_vec3().to_array();
         let wheel = initial.wheel.as_ref();
         let inflow = initial.inflow.as_ref();
+        let field = initial.wall_field.as_deref();
         Scene {
             domain_min: v(initial.domain_min),
             cell_size: grid.cell_size as f32,
@@ -158,6 +166,12 @@ impl Scene {
             _pad2: 0.0,
             drain_max: initial.drain.map_or([0.0; 3], |d| v(d.1)),
             _pad3: 0.0,
+            field_origin: field.map_or([0.0; 3], |f| v(f.origin)),
+            field_fold: field.map_or(0.0, |f| f.fold.fold as f32),
+            field_dims: field.map_or([0; 3], |f| f.dims.map(|d| d as u32)),
+            wall_layers: initial.tank.layers as f32,
+            tank_cells: initial.tank.cells.map(|n| n as f32),
+            inverse_spacing: (1.0 / constants.spacing) as f32,
         }
     }
 }

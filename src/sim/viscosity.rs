@@ -8,12 +8,11 @@ pub struct Viscosity {
 }
 
 impl Viscosity {
-    pub fn new(context: &Context, smooth_weight: bool) -> Viscosity {
+    pub fn new(context: &Context) -> Viscosity {
         let wgsl = include_str!("../../shaders/viscosity.wgsl");
         let shader = Shader::new(context, "viscosity", wgsl);
-        let weight = [("SMOOTH_WEIGHT", smooth_weight as u8 as f64)];
         Viscosity {
-            kernel: shader.kernel(context, "viscosity", &weight),
+            kernel: shader.kernel(context, "viscosity", &[]),
             count: context.buffers.dynamic_count,
         }
     }

@@ -6,19 +6,22 @@
 //! - `gradient`: V(x) = sum_j x_j / |x_j|^2 w_grad(|x_j|);
 //! - `hydrostatic`: H(x) = sum_j (g . x_j) x_j / |x_j|^2 w_grad(|x_j|).
 //!
-//! With the wall's pressure extrapolated from the particle, P_j = P_i + rho0 g . x_j (Adami
-//! et al. 2012; higher below the particle), the walls' terms of eq. 9 are linear in those
-//! sums: sum_j (P_j - Pmin_i) x_j / r^2 w = (P_i - Pmin_i) V + rho0 H. The long axes of the
-//! tank are folded (`TankLattice::folded`), so the grid is the same size for any tank.
+//! With the wall's pressure extrapolated from the water around the particle, P_j = P~_i +
+//! f_i rho0 g . x_j (in the manner of Adami et al. 2012; `shaders/pressure_gradient.wgsl`
+//! says how P~_i and the head fraction f_i come from the water), the walls' terms of eq. 9
+//! are linear in those sums: sum_j (P_j - Pmin_i) x_j / r^2 w = (P~_i - Pmin_i) V +
+//! f_i rho0 H. The long axes of the tank are folded (`TankLattice::folded`), so the grid
+//! is the same size for any tank.
 
 use super::{Fold, TankLattice};
 use crate::physics::Constants;
+use crate::scenario::DensityWeight;
 use glam::DVec3;
 
 /// Samples per lattice unit.
 pub const SAMPLES_PER_SPACING: f64 = 4.0;
 
-/// The walls' sums at one point, in lattice units (V in 1 / l0).
+/// The walls' sums at one point, in lattice units (V in 1 / l0; n_w and H are scale-free).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct WallSample {
     pub density: f64,
@@ -34,8 +37,29 @@ impl WallSample {
     }
 }
 
+/// What a field depends on besides the tank: the weights' radii (in l0) and kind, and g.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Method {
+    re_density: f64,
+    re_gradient: f64,
+    weight: DensityWeight,
+    gravity: DVec3,
+}
+
+impl Method {
+    fn of(c: &Constants) -> Method {
+        Method {
+            re_density: c.re_density / c.spacing,
+            re_gradient: c.re_gradient / c.spacing,
+            weight: c.density_weight,
+            gravity: c.gravity,
+        }
+    }
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct WallField {
+    method: Method,
     pub fold: Fold,
     /// The first sample's position (lattice units, in the folded tank).
     pub origin: DVec3,
@@ -97,11 +121,17 @@ impl WallField {
             }
         });
         WallField {
+            method: Method::of(constants),
             fold,
             origin,
             dims,
             samples,
         }
+    }
+
+    /// Whether the field holds for a method with these constants.
+    pub fn built_for(&self, constants: &Constants) -> bool {
+        self.method == Method::of(constants)
     }
 
     /// The sums at `x` (lattice units, in the real tank), interpolated; zero off the grid.
@@ -164,5 +194,97 @@ mod tests {
             "{floor:?}"
         );
         assert!(floor.gradient.y < 0.0 && floor.gradient.x.abs() < 1e-12);
+    }
+}
+
+#[cfg(test)]
+mod interpolation {
+    use super::*;
+    use crate::scenario::Physics;
+
+    /// Worst and RMS interpolation errors of density, V and H over random points of a box
+    /// (lattice units) inside the tank, against the exact sums over the sites.
+    fn errors(
+        field: &WallField,
+        tank: &TankLattice,
+        c: &Constants,
+        lo: DVec3,
+        hi: DVec3,
+    ) -> [(f64, f64); 3] {
+        let mut state = 0x9E37_79B9_7F4A_7C15u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut worst = [(0.0f64, 0.0f64); 3];
+        let count = 4000;
+        for _ in 0..count {
+            let x = lo + (hi - lo) * DVec3::new(next(), next(), next());
+            let (a, b) = (field.sample(x), exact(tank, c, x));
+            let e = [
+                (a.density - b.density).abs(),
+                (a.gradient - b.gradient).length(),
+                (a.hydrostatic - b.hydrostatic).length(),
+            ];
+            for k in 0..3 {
+                worst[k].0 = worst[k].0.max(e[k]);
+                worst[k].1 += e[k] * e[k] / count as f64;
+            }
+        }
+        worst.map(|(m, s)| (m, s.sqrt()))
+    }
+
+    #[test]
+    fn the_field_gives_the_wall_particles_sums_to_interpolation_error() {
+        let c = Constants::new(&Physics::default(), 0.01);
+        let tank = TankLattice {
+            cells: [30, 20, 12],
+            layers: 3,
+        };
+        let field = WallField::new(&tank, &c);
+        // Where fluid particles are: inside the tank, at least half a spacing from its faces
+        // (a spacing from the nearest wall site). Measured worst (RMS) errors at l0 / 4, in
+        // n0: n_w 0.0039 (0.0014) at a flat floor, 0.0064 (0.0023) at an edge, 0.0076
+        // (0.0030) in a corner, 0.0038 (0.0008) at the rim; V within 0.072 (2.6 % of its
+        // largest, 2.7 / l0), H within 1.6 % of |g| n0 / 3. Bounds: a little above.
+        let h_scale = c.gravity.length() * c.n0_gradient / 3.0;
+        for (place, lo, hi, density) in [
+            (
+                "flat floor",
+                DVec3::new(8.0, 0.5, 5.0),
+                DVec3::new(20.0, 3.0, 7.0),
+                0.005,
+            ),
+            (
+                "edge",
+                DVec3::new(0.5, 0.5, 5.0),
+                DVec3::new(3.0, 3.0, 7.0),
+                0.008,
+            ),
+            (
+                "corner",
+                DVec3::new(0.5, 0.5, 0.5),
+                DVec3::new(3.0, 3.0, 3.0),
+                0.009,
+            ),
+            (
+                "rim",
+                DVec3::new(0.5, 18.0, 5.0),
+                DVec3::new(3.0, 22.0, 7.0),
+                0.005,
+            ),
+        ] {
+            let [n, v, h] = errors(&field, &tank, &c, lo, hi);
+            eprintln!("{place}: n_w {n:?}, V {v:?}, H {h:?} (worst, RMS)");
+            assert!(n.0 < density * c.n0_density, "{place}: n_w off by {n:?}");
+            assert!(
+                n.1 < 0.5 * density * c.n0_density,
+                "{place}: n_w off by {n:?}"
+            );
+            assert!(v.0 < 0.04 * 2.8, "{place}: V off by {v:?}");
+            assert!(h.0 < 0.04 * h_scale, "{place}: H off by {h:?}");
+        }
     }
 }

@@ -9,7 +9,7 @@
 
 mod field;
 
-pub use field::{WallField, WallSample};
+pub use field::{WallField, WallSample, SAMPLES_PER_SPACING};
 
 use glam::DVec3;
 

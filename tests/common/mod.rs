@@ -6,7 +6,7 @@ pub mod golden;
 
 use mps_wheel::gpu::Gpu;
 use mps_wheel::particle::Kind;
-use mps_wheel::scenario::{InitialState, Physics, Scenario};
+use mps_wheel::scenario::{Boundary, InitialState, Physics, Scenario};
 
 /// The test device: lavapipe on CI (VK_ICD_FILENAMES pins it in `.ci/run`).
 pub fn gpu() -> Gpu {
@@ -56,24 +56,28 @@ impl Random {
     }
 }
 
+/// Both ways the walls can act: as fields, and as the seed's particles.
+pub const BOUNDARIES: [Boundary; 2] = [Boundary::Fields, Boundary::Particles];
+
 /// About 1500 fluid particles on a jittered lattice (±0.15 l0) with random velocities
-/// (±0.3 m/s) in a small tank, optionally around a wheel.
-pub fn random_state(seed: u64, with_wheel: bool) -> (InitialState, Physics) {
-    let (initial, scenario) = random_scene(seed, with_wheel);
+/// (±0.3 m/s) in a small tank, optionally around a wheel, its walls as `boundary`.
+pub fn random_state(seed: u64, with_wheel: bool, boundary: Boundary) -> (InitialState, Physics) {
+    let (initial, scenario) = random_scene(seed, with_wheel, boundary);
     (initial, scenario.physics)
 }
 
 /// The same with its scenario, for a run through the stepper.
-pub fn random_scene(seed: u64, with_wheel: bool) -> (InitialState, Scenario) {
+pub fn random_scene(seed: u64, with_wheel: bool, boundary: Boundary) -> (InitialState, Scenario) {
     let wheel = if with_wheel {
         "[wheel]\nshape = \"cross\"\ncentre = [0.12, 0.1, 0.06]\nradius = 0.07\nblade_width = 10\nblade_thickness = 3\ndensity = 700.0\nomega = 2.0\ncoupling = \"impulse\"\n"
     } else {
         ""
     };
-    let s = scenario(&format!(
+    let mut s = scenario(&format!(
         "[particles]\nspacing = 0.01\n[tank]\nsize = [0.24, 0.2, 0.12]\n\
          [[water]]\nmin = [0.0, 0.0, 0.0]\nmax = [0.24, 0.1, 0.12]\n{wheel}"
     ));
+    s.tank.boundary = boundary;
     let mut initial = InitialState::build(&s);
     let mut random = Random::new(seed);
     let l0 = initial.spacing;

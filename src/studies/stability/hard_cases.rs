@@ -149,6 +149,7 @@ pub(super) fn scene(size: [f64; 3], water: Vec<WaterBlock>, wheel: Option<WheelS
             size,
             wall_layers: 3,
             headroom: None,
+            boundary: Default::default(),
         },
         water,
         wheel,
