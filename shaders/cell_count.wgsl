@@ -1,5 +1,6 @@
 // Neighbour grid, part 1 of the counting sort: each moving particle's cell, and how many
-// particles each cell holds. Inactive particles go to the tail cell `cell_count`.
+// particles each cell holds. Inactive particles go to the tail cells after the real ones,
+// TAIL_BLOCK by index, so that they keep their order at the end of the arrays.
 
 @group(1) @binding(0) var<storage, read> position: array<vec4<f32>>;
 @group(1) @binding(1) var<storage, read_write> cell_counts: array<atomic<u32>>;
@@ -12,13 +13,11 @@ fn count_cells(@builtin(global_invocation_id) gid: vec3<u32>) {
         return;
     }
     let p = position[i];
-    var cell = scene.cell_count;
+    var cell = scene.cell_count + min(i / TAIL_BLOCK, scene.tail_cells - 1u);
     if kind_of(p) != INACTIVE {
-        let c = cell_of(p.xyz);
-        if all(c >= vec3<i32>(0)) && all(vec3<u32>(c) < scene.grid) {
-            let g = scene.grid;
-            cell = (u32(c.z) * g.y + u32(c.y)) * g.x + u32(c.x);
-        }
+        let c = vec3<u32>(cell_of(p.xyz));
+        let g = scene.grid;
+        cell = (c.z * g.y + c.y) * g.x + c.x;
     }
     particle_cell[i] = cell;
     atomicAdd(&cell_counts[cell], 1u);

@@ -7,14 +7,11 @@
 @compute @workgroup_size(PARTICLE_WORKGROUP)
 fn sort_cells(@builtin(global_invocation_id) gid: vec3<u32>) {
     let cell = gid.x;
-    if cell > scene.cell_count {
+    if cell >= scene.cell_count + scene.tail_cells {
         return;
     }
     let first = cell_start[cell];
-    var last = scene.dynamic_count;
-    if cell < scene.cell_count {
-        last = cell_start[cell + 1u];
-    }
+    let last = cell_start[cell + 1u];
     for (var k = first + 1u; k < last; k++) {
         let index = sorted_index[k];
         var slot = k;

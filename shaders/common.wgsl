@@ -56,6 +56,15 @@ struct Scene {
     wall_layers: f32,
     tank_cells: vec3<f32>,
     inverse_spacing: f32,
+    // The cell grid's first corner; `grid` cells of `cell_size` from there.
+    grid_origin: vec3<f32>,
+    // Tail cells after the real ones, for inactive particles by index (TAIL_BLOCK each).
+    tail_cells: u32,
+    // Where the wall particles' part of `cell_start` begins.
+    wall_table: u32,
+    _pad4: u32,
+    _pad5: u32,
+    _pad6: u32,
 }
 
 // Fluid particles the inflow has emitted, the drain has taken and that left the domain
@@ -93,7 +102,8 @@ override WALL_PARTICLES: bool = true;
 // Group 0: what every pass reads and none writes (kept small: all bindings of a pipeline
 // count against wgpu's default limit of 8 storage buffers). Each pass's own are group 1.
 @group(0) @binding(0) var<uniform> scene: Scene;
-// Start index of each cell: [0, cell_count] for the moving particles, then the same for walls.
+// Start index of each cell: the moving particles' cells [0, cell_count), their tail cells
+// and the end, then from `wall_table` the same for the walls.
 @group(0) @binding(1) var<storage, read> cell_start: array<u32>;
 // Without wall particles, the walls' sums on a grid of 1 / WALL_FIELD_SAMPLES l0: per
 // sample (V in 1/m, n_w), (H, 0) (walls/field.rs).
@@ -103,8 +113,11 @@ fn kind_of(p: vec4<f32>) -> u32 {
     return u32(p.w);
 }
 
+// The cell of a point, clamped to the grid: particles beyond it sit in its boundary cells,
+// which the clamped search boxes visit.
 fn cell_of(p: vec3<f32>) -> vec3<i32> {
-    return vec3<i32>(floor((p - scene.domain_min) / scene.cell_size));
+    let c = vec3<i32>(floor((p - scene.grid_origin) / scene.cell_size));
+    return clamp(c, vec3<i32>(0), vec3<i32>(scene.grid) - vec3<i32>(1));
 }
 
 // The cells that overlap the cube of half-width radius + search_margin around r, clamped to
@@ -117,8 +130,8 @@ struct SearchBox {
 fn search_box(r: vec3<f32>, radius: f32) -> SearchBox {
     let reach = radius + scene.search_margin;
     let last = vec3<i32>(scene.grid) - vec3<i32>(1);
-    let lo = vec3<i32>(floor((r - reach - scene.domain_min) / scene.cell_size));
-    let hi = vec3<i32>(floor((r + reach - scene.domain_min) / scene.cell_size));
+    let lo = vec3<i32>(floor((r - reach - scene.grid_origin) / scene.cell_size));
+    let hi = vec3<i32>(floor((r + reach - scene.grid_origin) / scene.cell_size));
     return SearchBox(clamp(lo, vec3<i32>(0), last), clamp(hi, vec3<i32>(0), last));
 }
 
@@ -126,7 +139,7 @@ fn search_box(r: vec3<f32>, radius: f32) -> SearchBox {
 // index range [first, last), since cells are numbered x fastest.
 fn row_span(b: SearchBox, y: i32, z: i32, table: u32) -> vec2<u32> {
     let row = u32((z * i32(scene.grid.y) + y) * i32(scene.grid.x));
-    let base = table * (scene.cell_count + 1u);
+    let base = select(0u, scene.wall_table, table == 1u);
     return vec2<u32>(cell_start[base + row + u32(b.lo.x)], cell_start[base + row + u32(b.hi.x) + 1u]);
 }
 

@@ -2,7 +2,7 @@
 //! per-frame statistics. Moving particles (fluid, wheel, inactive) are re-sorted by cell every
 //! step; walls never move, so they are sorted once here, on the CPU.
 
-use super::scene::{Grid, Scene};
+use super::scene::{tail_cells, Grid, Scene};
 use super::sizes::{EMISSION_SLOTS, NEIGHBOUR_SLOTS, SCAN_BLOCK};
 use crate::particle::Kind;
 use crate::scenario::InitialState;
@@ -101,8 +101,11 @@ macro_rules! named_buffers {
 pub struct Buffers {
     pub scene: wgpu::Buffer,
     pub scan_params: wgpu::Buffer,
-    /// Cell starts: moving particles [0, cell_count], then walls [0, cell_count].
+    /// Cell starts: the moving particles' cells, tail cells and end (`moving_table`
+    /// entries), then the walls' [0, cell_count].
     pub cell_start: wgpu::Buffer,
+    /// Workgroups covering the active particles, for indirect dispatch (`active.wgsl`).
+    pub active_dispatch: wgpu::Buffer,
     pub cell_counts: wgpu::Buffer,
     pub block_sums: wgpu::Buffer,
     pub particle_cell: wgpu::Buffer,
@@ -143,6 +146,8 @@ pub struct Buffers {
     pub dynamic_count: u32,
     pub wall_count: u32,
     pub cell_count: u32,
+    /// Entries of the moving particles' part of `cell_start`: cells, tail cells, the end.
+    pub moving_table: u32,
     /// Index in the initial state of each wall particle, in wall-buffer order.
     pub wall_ids: Vec<usize>,
 }
@@ -179,6 +184,7 @@ impl Buffers {
         scene,
         scan_params,
         cell_start,
+        active_dispatch,
         cell_counts,
         block_sums,
         particle_cell,
@@ -210,50 +216,47 @@ impl Buffers {
         scene: &Scene,
         grid: &Grid,
     ) -> Buffers {
-        let walls = WallTable::new(initial, grid);
         let moving = MovingArrays::new(initial);
         let cells = grid.cell_count() as u64;
         let n = moving.id.len() as u64;
+        let moving_table = cells as u32 + tail_cells(n as u32) + 1;
+        let walls = WallTable::new(initial, grid, moving_table);
         let w = walls.position.len() as u64;
-        let block_count = (cells as u32 + 1).div_ceil(SCAN_BLOCK);
+        let block_count = moving_table.div_ceil(SCAN_BLOCK);
         let init =
             |label: &str, bytes: &[u8], extra: U| storage(device, label, &padded(bytes), extra);
         let zero = |label: &str, bytes: u64| zeroed(device, label, bytes, U::empty());
+        let vertices =
+            |label: &str, data: &[[f32; 4]]| init(label, bytemuck::cast_slice(data), U::VERTEX);
         Buffers {
             scene: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some("scene"),
                 contents: bytemuck::bytes_of(scene),
                 usage: U::UNIFORM | U::COPY_DST,
             }),
-            scan_params: ScanParams::buffer(device, cells as u32 + 1),
+            scan_params: ScanParams::buffer(device, moving_table),
             cell_start: init(
                 "cell start",
                 bytemuck::cast_slice(&walls.cell_start),
                 U::empty(),
             ),
-            cell_counts: zero("cell counts", 4 * (cells + 1)),
+            active_dispatch: storage(
+                device,
+                "active",
+                bytemuck::cast_slice(&[1u32, 1, 1, 0]),
+                U::INDIRECT,
+            ),
+            cell_counts: zero("cell counts", 4 * moving_table as u64),
             block_sums: zero("block sums", 4 * block_count as u64),
             particle_cell: zero("particle cell", 4 * n),
             sorted_index: zero("sorted index", 4 * n),
-            position: init(
-                "position",
-                bytemuck::cast_slice(&moving.position),
-                U::VERTEX,
-            ),
-            velocity: init(
-                "velocity",
-                bytemuck::cast_slice(&moving.velocity),
-                U::VERTEX,
-            ),
+            position: vertices("position", &moving.position),
+            velocity: vertices("velocity", &moving.velocity),
             id: init("id", bytemuck::cast_slice(&moving.id), U::empty()),
             id_sorted: zero("id sorted", 4 * n),
             number_density: zero("number density", 4 * n),
             scratch: zero("scratch", 32 * n),
-            wall_position: init(
-                "wall position",
-                bytemuck::cast_slice(&walls.position),
-                U::VERTEX,
-            ),
+            wall_position: vertices("wall position", &walls.position),
             wall_velocity: zeroed(device, "wall velocity", 16 * w, U::VERTEX),
             wall_state: zero("wall state", 8 * w),
             wall_near_fluid: zero("wall near fluid", 4 * w),
@@ -271,15 +274,11 @@ impl Buffers {
             emission_schedule: zero("emission schedule", 16 * EMISSION_SLOTS as u64),
             emission: zero("emission", 16),
             stats: zero("frame stats", std::mem::size_of::<FrameStats>() as u64),
-            stats_readback: device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("frame stats readback"),
-                size: std::mem::size_of::<FrameStats>() as u64,
-                usage: U::MAP_READ | U::COPY_DST,
-                mapped_at_creation: false,
-            }),
+            stats_readback: readback(device, std::mem::size_of::<FrameStats>() as u64),
             dynamic_count: n as u32,
             wall_count: w as u32,
             cell_count: cells as u32,
+            moving_table,
             wall_ids: walls.ids,
         }
     }
@@ -311,6 +310,16 @@ fn wall_field_samples(initial: &InitialState) -> Vec<[f32; 4]> {
         .collect()
 }
 
+/// A buffer the CPU maps to read `bytes` copied into it.
+fn readback(device: &wgpu::Device, bytes: u64) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("readback"),
+        size: bytes,
+        usage: U::MAP_READ | U::COPY_DST,
+        mapped_at_creation: false,
+    })
+}
+
 /// At least 16 bytes, so that no buffer of an empty array is zero-sized.
 fn padded(bytes: &[u8]) -> Vec<u8> {
     let mut bytes = bytes.to_vec();
@@ -323,7 +332,7 @@ fn vec4(v: glam::DVec3, w: f32) -> [f32; 4] {
 }
 
 /// The walls, sorted by cell once (they never move), and the cell table with the moving
-/// particles' part zero: [0, cell_count] for the moving particles, then the walls'.
+/// particles' part (`moving_table` entries) zero, then the walls' [0, cell_count].
 struct WallTable {
     /// Index in the initial state of each wall particle, in cell order.
     ids: Vec<usize>,
@@ -332,7 +341,7 @@ struct WallTable {
 }
 
 impl WallTable {
-    fn new(initial: &InitialState, grid: &Grid) -> WallTable {
+    fn new(initial: &InitialState, grid: &Grid, moving_table: u32) -> WallTable {
         let mut ids: Vec<usize> = (0..initial.position.len())
             .filter(|&i| initial.kind[i] == Kind::Wall)
             .collect();
@@ -352,7 +361,7 @@ impl WallTable {
         for c in 0..cells {
             wall_start[c + 1] += wall_start[c];
         }
-        let mut cell_start = vec![0u32; cells + 1];
+        let mut cell_start = vec![0u32; moving_table as usize];
         cell_start.extend_from_slice(&wall_start);
         let position = ids
             .iter()

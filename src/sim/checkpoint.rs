@@ -6,7 +6,7 @@ use super::buffers::{read_buffer, Buffers, FrameStats};
 use crate::gpu::Gpu;
 use std::path::Path;
 
-const MAGIC: &[u8; 8] = b"MPSCKPT2";
+const MAGIC: &[u8; 8] = b"MPSCKPT3";
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Checkpoint {
@@ -133,7 +133,7 @@ pub(super) fn save(gpu: &Gpu, b: &Buffers, mut progress: Checkpoint) -> Checkpoi
         read(&b.position, 16 * n),
         read(&b.velocity, 16 * n),
         read(&b.id, 4 * n),
-        read(&b.cell_start, 4 * (b.cell_count as u64 + 1)),
+        read(&b.cell_start, 4 * b.moving_table as u64),
         read(&b.wheel_state, 32),
         read(&b.flow, 16),
         read(&b.wheel_torque, b.wheel_torque.size()),

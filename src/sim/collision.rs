@@ -4,7 +4,6 @@ use super::kernel::{Context, Kernel, Shader};
 
 pub struct Collision {
     kernel: Kernel,
-    count: u32,
 }
 
 impl Collision {
@@ -16,12 +15,11 @@ impl Collision {
         );
         Collision {
             kernel: shader.kernel(context, "collide", &[]),
-            count: context.buffers.dynamic_count,
         }
     }
 
     /// The collided state goes to the scratch buffer; the caller copies it back.
     pub fn record(&self, pass: &mut wgpu::ComputePass) {
-        self.kernel.dispatch(pass, self.count);
+        self.kernel.dispatch_active(pass);
     }
 }

@@ -14,8 +14,9 @@ pub struct NeighbourGrid {
     scatter: Kernel,
     sort_cells: Kernel,
     reorder: Kernel,
+    active: Kernel,
     particles: u32,
-    /// The cells and the tail cell of inactive particles.
+    /// The cells and the tail cells of inactive particles.
     cells: u32,
 }
 
@@ -46,6 +47,7 @@ impl NeighbourGrid {
             "reorder",
             include_str!("../../shaders/reorder.wgsl"),
         );
+        let active = Shader::new(context, "active", include_str!("../../shaders/active.wgsl"));
         let b = context.buffers;
         NeighbourGrid {
             count_cells: count.kernel(context, "count_cells", &[]),
@@ -55,14 +57,15 @@ impl NeighbourGrid {
             scatter: scatter.kernel(context, "scatter", &[]),
             sort_cells: sort.kernel(context, "sort_cells", &[]),
             reorder: reorder.kernel(context, "reorder", &[]),
+            active: active.kernel(context, "active_workgroups", &[]),
             particles: b.dynamic_count,
-            cells: b.cell_count + 1,
+            cells: b.moving_table - 1,
         }
     }
 
     /// Everything up to the gather into the scratch buffer; `finish` copies it back.
     pub fn record(&self, pass: &mut wgpu::ComputePass) {
-        let blocks = self.cells.div_ceil(SCAN_BLOCK);
+        let blocks = (self.cells + 1).div_ceil(SCAN_BLOCK);
         self.count_cells.dispatch(pass, self.particles);
         self.scan_blocks.dispatch_groups(pass, blocks);
         // One workgroup scans the block totals.
@@ -72,6 +75,7 @@ impl NeighbourGrid {
         self.scatter.dispatch(pass, self.particles);
         self.sort_cells.dispatch(pass, self.cells);
         self.reorder.dispatch(pass, self.particles);
+        self.active.dispatch_groups(pass, 1);
     }
 
     /// Take the gathered arrays as the particle arrays.

@@ -7,7 +7,9 @@
 //! prelude in front of every shader.
 
 use super::buffers::Buffers;
-use super::sizes::{NEIGHBOUR_SLOTS, PARTICLE_WORKGROUP, REDUCTION_WORKGROUP, SCAN_BLOCK};
+use super::sizes::{
+    NEIGHBOUR_SLOTS, PARTICLE_WORKGROUP, REDUCTION_WORKGROUP, SCAN_BLOCK, TAIL_BLOCK,
+};
 use crate::particle::Kind;
 use crate::walls::SAMPLES_PER_SPACING;
 
@@ -35,6 +37,7 @@ pub fn prelude() -> String {
          const REDUCTION_WORKGROUP: u32 = {REDUCTION_WORKGROUP}u;\n\
          const SCAN_BLOCK: u32 = {SCAN_BLOCK}u;\n\
          const NEIGHBOUR_SLOTS: u32 = {NEIGHBOUR_SLOTS}u;\n\
+         const TAIL_BLOCK: u32 = {TAIL_BLOCK}u;\n\
          const WALL_FIELD_SAMPLES: f32 = {SAMPLES_PER_SPACING:?};\n{kinds}\n"
     )
 }
@@ -269,6 +272,7 @@ impl Shader {
             shared: self.shared.then(|| shared.group.clone()),
             bind_group,
             workgroup_size: workgroup[0],
+            active: b.active_dispatch.clone(),
         }
     }
 }
@@ -279,6 +283,8 @@ pub struct Kernel {
     shared: Option<wgpu::BindGroup>,
     bind_group: wgpu::BindGroup,
     workgroup_size: u32,
+    /// `Buffers::active_dispatch`, for `dispatch_active`.
+    active: wgpu::Buffer,
 }
 
 impl Kernel {
@@ -287,13 +293,24 @@ impl Kernel {
         self.dispatch_groups(pass, count.div_ceil(self.workgroup_size).max(1));
     }
 
-    /// Exactly `groups` workgroups (a reduction in one workgroup, a scan by blocks).
-    pub fn dispatch_groups(&self, pass: &mut wgpu::ComputePass, groups: u32) {
+    /// One thread per active particle: the workgroup count `active.wgsl` wrote into
+    /// `active_dispatch` after the grid's sort.
+    pub fn dispatch_active(&self, pass: &mut wgpu::ComputePass) {
+        self.bind(pass);
+        pass.dispatch_workgroups_indirect(&self.active, 0);
+    }
+
+    fn bind(&self, pass: &mut wgpu::ComputePass) {
         pass.set_pipeline(&self.pipeline);
         if let Some(shared) = &self.shared {
             pass.set_bind_group(SHARED_GROUP, shared, &[]);
         }
         pass.set_bind_group(PASS_GROUP, &self.bind_group, &[]);
+    }
+
+    /// Exactly `groups` workgroups (a reduction in one workgroup, a scan by blocks).
+    pub fn dispatch_groups(&self, pass: &mut wgpu::ComputePass, groups: u32) {
+        self.bind(pass);
         pass.dispatch_workgroups(groups, 1, 1);
     }
 }
@@ -303,12 +320,13 @@ mod tests {
     use super::*;
 
     /// Every compute shader of the simulation, as the passes build them.
-    const SHADERS: [(&str, &str, bool); 15] = [
+    const SHADERS: [(&str, &str, bool); 16] = [
         (
             "cell_count",
             include_str!("../../shaders/cell_count.wgsl"),
             true,
         ),
+        ("active", include_str!("../../shaders/active.wgsl"), true),
         (
             "prefix_sum",
             include_str!("../../shaders/prefix_sum.wgsl"),

@@ -8,7 +8,6 @@ pub struct Pressure {
     moving: Kernel,
     /// With wall particles: their pressure, and their own part of their number density.
     walls: Option<(Kernel, Kernel)>,
-    moving_count: u32,
     wall_count: u32,
 }
 
@@ -34,7 +33,6 @@ impl Pressure {
         Pressure {
             moving: shader.kernel(context, "moving_pressure", &wheel),
             walls,
-            moving_count: context.buffers.dynamic_count,
             wall_count,
         }
     }
@@ -47,7 +45,7 @@ impl Pressure {
     }
 
     pub fn record(&self, pass: &mut wgpu::ComputePass) {
-        self.moving.dispatch(pass, self.moving_count);
+        self.moving.dispatch_active(pass);
         if let Some((pressures, _)) = &self.walls {
             pressures.dispatch(pass, self.wall_count);
         }

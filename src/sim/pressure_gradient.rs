@@ -4,7 +4,6 @@ use super::kernel::{Context, Kernel, Shader};
 
 pub struct PressureGradient {
     kernel: Kernel,
-    count: u32,
 }
 
 impl PressureGradient {
@@ -13,12 +12,11 @@ impl PressureGradient {
         let shader = Shader::new(context, "pressure_gradient", wgsl);
         PressureGradient {
             kernel: shader.kernel(context, "correct", &[]),
-            count: context.buffers.dynamic_count,
         }
     }
 
     /// The corrected state goes to the scratch buffer; the caller copies it back.
     pub fn record(&self, pass: &mut wgpu::ComputePass) {
-        self.kernel.dispatch(pass, self.count);
+        self.kernel.dispatch_active(pass);
     }
 }

@@ -1,5 +1,6 @@
 //! The uniform every pass reads: constants of the method, the domain and the grid.
 
+use super::sizes::TAIL_BLOCK;
 use crate::physics::Constants;
 use crate::scenario::InitialState;
 use bytemuck::{Pod, Zeroable};
@@ -70,6 +71,18 @@ pub struct Scene {
     pub wall_layers: f32,
     pub tank_cells: [f32; 3],
     pub inverse_spacing: f32,
+    /// The cell grid's first corner (m); the grid is `grid` cells of `cell_size`.
+    pub grid_origin: [f32; 3],
+    /// Tail cells after the `cell_count` real ones, for inactive particles by index.
+    pub tail_cells: u32,
+    /// Where the wall particles' part of `cell_start` begins.
+    pub wall_table: u32,
+    pub _pad4: [u32; 3],
+}
+
+/// Tail cells for `dynamic` moving particles (at least one).
+pub fn tail_cells(dynamic: u32) -> u32 {
+    dynamic.div_ceil(TAIL_BLOCK).max(1)
 }
 
 /// The uniform grid of cells over the domain.
@@ -172,6 +185,10 @@ impl Scene {
             wall_layers: initial.tank.layers as f32,
             tank_cells: initial.tank.cells.map(|n| n as f32),
             inverse_spacing: (1.0 / constants.spacing) as f32,
+            grid_origin: v(grid.origin),
+            tail_cells: tail_cells(dynamic_count),
+            wall_table: grid.cell_count() + tail_cells(dynamic_count) + 1,
+            _pad4: [0; 3],
         }
     }
 }

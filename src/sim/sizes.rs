@@ -12,3 +12,6 @@ pub const NEIGHBOUR_SLOTS: u32 = 48;
 /// Emissions of the inflow that one submission may hold (scenario validation keeps the
 /// layers per frame well below it).
 pub const EMISSION_SLOTS: u32 = 256;
+/// Inactive particles (the inflow's pool, escaped and drained water) go to tail cells of
+/// this many by index, after the real cells, so that the per-cell sort stays short.
+pub const TAIL_BLOCK: u32 = 64;

@@ -6,7 +6,6 @@ use super::kernel::{Context, Kernel, Shader};
 pub struct Wheel {
     turn: Kernel,
     place: Kernel,
-    count: u32,
 }
 
 impl Wheel {
@@ -15,13 +14,12 @@ impl Wheel {
         Wheel {
             turn: shader.kernel(context, "turn", &[]),
             place: shader.kernel(context, "place", &[]),
-            count: context.buffers.dynamic_count,
         }
     }
 
     pub fn record(&self, pass: &mut wgpu::ComputePass) {
         // One workgroup sums the torques in a fixed order.
         self.turn.dispatch_groups(pass, 1);
-        self.place.dispatch(pass, self.count);
+        self.place.dispatch_active(pass);
     }
 }

@@ -6,7 +6,6 @@ use super::kernel::{Context, Kernel, Shader};
 
 pub struct WheelPressure {
     kernel: Kernel,
-    count: u32,
 }
 
 impl WheelPressure {
@@ -15,12 +14,11 @@ impl WheelPressure {
         let shader = Shader::new(context, "wheel_pressure", wgsl);
         WheelPressure {
             kernel: shader.kernel(context, "wheel_pressure", &[]),
-            count: context.buffers.dynamic_count,
         }
     }
 
     /// After the pressure (step 5), before the pressure gradient (step 6).
     pub fn record(&self, pass: &mut wgpu::ComputePass) {
-        self.kernel.dispatch(pass, self.count);
+        self.kernel.dispatch_active(pass);
     }
 }
