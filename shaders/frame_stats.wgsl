@@ -1,5 +1,6 @@
-// Once per frame: reduce the health of the run in a fixed order (one workgroup), copy the
-// wheel's state and the flow totals, and restart the wheel's impulse sum.
+// Once per frame: reduce the health of the run and the box of the fluid and the wheel in a
+// fixed order (one workgroup), copy the wheel's state and the flow totals, and restart the
+// wheel's impulse sum.
 
 struct FrameStats {
     max_speed: f32,
@@ -18,6 +19,13 @@ struct FrameStats {
     emitted: u32,
     drained: u32,
     escaped: u32,
+    // The box of the fluid and the wheel (finite positions): the next frame's cell grid.
+    active_min_x: f32,
+    active_min_y: f32,
+    active_min_z: f32,
+    active_max_x: f32,
+    active_max_y: f32,
+    active_max_z: f32,
 }
 
 @group(1) @binding(0) var<storage, read> position: array<vec4<f32>>;
@@ -31,6 +39,8 @@ var<workgroup> max_speed: array<f32, REDUCTION_WORKGROUP>;
 var<workgroup> ratio_sum: array<f32, REDUCTION_WORKGROUP>;
 var<workgroup> max_ratio: array<f32, REDUCTION_WORKGROUP>;
 var<workgroup> counts: array<vec3<u32>, REDUCTION_WORKGROUP>;
+var<workgroup> lowest: array<vec3<f32>, REDUCTION_WORKGROUP>;
+var<workgroup> highest: array<vec3<f32>, REDUCTION_WORKGROUP>;
 
 // NaN or infinity in any component (exponent all ones), immune to fast-math folding.
 fn non_finite(v: vec3<f32>) -> bool {
@@ -44,10 +54,16 @@ fn frame_stats(@builtin(local_invocation_id) lid: vec3<u32>) {
     var sum = 0.0;
     var ratio = 0.0;
     var count = vec3<u32>(0u); // fluid, inactive, non-finite
+    var low = vec3<f32>(3.0e38);
+    var high = vec3<f32>(-3.0e38);
     for (var i = lid.x; i < scene.dynamic_count; i += REDUCTION_WORKGROUP) {
         let p = position[i];
         let kind = kind_of(p);
         let u = velocity[i].xyz;
+        if kind != INACTIVE && !non_finite(p.xyz) {
+            low = min(low, p.xyz);
+            high = max(high, p.xyz);
+        }
         if kind == FLUID {
             if non_finite(p.xyz) || non_finite(u) {
                 count.z += 1u;
@@ -69,6 +85,8 @@ fn frame_stats(@builtin(local_invocation_id) lid: vec3<u32>) {
     ratio_sum[lid.x] = sum;
     max_ratio[lid.x] = ratio;
     counts[lid.x] = count;
+    lowest[lid.x] = low;
+    highest[lid.x] = high;
     workgroupBarrier();
     for (var half = REDUCTION_WORKGROUP / 2u; half > 0u; half /= 2u) {
         if lid.x < half {
@@ -76,6 +94,8 @@ fn frame_stats(@builtin(local_invocation_id) lid: vec3<u32>) {
             ratio_sum[lid.x] += ratio_sum[lid.x + half];
             max_ratio[lid.x] = max(max_ratio[lid.x], max_ratio[lid.x + half]);
             counts[lid.x] += counts[lid.x + half];
+            lowest[lid.x] = min(lowest[lid.x], lowest[lid.x + half]);
+            highest[lid.x] = max(highest[lid.x], highest[lid.x + half]);
         }
         workgroupBarrier();
     }
@@ -84,7 +104,8 @@ fn frame_stats(@builtin(local_invocation_id) lid: vec3<u32>) {
         stats = FrameStats(max_speed[0], ratio_sum[0], max_ratio[0], counts[0].x, counts[0].y, counts[0].z,
             state.angle, state.omega, state.impact_impulse, state.turns, state.pressure_impulse,
             state.friction_impulse, state.load_impulse, atomicLoad(&flow.emitted),
-            atomicLoad(&flow.drained), atomicLoad(&flow.escaped));
+            atomicLoad(&flow.drained), atomicLoad(&flow.escaped), lowest[0].x, lowest[0].y,
+            lowest[0].z, highest[0].x, highest[0].y, highest[0].z);
         state.impact_impulse = 0.0;
         state.pressure_impulse = 0.0;
         state.friction_impulse = 0.0;

@@ -61,6 +61,15 @@ impl InflowBody {
         }
     }
 
+    /// The box (min, max) of the outlet's lattice, where the layers appear.
+    pub fn outlet(&self) -> (DVec3, DVec3) {
+        let rows = self.layer / self.columns;
+        let far = self.origin
+            + (self.columns - 1) as f64 * self.across
+            + (rows.max(1) - 1) as f64 * self.along;
+        (self.origin.min(far), self.origin.max(far))
+    }
+
     /// Particles held for the inflow: `spec.pool`, by default 4 s of flow.
     pub fn pool(&self, spec: &super::Inflow) -> u32 {
         spec.pool

@@ -47,6 +47,9 @@ pub struct FrameStats {
     pub emitted: u32,
     pub drained: u32,
     pub escaped: u32,
+    /// The box of the fluid and the wheel (m): empty (min > max) when there is neither.
+    pub active_min: [f32; 3],
+    pub active_max: [f32; 3],
 }
 
 impl FrameStats {
@@ -69,16 +72,20 @@ pub struct ScanParams {
 }
 
 impl ScanParams {
-    /// The prefix sum's uniform for `length` counts.
-    fn buffer(device: &wgpu::Device, length: u32) -> wgpu::Buffer {
-        let params = ScanParams {
+    /// The prefix sum's parameters for `length` counts.
+    pub fn of(length: u32) -> ScanParams {
+        ScanParams {
             length,
             block_count: length.div_ceil(SCAN_BLOCK),
-        };
+        }
+    }
+
+    /// Its uniform, written again when the grid changes.
+    fn buffer(device: &wgpu::Device, length: u32) -> wgpu::Buffer {
         device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("scan params"),
-            contents: bytemuck::bytes_of(&params),
-            usage: U::UNIFORM,
+            contents: bytemuck::bytes_of(&ScanParams::of(length)),
+            usage: U::UNIFORM | U::COPY_DST,
         })
     }
 }

@@ -1,6 +1,6 @@
 //! Checkpoints: the GPU state of a run between two frames, so that `render --resume`
 //! continues an interrupted run with bit-identical frames. The particle arrays are saved in
-//! their cell order with the cell table, since the next step's stable sort starts from them.
+//! their cell order, since the next step's stable sort starts from them.
 
 use super::buffers::{read_buffer, Buffers, FrameStats};
 use crate::gpu::Gpu;
@@ -20,8 +20,9 @@ pub struct Checkpoint {
     pub stats: FrameStats,
     pub dynamic_count: u32,
     pub wall_count: u32,
-    /// position, velocity, id, the moving particles' cell table, the wheel's state, the flow
-    /// totals, and the wheel's torques (the pressure's act in the next step).
+    /// position, velocity, id (in the order the next step's stable sort starts from), the
+    /// wheel's state, the flow totals, and the wheel's torques (the pressure's act in the
+    /// next step). No cell table: each frame's steps build their own (`Stepper`).
     pub(super) buffers: Vec<Vec<u8>>,
 }
 
@@ -133,7 +134,6 @@ pub(super) fn save(gpu: &Gpu, b: &Buffers, mut progress: Checkpoint) -> Checkpoi
         read(&b.position, 16 * n),
         read(&b.velocity, 16 * n),
         read(&b.id, 4 * n),
-        read(&b.cell_start, 4 * b.moving_table as u64),
         read(&b.wheel_state, 32),
         read(&b.flow, 16),
         read(&b.wheel_torque, b.wheel_torque.size()),
@@ -144,7 +144,7 @@ pub(super) fn save(gpu: &Gpu, b: &Buffers, mut progress: Checkpoint) -> Checkpoi
 /// Write a checkpoint's buffers back, if it belongs to a scene of the same particles.
 pub(super) fn load(gpu: &Gpu, b: &Buffers, checkpoint: &Checkpoint) -> Result<(), CheckpointError> {
     if (checkpoint.dynamic_count, checkpoint.wall_count) != (b.dynamic_count, b.wall_count)
-        || checkpoint.buffers.len() != 7
+        || checkpoint.buffers.len() != 6
     {
         return Err(CheckpointError::Mismatch {
             saved: format!(
@@ -158,7 +158,6 @@ pub(super) fn load(gpu: &Gpu, b: &Buffers, checkpoint: &Checkpoint) -> Result<()
         &b.position,
         &b.velocity,
         &b.id,
-        &b.cell_start,
         &b.wheel_state,
         &b.flow,
         &b.wheel_torque,

@@ -16,8 +16,8 @@ pub struct NeighbourGrid {
     reorder: Kernel,
     active: Kernel,
     particles: u32,
-    /// The cells and the tail cells of inactive particles.
-    cells: u32,
+    /// Tail cells of inactive particles, after the real ones.
+    tail_cells: u32,
 }
 
 impl NeighbourGrid {
@@ -59,13 +59,15 @@ impl NeighbourGrid {
             reorder: reorder.kernel(context, "reorder", &[]),
             active: active.kernel(context, "active_workgroups", &[]),
             particles: b.dynamic_count,
-            cells: b.moving_table - 1,
+            tail_cells: b.moving_table - b.cell_count - 1,
         }
     }
 
-    /// Everything up to the gather into the scratch buffer; `finish` copies it back.
-    pub fn record(&self, pass: &mut wgpu::ComputePass) {
-        let blocks = (self.cells + 1).div_ceil(SCAN_BLOCK);
+    /// Everything up to the gather into the scratch buffer, over `cells` real cells (the
+    /// frame's grid); `finish` copies it back.
+    pub fn record(&self, pass: &mut wgpu::ComputePass, cells: u32) {
+        let cells = cells + self.tail_cells;
+        let blocks = (cells + 1).div_ceil(SCAN_BLOCK);
         self.count_cells.dispatch(pass, self.particles);
         self.scan_blocks.dispatch_groups(pass, blocks);
         // One workgroup scans the block totals.
@@ -73,7 +75,7 @@ impl NeighbourGrid {
         self.add_block_offsets
             .dispatch_groups(pass, blocks * (SCAN_BLOCK / REDUCTION_WORKGROUP));
         self.scatter.dispatch(pass, self.particles);
-        self.sort_cells.dispatch(pass, self.cells);
+        self.sort_cells.dispatch(pass, cells);
         self.reorder.dispatch(pass, self.particles);
         self.active.dispatch_groups(pass, 1);
     }

@@ -23,6 +23,11 @@ impl Inflow {
         }
     }
 
+    /// Where the layers appear: the outlet's box.
+    pub fn outlet(&self) -> (glam::DVec3, glam::DVec3) {
+        self.body.outlet()
+    }
+
     /// The emitted water's speed (m/s).
     pub fn speed(&self) -> f64 {
         self.body.velocity.length()

@@ -29,6 +29,7 @@ use crate::gpu::Gpu;
 use crate::particle::Kind;
 use crate::physics::Constants;
 use crate::scenario::{Coupling, DensityWeight, InitialState, Physics};
+use glam::DVec3;
 use buffers::{map_blocking, read_buffer, Buffers};
 use collision::Collision;
 use frame_stats::FrameStatsPass;
@@ -123,7 +124,11 @@ pub struct Snapshot {
 pub struct Simulation {
     pub buffers: Buffers,
     pub scene: Scene,
+    /// The cell grid of the steps being recorded: over the fluid and the wheel, within
+    /// `domain_grid` (with wall particles, always the domain's).
     pub grid: Grid,
+    /// The grid over the whole domain, which the cell tables are sized for.
+    pub domain_grid: Grid,
     pub constants: Constants,
     viscosity: Option<Viscosity>,
     predict: Predict,
@@ -187,6 +192,7 @@ impl Simulation {
             buffers,
             scene,
             grid,
+            domain_grid: grid,
             constants,
             time: 0.0,
             steps: 0,
@@ -204,6 +210,32 @@ impl Simulation {
         simulation.encode_pass(&mut encoder, Pass::Pressure);
         gpu.queue.submit([encoder.finish()]);
         Ok(simulation)
+    }
+
+    /// Fit the cell grid to the fluid and the wheel of the last frame's `stats` (with the
+    /// inflow's outlet), grown by `travel`, how far a particle may move in the next frame;
+    /// particles beyond it sit in its boundary cells and are still found. Only where the
+    /// walls are fields (wall particles are sorted into the domain's grid once). Written
+    /// with the next `set_dt`.
+    pub fn fit_grid(&mut self, queue: &wgpu::Queue, stats: &FrameStats, travel: f64) {
+        if self.buffers.wall_count > 0 {
+            return;
+        }
+        let (mut lo, mut hi) = (
+            DVec3::from(stats.active_min.map(f64::from)),
+            DVec3::from(stats.active_max.map(f64::from)),
+        );
+        if let Some(outlet) = self.inflow.as_ref().map(|f| f.outlet()) {
+            (lo, hi) = (lo.min(outlet.0), hi.max(outlet.1));
+        }
+        let grid = self.domain_grid.covering(lo, hi, travel + self.grid.cell_size);
+        if grid == self.grid {
+            return;
+        }
+        self.grid = grid;
+        self.scene.set_grid(&grid);
+        let params = buffers::ScanParams::of(self.scene.cell_count + self.scene.tail_cells + 1);
+        queue.write_buffer(&self.buffers.scan_params, 0, bytemuck::bytes_of(&params));
     }
 
     /// The time step of the steps recorded next (written before their submission). Frames
@@ -241,7 +273,7 @@ impl Simulation {
                     }
                 }
                 Pass::Predict => self.predict.record(&mut pass),
-                Pass::Grid => self.neighbour_grid.record(&mut pass),
+                Pass::Grid => self.neighbour_grid.record(&mut pass, self.grid.cell_count()),
                 Pass::Collision => self.collision.record(&mut pass),
                 Pass::Wheel => {
                     if let Some(w) = &self.wheel {

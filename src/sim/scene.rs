@@ -109,6 +109,26 @@ impl Grid {
         self.dims.iter().product()
     }
 
+    /// The cells of this grid that cover [lo, hi] grown by `margin` (at least one cell):
+    /// the grid of a frame, on the lattice of the domain's grid (this one).
+    pub fn covering(&self, lo: DVec3, hi: DVec3, margin: f64) -> Grid {
+        if !lo.cmple(hi).all() {
+            return Grid {
+                dims: [1; 3],
+                ..*self
+            };
+        }
+        let last = DVec3::new(self.dims[0] as f64, self.dims[1] as f64, self.dims[2] as f64) - 1.0;
+        let first = ((lo - margin - self.origin) / self.cell_size).floor().clamp(DVec3::ZERO, last);
+        let end = ((hi + margin - self.origin) / self.cell_size).floor().clamp(first, last);
+        let dims = end - first + 1.0;
+        Grid {
+            origin: self.origin + first * self.cell_size,
+            cell_size: self.cell_size,
+            dims: [dims.x as u32, dims.y as u32, dims.z as u32],
+        }
+    }
+
     /// The linear cell index of a point (x fastest), as `cell_count.wgsl` computes it in f32.
     pub fn cell_of(&self, p: DVec3) -> Option<u32> {
         let origin = self.origin.as_vec3();
@@ -123,6 +143,13 @@ impl Grid {
 }
 
 impl Scene {
+    /// Cells of `grid` from now on (the tail cells and the walls' table stay).
+    pub fn set_grid(&mut self, grid: &Grid) {
+        self.grid_origin = grid.origin.as_vec3().to_array();
+        self.grid = grid.dims;
+        self.cell_count = grid.cell_count();
+    }
+
     pub fn new(
         initial: &InitialState,
         constants: &Constants,

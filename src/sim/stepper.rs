@@ -7,7 +7,7 @@
 use super::buffers::FrameStats;
 use super::checkpoint::{Checkpoint, CheckpointError};
 use super::health::{Bounds, Trouble};
-use super::{SimError, Simulation};
+use super::{Pass, SimError, Simulation};
 use crate::gpu::Gpu;
 use crate::physics::Constants;
 use crate::scenario::{InitialState, Scenario, Time};
@@ -206,7 +206,14 @@ impl Stepper {
     ) -> anyhow::Result<Frame> {
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
         if plan.substeps > 0 {
+            let interval = self.time.frame_interval;
+            let travel = (plan.speed + self.sim.constants.gravity.length() * interval) * interval;
+            self.sim.fit_grid(&gpu.queue, &self.stats, travel);
             self.sim.set_dt(&gpu.queue, plan.dt);
+            if self.sim.has(Pass::Viscosity) {
+                // The viscosity of the first step searches the frame's grid.
+                self.sim.encode_pass(&mut encoder, Pass::Grid);
+            }
             for _ in 0..plan.substeps {
                 self.sim.encode_step(&gpu.queue, &mut encoder);
             }
