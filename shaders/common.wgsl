@@ -120,11 +120,14 @@ fn cell_of(p: vec3<f32>) -> vec3<i32> {
     return clamp(c, vec3<i32>(0), vec3<i32>(scene.grid) - vec3<i32>(1));
 }
 
-// The cells that overlap the cube of half-width radius + search_margin around r, clamped to
-// the grid. The margin covers how far particles move after the grid was built in a step.
+// The search around r to radius + search_margin: the cells of the cube of that half-width,
+// clamped to the grid, and for each row the cells its chord of the sphere crosses
+// (`row_span`). The margin covers how far particles move after the grid was built in a step.
 struct SearchBox {
     lo: vec3<i32>,
     hi: vec3<i32>,
+    centre: vec3<f32>,
+    reach: f32,
 }
 
 fn search_box(r: vec3<f32>, radius: f32) -> SearchBox {
@@ -132,15 +135,40 @@ fn search_box(r: vec3<f32>, radius: f32) -> SearchBox {
     let last = vec3<i32>(scene.grid) - vec3<i32>(1);
     let lo = vec3<i32>(floor((r - reach - scene.grid_origin) / scene.cell_size));
     let hi = vec3<i32>(floor((r + reach - scene.grid_origin) / scene.cell_size));
-    return SearchBox(clamp(lo, vec3<i32>(0), last), clamp(hi, vec3<i32>(0), last));
+    return SearchBox(clamp(lo, vec3<i32>(0), last), clamp(hi, vec3<i32>(0), last), r, reach);
 }
 
-// Particles of table 0 (moving) or 1 (walls) in the box's cells of row (y, z): one contiguous
-// index range [first, last), since cells are numbered x fastest.
+// How far r lies from the slab of cells with index c along an axis of n cells: a boundary
+// slab reaches to infinity beyond the grid, since it holds the particles out there.
+fn slab_distance(r: f32, origin: f32, c: i32, n: u32) -> f32 {
+    let size = scene.cell_size;
+    var below = origin + f32(c) * size - r;
+    var above = r - (origin + f32(c + 1) * size);
+    if c == 0 {
+        below = -1.0;
+    }
+    if c == i32(n) - 1 {
+        above = -1.0;
+    }
+    return max(max(below, above), 0.0);
+}
+
+// Particles of table 0 (moving) or 1 (walls) in row (y, z) of the box, within the chord of
+// the search sphere through the row: one contiguous index range [first, last), since cells
+// are numbered x fastest; empty if the row lies beyond the sphere.
 fn row_span(b: SearchBox, y: i32, z: i32, table: u32) -> vec2<u32> {
+    let dy = slab_distance(b.centre.y, scene.grid_origin.y, y, scene.grid.y);
+    let dz = slab_distance(b.centre.z, scene.grid_origin.z, z, scene.grid.z);
+    let left = b.reach * b.reach - dy * dy - dz * dz;
+    if left < 0.0 {
+        return vec2<u32>(0u);
+    }
+    let chord = sqrt(left);
+    let x0 = clamp(i32(floor((b.centre.x - chord - scene.grid_origin.x) / scene.cell_size)), b.lo.x, b.hi.x);
+    let x1 = clamp(i32(floor((b.centre.x + chord - scene.grid_origin.x) / scene.cell_size)), b.lo.x, b.hi.x);
     let row = u32((z * i32(scene.grid.y) + y) * i32(scene.grid.x));
     let base = select(0u, scene.wall_table, table == 1u);
-    return vec2<u32>(cell_start[base + row + u32(b.lo.x)], cell_start[base + row + u32(b.hi.x) + 1u]);
+    return vec2<u32>(cell_start[base + row + u32(x0)], cell_start[base + row + u32(x1) + 1u]);
 }
 
 // Eq. 3 (or eq. 2's form): weight of number density and viscosity.

@@ -1,6 +1,6 @@
 // Step 4: the wheel as a rigid body on a fixed axle (seed eqs. 10-12). `turn` sums the
 // angular impulses of the collision step (and, with pressure coupling, those of the water's
-// pressure in the previous step) in a fixed order, applies bearing friction and the load,
+// pressure in the previous step) in a fixed order (runs of particles, then the runs), applies bearing friction and the load,
 // and advances omega and the angle; `place` puts every wheel particle at its rotated rest
 // position with the rigid velocity.
 
@@ -18,21 +18,22 @@ var<workgroup> partial: array<vec2<f32>, REDUCTION_WORKGROUP>;
 
 @compute @workgroup_size(REDUCTION_WORKGROUP)
 fn turn(@builtin(local_invocation_id) lid: vec3<u32>) {
+    // Each lane sums a run of consecutive particles, then the first lane the runs in order:
+    // one barrier, a fixed order.
+    let run = (scene.wheel_count + REDUCTION_WORKGROUP - 1u) / REDUCTION_WORKGROUP;
     var sum = vec2<f32>(0.0);
-    for (var k = lid.x; k < scene.wheel_count; k += REDUCTION_WORKGROUP) {
+    for (var k = lid.x * run; k < min((lid.x + 1u) * run, scene.wheel_count); k++) {
         sum += vec2<f32>(wheel_torque[k], wheel_torque[scene.wheel_count + k]);
     }
     partial[lid.x] = sum;
     workgroupBarrier();
-    for (var half = REDUCTION_WORKGROUP / 2u; half > 0u; half /= 2u) {
-        if lid.x < half {
-            partial[lid.x] += partial[lid.x + half];
-        }
-        workgroupBarrier();
-    }
     if lid.x == 0u {
-        let impact = partial[0].x;
-        let pressure = partial[0].y;
+        var total = vec2<f32>(0.0);
+        for (var lane = 0u; lane < REDUCTION_WORKGROUP; lane++) {
+            total += partial[lane];
+        }
+        let impact = total.x;
+        let pressure = total.y;
         var state = wheel_state;
         if scene.wheel_fixed == 0u {
             let omega = state.omega + (impact + pressure) / scene.wheel_inertia; // eq. 12

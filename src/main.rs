@@ -75,6 +75,10 @@ enum Bench {
         /// Timed runs per case; the median is reported.
         #[arg(long, default_value_t = 3)]
         repeats: u32,
+        /// Frames run before timing: pipelines compiled, the flow under way (a fed wheel
+        /// fills up in about 100 frames).
+        #[arg(long, default_value_t = 1)]
+        warm_up: u32,
         #[arg(long, default_value = "out/bench")]
         out: PathBuf,
     },
@@ -240,22 +244,11 @@ fn long_run_command(
 }
 
 /// `bench speed`: the median of `repeats` timed runs of each case, as a Markdown table.
-fn speed_command(
-    cases: Vec<String>,
-    frames: u32,
-    repeats: u32,
-    out: PathBuf,
-) -> anyhow::Result<String> {
-    let options = SpeedOptions {
-        scenarios: if cases.is_empty() {
-            default_cases()
-        } else {
-            cases
-        },
-        frames,
-        repeats: repeats.max(1),
-        out,
-    };
+fn speed_command(mut options: SpeedOptions) -> anyhow::Result<String> {
+    if options.scenarios.is_empty() {
+        options.scenarios = default_cases();
+    }
+    options.repeats = options.repeats.max(1);
     speed(&options).map(|records| to_markdown(&records))
 }
 
@@ -327,8 +320,15 @@ fn bench_command(bench: Bench) -> anyhow::Result<String> {
             cases,
             frames,
             repeats,
+            warm_up,
             out,
-        } => speed_command(cases, frames, repeats, out),
+        } => speed_command(SpeedOptions {
+            scenarios: cases,
+            frames,
+            repeats,
+            warm_up,
+            out,
+        }),
         Bench::Accuracy { full, out } => accuracy_command(full, out),
         Bench::Stability { full, out } => stability_command(full, out),
         Bench::LongRun {

@@ -19,6 +19,8 @@ pub struct SpeedOptions {
     pub frames: u32,
     /// Timed runs; the median is reported.
     pub repeats: u32,
+    /// Frames run before timing (pipelines compiled, the flow under way).
+    pub warm_up: u32,
     pub out: PathBuf,
 }
 
@@ -143,8 +145,7 @@ pub fn speed(options: &SpeedOptions) -> anyhow::Result<Vec<SpeedRecord>> {
         let initial = InitialState::build(&scenario);
         let mut stepper =
             Stepper::new(&gpu, &scenario, &initial).with_context(|| format!("case {case}"))?;
-        // Warm-up: pipelines compiled, the first splash under way.
-        stepper.run(&gpu, 1, &mut NoSink)?;
+        stepper.run(&gpu, options.warm_up.max(1), &mut NoSink)?;
         let mut times = Vec::new();
         let mut steps = 0;
         for _ in 0..options.repeats {
