@@ -1,7 +1,8 @@
 // Neighbour grid, part 2: exclusive prefix sum of the cell counts into the cell starts, in
 // blocks of SCAN_BLOCK (scan_blocks), then the block totals (scan_block_sums, one
 // workgroup), then adding each block's offset (add_block_offsets), which also zeroes the
-// counts for the scatter.
+// counts for the scatter. A short table is scanned by one workgroup alone (scan_whole):
+// one dispatch instead of three.
 
 struct ScanParams {
     length: u32,
@@ -88,6 +89,26 @@ fn add_block_offsets(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
     if i < scan_params.length {
         cell_start[i] += block_sums[i / SCAN_BLOCK];
+        cell_counts[i] = 0u;
+    }
+}
+
+// The whole scan in one workgroup: each lane sums a run of consecutive counts, the lanes'
+// sums are scanned across the workgroup, and each lane writes its run's starts.
+@compute @workgroup_size(REDUCTION_WORKGROUP)
+fn scan_whole(@builtin(local_invocation_id) lid: vec3<u32>) {
+    let run = (scan_params.length + REDUCTION_WORKGROUP - 1u) / REDUCTION_WORKGROUP;
+    let first = min(lid.x * run, scan_params.length);
+    let last = min(first + run, scan_params.length);
+    var total = 0u;
+    for (var i = first; i < last; i++) {
+        total += cell_counts[i];
+    }
+    var start = scan_pairs(lid.x, total, 0u).x;
+    for (var i = first; i < last; i++) {
+        let count = cell_counts[i];
+        cell_start[i] = start;
+        start += count;
         cell_counts[i] = 0u;
     }
 }

@@ -10,6 +10,7 @@ use mps_wheel::studies::bench::coupling::{
 use mps_wheel::studies::bench::power::{
     power, replot, to_markdown as to_markdown_power, PowerOptions,
 };
+use mps_wheel::studies::bench::scaling::{scaling, to_markdown as scaling_markdown, SPACINGS};
 use mps_wheel::studies::bench::speed::{default_cases, speed, to_markdown, SpeedOptions};
 use mps_wheel::studies::bench::{accuracy, AccuracyOptions};
 use mps_wheel::studies::stability::limits::{find_limit, Courant, LimitCase, RunCache};
@@ -80,6 +81,21 @@ enum Bench {
         #[arg(long, default_value_t = 1)]
         warm_up: u32,
         #[arg(long, default_value = "out/bench")]
+        out: PathBuf,
+    },
+    /// The wall time per fluid-particle-step of the dam break from about 10k to 300k fluid
+    /// particles (scaling.csv, scaling.png; docs/PERFORMANCE.md).
+    Scaling {
+        /// Spacings (m), comma-separated (default: about 10k, 30k, 100k and 300k fluid).
+        #[arg(long, value_delimiter = ',')]
+        spacing: Vec<f64>,
+        /// Frames per timed run.
+        #[arg(long, default_value_t = 2)]
+        frames: u32,
+        /// Timed runs per size; the median is reported.
+        #[arg(long, default_value_t = 3)]
+        repeats: u32,
+        #[arg(long, default_value = "out/scaling")]
         out: PathBuf,
     },
     /// Run time against error: the validation cases over a grid of settings (docs/ACCURACY.md).
@@ -329,6 +345,26 @@ fn bench_command(bench: Bench) -> anyhow::Result<String> {
             warm_up,
             out,
         }),
+        Bench::Scaling {
+            spacing,
+            frames,
+            repeats,
+            out,
+        } => {
+            let spacings = if spacing.is_empty() {
+                SPACINGS.to_vec()
+            } else {
+                spacing
+            };
+            let options = SpeedOptions {
+                scenarios: Vec::new(),
+                frames,
+                repeats,
+                warm_up: 1,
+                out,
+            };
+            scaling(&spacings, &options).map(|sizes| scaling_markdown(&sizes))
+        }
         Bench::Accuracy { full, out } => accuracy_command(full, out),
         Bench::Stability { full, out } => stability_command(full, out),
         Bench::LongRun {

@@ -103,6 +103,7 @@ impl Uploaded {
             position: &self.position,
             velocity: &self.velocity,
             count: self.count,
+            drawn: None,
         }
     }
 }

@@ -136,6 +136,10 @@ fn arguments(frames_dir: &Path, fps: u32, crf: u32, output: &Path) -> Vec<String
         &absolute(&frames_dir.join(FRAME_PATTERN)),
         "-c:v",
         "libx264",
+        // A third faster than x264's default "medium" at the same quality (crf), for a
+        // larger file.
+        "-preset",
+        "veryfast",
         "-pix_fmt",
         "yuv420p",
         "-crf",
@@ -180,7 +184,7 @@ mod tests {
         assert_eq!(
             line,
             "ffmpeg -y -loglevel error -framerate 30 -i '/tmp/my run/frames/frame_%05d.png' \
-             -c:v libx264 -pix_fmt yuv420p -crf 20 -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' /v.mp4"
+             -c:v libx264 -preset veryfast -pix_fmt yuv420p -crf 20 -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' /v.mp4"
         );
         assert_eq!(shell_quote("it's"), r"'it'\''s'");
         assert_eq!(shell_quote(""), "''");

@@ -92,12 +92,16 @@ impl View {
     }
 }
 
-/// Particles to draw: the first `count` entries of a position and a velocity buffer.
+/// Particles to draw: the first `count` entries of a position and a velocity buffer, or
+/// fewer where `drawn` says.
 #[derive(Debug, Clone, Copy)]
 pub struct ParticleBuffers<'a> {
     pub position: &'a wgpu::Buffer,
     pub velocity: &'a wgpu::Buffer,
     pub count: u32,
+    /// Draw arguments written on the device (`wgpu::util::DrawIndirectArgs`): only the
+    /// first particles it counts are drawn (the simulation's active ones).
+    pub drawn: Option<&'a wgpu::Buffer>,
 }
 
 /// Draws frames of one fixed view and reads them back.

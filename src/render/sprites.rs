@@ -132,6 +132,9 @@ impl Sprites {
         pass.set_bind_group(0, &self.bind_group, &[]);
         pass.set_vertex_buffer(0, particles.position.slice(..bytes));
         pass.set_vertex_buffer(1, particles.velocity.slice(..bytes));
-        pass.draw(0..4, 0..particles.count);
+        match particles.drawn {
+            Some(arguments) => pass.draw_indirect(arguments, 0),
+            None => pass.draw(0..4, 0..particles.count),
+        }
     }
 }

@@ -56,6 +56,10 @@ pub struct Summary {
     pub video: Option<PathBuf>,
     /// Why there is no video, with the command to make it later.
     pub video_note: Option<String>,
+    /// Bytes of device memory the simulation holds, and the most particles the device's
+    /// largest buffer can hold.
+    pub device_bytes: u64,
+    pub most_particles: u64,
 }
 
 impl std::fmt::Display for Summary {
@@ -78,6 +82,15 @@ impl std::fmt::Display for Summary {
             f,
             "throughput: {:.3e} fluid-particle-steps/s, {:.3e} all-particle-steps/s",
             self.fluid_steps_per_second, self.particle_steps_per_second
+        )?;
+        let held = self.fluid + self.pool + self.walls + self.wheel;
+        writeln!(
+            f,
+            "device memory: {:.1} MB, {:.0} bytes per particle held; the device's largest \
+             buffer takes up to {:.3e} particles",
+            self.device_bytes as f64 / 1e6,
+            self.device_bytes as f64 / held.max(1) as f64,
+            self.most_particles as f64
         )?;
         write!(
             f,
@@ -348,5 +361,7 @@ pub fn run(options: &RunOptions) -> anyhow::Result<Summary> {
         particle_steps_per_second: work.particle_steps / wall_seconds,
         video,
         video_note,
+        device_bytes: sim.buffers.bytes(),
+        most_particles: crate::sim::most_particles(&scene.gpu),
     })
 }

@@ -262,11 +262,13 @@ impl FrameSink for Recorder<'_> {
             position: &b.position,
             velocity: &b.velocity,
             count: b.dynamic_count,
+            drawn: Some(&b.active_draw),
         };
         let walls = self.view.show_walls.then_some(ParticleBuffers {
             position: &b.wall_position,
             velocity: &b.wall_velocity,
             count: b.wall_count,
+            drawn: None,
         });
         self.renderer.encode(encoder, dynamic, walls);
     }

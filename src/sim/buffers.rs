@@ -102,6 +102,11 @@ macro_rules! named_buffers {
                 _ => None,
             }
         }
+
+        /// Bytes of device memory the simulation's buffers hold.
+        pub fn bytes(&self) -> u64 {
+            [$(&self.$field),*].iter().map(|b| b.size()).sum::<u64>() + self.stats_readback.size()
+        }
     };
 }
 
@@ -113,6 +118,8 @@ pub struct Buffers {
     pub cell_start: wgpu::Buffer,
     /// Workgroups covering the active particles, for indirect dispatch (`active.wgsl`).
     pub active_dispatch: wgpu::Buffer,
+    /// The draw of the active particles, for indirect drawing.
+    pub active_draw: wgpu::Buffer,
     pub cell_counts: wgpu::Buffer,
     pub block_sums: wgpu::Buffer,
     pub particle_cell: wgpu::Buffer,
@@ -176,13 +183,9 @@ fn zeroed(device: &wgpu::Device, label: &str, bytes: u64, extra: U) -> wgpu::Buf
     })
 }
 
-/// Bytes of GPU memory `Buffers::new` allocates for these counts.
-pub fn bytes_needed(dynamic: u64, walls: u64, cells: u64, wheel: u64) -> u64 {
-    dynamic * (16 * 4 + 4 * 5 + 4 * NEIGHBOUR_SLOTS as u64)
-        + walls * (16 * 2 + 12)
-        + cells * 4 * 3
-        + wheel * 20
-}
+/// Bytes per moving particle in the largest buffer (the neighbour list of steps 5-6), which
+/// sets how many particles a device's largest buffer binding can hold.
+pub const LARGEST_PER_PARTICLE: u64 = 4 * NEIGHBOUR_SLOTS as u64;
 
 impl Buffers {
     // The names the shaders bind these buffers by (`kernel.rs`): a WGSL variable of one of
@@ -192,6 +195,7 @@ impl Buffers {
         scan_params,
         cell_start,
         active_dispatch,
+        active_draw,
         cell_counts,
         block_sums,
         particle_cell,
@@ -247,12 +251,8 @@ impl Buffers {
                 bytemuck::cast_slice(&walls.cell_start),
                 U::empty(),
             ),
-            active_dispatch: storage(
-                device,
-                "active",
-                bytemuck::cast_slice(&[1u32, 1, 1, 0]),
-                U::INDIRECT,
-            ),
+            active_dispatch: indirect(device, [1, 1, 1, 0]),
+            active_draw: indirect(device, [4, n as u32, 0, 0]),
             cell_counts: zero("cell counts", 4 * moving_table as u64),
             block_sums: zero("block sums", 4 * block_count as u64),
             particle_cell: zero("particle cell", 4 * n),
@@ -315,6 +315,16 @@ fn wall_field_samples(initial: &InitialState) -> Vec<[f32; 4]> {
             ]
         })
         .collect()
+}
+
+/// Arguments of an indirect dispatch or draw, which a shader rewrites.
+fn indirect(device: &wgpu::Device, arguments: [u32; 4]) -> wgpu::Buffer {
+    storage(
+        device,
+        "indirect",
+        bytemuck::cast_slice(&arguments),
+        U::INDIRECT,
+    )
 }
 
 /// A buffer the CPU maps to read `bytes` copied into it.

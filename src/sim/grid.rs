@@ -6,11 +6,16 @@ use super::buffers::Buffers;
 use super::kernel::{Context, Kernel, Shader};
 use super::sizes::{REDUCTION_WORKGROUP, SCAN_BLOCK};
 
+/// Tables of up to this many scan blocks (4096 cells) are scanned by one workgroup
+/// (`scan_whole`, a run of at most 16 cells per lane): one dispatch instead of three.
+const WHOLE_SCAN_BLOCKS: u32 = 8;
+
 pub struct NeighbourGrid {
     count_cells: Kernel,
     scan_blocks: Kernel,
     scan_block_sums: Kernel,
     add_block_offsets: Kernel,
+    scan_whole: Kernel,
     scatter: Kernel,
     sort_cells: Kernel,
     reorder: Kernel,
@@ -54,6 +59,7 @@ impl NeighbourGrid {
             scan_blocks: scan.kernel(context, "scan_blocks", &[]),
             scan_block_sums: scan.kernel(context, "scan_block_sums", &[]),
             add_block_offsets: scan.kernel(context, "add_block_offsets", &[]),
+            scan_whole: scan.kernel(context, "scan_whole", &[]),
             scatter: scatter.kernel(context, "scatter", &[]),
             sort_cells: sort.kernel(context, "sort_cells", &[]),
             reorder: reorder.kernel(context, "reorder", &[]),
@@ -69,11 +75,15 @@ impl NeighbourGrid {
         let cells = cells + self.tail_cells;
         let blocks = (cells + 1).div_ceil(SCAN_BLOCK);
         self.count_cells.dispatch(pass, self.particles);
-        self.scan_blocks.dispatch_groups(pass, blocks);
-        // One workgroup scans the block totals.
-        self.scan_block_sums.dispatch_groups(pass, 1);
-        self.add_block_offsets
-            .dispatch_groups(pass, blocks * (SCAN_BLOCK / REDUCTION_WORKGROUP));
+        if blocks <= WHOLE_SCAN_BLOCKS {
+            self.scan_whole.dispatch_groups(pass, 1);
+        } else {
+            self.scan_blocks.dispatch_groups(pass, blocks);
+            // One workgroup scans the block totals.
+            self.scan_block_sums.dispatch_groups(pass, 1);
+            self.add_block_offsets
+                .dispatch_groups(pass, blocks * (SCAN_BLOCK / REDUCTION_WORKGROUP));
+        }
         self.scatter.dispatch(pass, self.particles);
         self.sort_cells.dispatch(pass, cells);
         self.reorder.dispatch(pass, self.particles);

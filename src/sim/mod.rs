@@ -19,7 +19,7 @@ mod viscosity;
 mod wheel;
 mod wheel_pressure;
 
-pub use buffers::{bytes_needed, FrameStats, WheelState};
+pub use buffers::{FrameStats, WheelState};
 pub use checkpoint::{Checkpoint, CheckpointError};
 pub use health::{Bounds, Trouble};
 pub use scene::{Grid, Scene, CELL_FRACTION, SEARCH_MARGIN};
@@ -29,10 +29,10 @@ use crate::gpu::Gpu;
 use crate::particle::Kind;
 use crate::physics::Constants;
 use crate::scenario::{Coupling, DensityWeight, InitialState, Physics};
-use glam::DVec3;
 use buffers::{map_blocking, read_buffer, Buffers};
 use collision::Collision;
 use frame_stats::FrameStatsPass;
+use glam::DVec3;
 use grid::NeighbourGrid;
 use inflow::Inflow;
 use kernel::{Context, Shared};
@@ -62,14 +62,24 @@ pub enum SimError {
     },
 }
 
+/// The largest buffer the device binds (bytes).
+pub fn largest_buffer(gpu: &Gpu) -> u64 {
+    let limits = gpu.device.limits();
+    limits
+        .max_storage_buffer_binding_size
+        .min(limits.max_buffer_size)
+}
+
+/// The most moving particles the device's largest buffer can hold (the neighbour list).
+pub fn most_particles(gpu: &Gpu) -> u64 {
+    largest_buffer(gpu) / buffers::LARGEST_PER_PARTICLE
+}
+
 /// Whether the largest buffer of a scene with these counts fits the device.
 pub fn check_capacity(gpu: &Gpu, moving: u64, walls: u64, cells: u64) -> Result<(), SimError> {
-    let limits = gpu.device.limits();
-    let limit = limits
-        .max_storage_buffer_binding_size
-        .min(limits.max_buffer_size);
+    let limit = largest_buffer(gpu);
     let largest = (32 * moving)
-        .max(4 * sizes::NEIGHBOUR_SLOTS as u64 * moving)
+        .max(buffers::LARGEST_PER_PARTICLE * moving)
         .max(16 * walls)
         .max(8 * (cells + 1));
     if largest > limit || moving > u32::MAX as u64 / 2 {
@@ -228,7 +238,9 @@ impl Simulation {
         if let Some(outlet) = self.inflow.as_ref().map(|f| f.outlet()) {
             (lo, hi) = (lo.min(outlet.0), hi.max(outlet.1));
         }
-        let grid = self.domain_grid.covering(lo, hi, travel + self.grid.cell_size);
+        let grid = self
+            .domain_grid
+            .covering(lo, hi, travel + self.grid.cell_size);
         if grid == self.grid {
             return;
         }
@@ -273,7 +285,9 @@ impl Simulation {
                     }
                 }
                 Pass::Predict => self.predict.record(&mut pass),
-                Pass::Grid => self.neighbour_grid.record(&mut pass, self.grid.cell_count()),
+                Pass::Grid => self
+                    .neighbour_grid
+                    .record(&mut pass, self.grid.cell_count()),
                 Pass::Collision => self.collision.record(&mut pass),
                 Pass::Wheel => {
                     if let Some(w) = &self.wheel {

@@ -118,9 +118,17 @@ impl Grid {
                 ..*self
             };
         }
-        let last = DVec3::new(self.dims[0] as f64, self.dims[1] as f64, self.dims[2] as f64) - 1.0;
-        let first = ((lo - margin - self.origin) / self.cell_size).floor().clamp(DVec3::ZERO, last);
-        let end = ((hi + margin - self.origin) / self.cell_size).floor().clamp(first, last);
+        let last = DVec3::new(
+            self.dims[0] as f64,
+            self.dims[1] as f64,
+            self.dims[2] as f64,
+        ) - 1.0;
+        let first = ((lo - margin - self.origin) / self.cell_size)
+            .floor()
+            .clamp(DVec3::ZERO, last);
+        let end = ((hi + margin - self.origin) / self.cell_size)
+            .floor()
+            .clamp(first, last);
         let dims = end - first + 1.0;
         Grid {
             origin: self.origin + first * self.cell_size,

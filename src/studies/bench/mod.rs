@@ -1,11 +1,12 @@
-//! Benchmarks: speed per scenario and per pass (`speed`), and run time against error over
-//! settings of the method (`accuracy`).
+//! Benchmarks: speed per scenario and per pass (`speed`), its scaling with the particle
+//! count (`scaling`), and run time against error over settings of the method (`accuracy`).
 
 pub mod accuracy;
 mod chart;
 pub mod coupling;
 pub mod grid;
 pub mod power;
+pub mod scaling;
 pub mod speed;
 
 pub use accuracy::{accuracy, AccuracyOptions, Record};

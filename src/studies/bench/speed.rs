@@ -5,9 +5,10 @@ use crate::gpu::Gpu;
 use crate::output::csv::{number, text, write_table};
 use crate::particle::Kind;
 use crate::scenario::{self, InitialState};
-use crate::sim::{NoSink, Pass, Simulation, Stepper};
+use crate::sim::{EachFrame, Frame, NoSink, Pass, Simulation, Stepper};
 use anyhow::Context;
 use std::fmt::Write as _;
+use std::ops::ControlFlow;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -28,6 +29,7 @@ pub struct SpeedOptions {
 pub struct SpeedRecord {
     pub case: String,
     pub device: String,
+    /// Fluid particles, on average over the timed steps.
     pub fluid: usize,
     pub wheel: usize,
     pub walls: usize,
@@ -58,11 +60,6 @@ fn parse_case(case: &str) -> (String, Vec<(String, String)>) {
         .map(|(k, v)| (k.to_string(), v.to_string()))
         .collect();
     (name.to_string(), overrides)
-}
-
-fn median(mut values: Vec<f64>) -> f64 {
-    values.sort_by(f64::total_cmp);
-    values[values.len() / 2]
 }
 
 /// Milliseconds per step of each pass, over `steps` steps recorded pass by pass.
@@ -140,45 +137,7 @@ pub fn speed(options: &SpeedOptions) -> anyhow::Result<Vec<SpeedRecord>> {
     let gpu = Gpu::new()?;
     let mut records = Vec::new();
     for case in &options.scenarios {
-        let (name, overrides) = parse_case(case);
-        let (scenario, _) = scenario::load(&name, &overrides)?;
-        let initial = InitialState::build(&scenario);
-        let mut stepper =
-            Stepper::new(&gpu, &scenario, &initial).with_context(|| format!("case {case}"))?;
-        stepper.run(&gpu, options.warm_up.max(1), &mut NoSink)?;
-        let mut times = Vec::new();
-        let mut steps = 0;
-        for _ in 0..options.repeats {
-            let before = stepper.sim.steps;
-            let started = Instant::now();
-            let until = stepper.next_frame() + options.frames;
-            stepper.run(&gpu, until, &mut NoSink)?;
-            times.push(started.elapsed().as_secs_f64());
-            steps = stepper.sim.steps - before;
-        }
-        let seconds = median(times);
-        let sim = &mut stepper.sim;
-        let (passes, timing) = profile(&gpu, sim, 5);
-        let fluid = initial.count(Kind::Fluid);
-        let wheel = initial.count(Kind::Wheel);
-        let walls = initial.count(Kind::Wall);
-        let passes = passes
-            .into_iter()
-            .filter(|(pass, _)| sim.has(*pass))
-            .collect();
-        let record = SpeedRecord {
-            case: case.clone(),
-            device: gpu.describe(),
-            fluid,
-            wheel,
-            walls,
-            steps,
-            seconds,
-            fluid_steps_per_second: fluid as f64 * steps as f64 / seconds,
-            particle_steps_per_second: (fluid + wheel + walls) as f64 * steps as f64 / seconds,
-            passes,
-            timing,
-        };
+        let record = measure(&gpu, case, options)?;
         eprintln!("{}", table_row(&record));
         records.push(record);
     }
@@ -187,6 +146,55 @@ pub fn speed(options: &SpeedOptions) -> anyhow::Result<Vec<SpeedRecord>> {
     let csv = options.out.join("speed.csv");
     write_table(&csv, HEADER, records.iter().map(csv_row))?;
     Ok(records)
+}
+
+/// One case: `warm_up` frames, then `repeats` timed runs of `frames` frames (the median
+/// counts), then a profile of 20 steps pass by pass. The fluid-particle-steps are those the
+/// timed frames made (an inflow's water counts as it is emitted).
+pub fn measure(gpu: &Gpu, case: &str, options: &SpeedOptions) -> anyhow::Result<SpeedRecord> {
+    let (name, overrides) = parse_case(case);
+    let (scenario, _) = scenario::load(&name, &overrides)?;
+    let initial = InitialState::build(&scenario);
+    let mut stepper =
+        Stepper::new(gpu, &scenario, &initial).with_context(|| format!("case {case}"))?;
+    stepper.run(gpu, options.warm_up.max(1), &mut NoSink)?;
+    let mut runs = Vec::new();
+    for _ in 0..options.repeats.max(1) {
+        let (mut steps, mut fluid_steps) = (0u64, 0.0);
+        let mut count = EachFrame(|_: &Gpu, _: &Simulation, frame: &Frame| {
+            steps += frame.plan.substeps as u64;
+            fluid_steps += frame.plan.substeps as f64 * frame.stats.fluid as f64;
+            Ok(ControlFlow::Continue(()))
+        });
+        let started = Instant::now();
+        let until = stepper.next_frame() + options.frames;
+        stepper.run(gpu, until, &mut count)?;
+        runs.push((started.elapsed().as_secs_f64(), steps, fluid_steps));
+    }
+    runs.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let (seconds, steps, fluid_steps) = runs[runs.len() / 2];
+    let sim = &mut stepper.sim;
+    let (passes, timing) = profile(gpu, sim, 20);
+    let wheel = initial.count(Kind::Wheel);
+    let walls = initial.count(Kind::Wall);
+    let fluid = (fluid_steps / steps.max(1) as f64).round() as usize;
+    Ok(SpeedRecord {
+        case: case.to_string(),
+        device: gpu.describe(),
+        fluid,
+        wheel,
+        walls,
+        steps,
+        seconds,
+        fluid_steps_per_second: fluid_steps / seconds,
+        particle_steps_per_second: (fluid_steps + ((wheel + walls) as u64 * steps) as f64)
+            / seconds,
+        passes: passes
+            .into_iter()
+            .filter(|(pass, _)| sim.has(*pass))
+            .collect(),
+        timing,
+    })
 }
 
 fn table_row(r: &SpeedRecord) -> String {
