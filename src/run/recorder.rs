@@ -36,10 +36,47 @@ pub struct Work {
     pub particle_steps: f64,
 }
 
+/// The tank's wall sites as particles to draw, where the walls are fields (`show_walls`).
+struct DrawnWalls {
+    position: wgpu::Buffer,
+    velocity: wgpu::Buffer,
+    count: u32,
+}
+
+impl DrawnWalls {
+    fn new(device: &wgpu::Device, initial: &InitialState) -> DrawnWalls {
+        use wgpu::util::DeviceExt;
+        let l0 = initial.spacing as f32;
+        let wall = Kind::Wall as u32 as f32;
+        let sites = initial.tank.sites();
+        let position: Vec<[f32; 4]> = sites
+            .iter()
+            .map(|s| {
+                let c = crate::walls::TankLattice::centre(*s).as_vec3() * l0;
+                [c.x, c.y, c.z, wall]
+            })
+            .collect();
+        let buffer = |label, contents: &[u8]| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents,
+                usage: wgpu::BufferUsages::VERTEX,
+            })
+        };
+        DrawnWalls {
+            position: buffer("drawn walls", bytemuck::cast_slice(&position)),
+            velocity: buffer("drawn walls at rest", &vec![0; 16 * position.len()]),
+            count: position.len() as u32,
+        }
+    }
+}
+
 pub struct Recorder<'a> {
     settings: Settings<'a>,
     view: View,
     renderer: FrameRenderer,
+    /// Where the walls are fields and are to be shown: their sites.
+    drawn_walls: Option<DrawnWalls>,
     workers: usize,
     pngs: PngWriter,
     wheel_log: Option<CsvLog<WheelRow>>,
@@ -134,7 +171,9 @@ impl<'a> Recorder<'a> {
         let frames = scenario.time.frames;
         let bar = progress(frames, settings.quiet);
         bar.set_position(first_frame as u64);
+        let fields = initial.wall_field.is_some();
         Ok(Recorder {
+            drawn_walls: (view.show_walls && fields).then(|| DrawnWalls::new(&gpu.device, initial)),
             renderer: FrameRenderer::new(&gpu.device, &view),
             view,
             workers,
@@ -264,12 +303,20 @@ impl FrameSink for Recorder<'_> {
             count: b.dynamic_count,
             drawn: Some(&b.active_draw),
         };
-        let walls = self.view.show_walls.then_some(ParticleBuffers {
-            position: &b.wall_position,
-            velocity: &b.wall_velocity,
-            count: b.wall_count,
-            drawn: None,
-        });
+        let walls = match &self.drawn_walls {
+            Some(w) => Some(ParticleBuffers {
+                position: &w.position,
+                velocity: &w.velocity,
+                count: w.count,
+                drawn: None,
+            }),
+            None => self.view.show_walls.then_some(ParticleBuffers {
+                position: &b.wall_position,
+                velocity: &b.wall_velocity,
+                count: b.wall_count,
+                drawn: None,
+            }),
+        };
         self.renderer.encode(encoder, dynamic, walls);
     }
 
