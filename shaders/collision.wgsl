@@ -70,11 +70,16 @@ fn collide(@builtin(global_invocation_id) gid: vec3<u32>) {
     let mi = mass_of(kind);
     var du = vec3<f32>(0.0);
     let box = search_box(p.xyz, scene.collision_distance);
+    let reach2 = scene.collision_distance * scene.collision_distance;
     for (var z = box.lo.z; z <= box.hi.z; z++) {
         for (var y = box.lo.y; y <= box.hi.y; y++) {
             let moving = row_span(box, y, z, 0u);
             for (var j = moving.x; j < moving.y; j++) {
                 let q = position[j];
+                let x = q.xyz - p.xyz;
+                if dot(x, x) >= reach2 {
+                    continue; // most candidates: no velocity read for them
+                }
                 let other = kind_of(q);
                 // Fluid meets everything; a wheel particle meets fluid only.
                 let meets = other == FLUID || (kind == FLUID && other == WHEEL);

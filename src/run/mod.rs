@@ -64,11 +64,16 @@ pub struct Summary {
 
 impl std::fmt::Display for Summary {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "particles: {} fluid", self.fluid)?;
+        write!(f, "particles at the start: {} fluid", self.fluid)?;
         if self.pool > 0 {
             write!(f, " (and {} held for the inflow)", self.pool)?;
         }
         writeln!(f, ", {} wall, {} wheel", self.walls, self.wheel)?;
+        let mean_fluid = self.fluid_steps_per_second * self.wall_seconds / self.steps.max(1) as f64;
+        writeln!(
+            f,
+            "fluid particles per step over the run: {mean_fluid:.0} on average"
+        )?;
         writeln!(
             f,
             "{} frames, {} steps, {:.3} s simulated in {:.1} s ({:.3} simulated s per s)",
