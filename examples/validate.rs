@@ -1,9 +1,12 @@
 //! Prints every measurement of the validation cases at the shipped resolutions, for
-//! docs/ACCURACY.md: `cargo run --release --example validate -- [dam-break] [hydrostatic]
-//! [wheel] [precision] [--set KEY=VALUE]...` (all four cases without names; the overrides
-//! apply to every case, e.g. `--set tank.boundary=particles`).
+//! docs/ACCURACY.md and docs/WHEEL.md: `cargo run --release --example validate --
+//! [dam-break] [hydrostatic] [wheel] [precision] [torque] [--set KEY=VALUE]...` (every case
+//! without names; the overrides apply to every case but `torque`, e.g.
+//! `--set tank.boundary=particles`; `torque` runs both boundaries itself).
 
 use mps_wheel::gpu::Gpu;
+use mps_wheel::scenario::{Boundary, Coupling};
+use mps_wheel::studies::validation::static_torque::{static_torque, Blade};
 use mps_wheel::studies::validation::{dam_break, hydrostatic, precision, wheel};
 
 fn main() -> anyhow::Result<()> {
@@ -24,7 +27,7 @@ fn main() -> anyhow::Result<()> {
         }
     }
     if cases.is_empty() {
-        cases = ["dam-break", "hydrostatic", "wheel", "precision"]
+        cases = ["dam-break", "hydrostatic", "wheel", "precision", "torque"]
             .map(String::from)
             .to_vec();
     }
@@ -109,6 +112,7 @@ fn main() -> anyhow::Result<()> {
                 );
                 println!("  observed order {:?}", c.observed_order);
             }
+            "torque" => print_static_torques(&gpu)?,
             "precision" => {
                 for d in precision::run(&gpu, 30, &overrides)? {
                     println!(
@@ -121,6 +125,33 @@ fn main() -> anyhow::Result<()> {
             }
             other => {
                 anyhow::bail!("unknown case {other}: dam-break, hydrostatic, wheel or precision")
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The static torque over rho g V x arm (the pressure coupling) at three spacings, thick
+/// and thin blades, walls as fields and as particles: docs/WHEEL.md's table.
+fn print_static_torques(gpu: &Gpu) -> anyhow::Result<()> {
+    println!("| spacing l0 | blade | walls | expected (N m) | measured (N m) | ratio |");
+    println!("|---|---|---|---|---|---|");
+    for thickness in [3, 1] {
+        for spacing in [0.01, 0.008, 0.005] {
+            for boundary in [Boundary::Fields, Boundary::Particles] {
+                let blade = Blade {
+                    spacing,
+                    thickness,
+                    coupling: Coupling::ImpulsePressure,
+                    boundary,
+                };
+                let t = static_torque(gpu, blade)?;
+                println!(
+                    "| {spacing:.3} m | {thickness} thick | {boundary:?} | {:.4} | {:.4} | {:.3} |",
+                    t.expected,
+                    t.measured,
+                    t.ratio()
+                );
             }
         }
     }

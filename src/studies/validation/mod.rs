@@ -6,6 +6,7 @@ pub mod damping;
 pub mod hydrostatic;
 pub mod precision;
 mod run;
+pub mod static_torque;
 pub mod wheel;
 
 pub use run::{Cost, Run};
