@@ -4,6 +4,7 @@
 //! Every whole file is written through [`write_atomic`], so a file on disk is complete or
 //! absent; the CSV logs grow by one complete row per frame.
 
+pub mod chart;
 pub mod csv;
 mod file;
 pub mod folder;

@@ -1,8 +1,8 @@
 //! The seed's impulse model against the pressure coupling on the four wheel patterns:
 //! omega(t) of each under both, side by side (docs/WHEEL.md).
 
-use super::chart::{save_chart, Area};
 use crate::gpu::Gpu;
+use crate::output::chart::{save_chart, Area};
 use crate::output::csv::{number, text, write_table};
 use crate::studies::stability::run::run;
 use crate::studies::stability::{scene, WHEEL_PATTERNS};

@@ -2,7 +2,6 @@
 //! count (`scaling`), and run time against error over settings of the method (`accuracy`).
 
 pub mod accuracy;
-mod chart;
 pub mod coupling;
 pub mod grid;
 pub mod power;

@@ -2,7 +2,7 @@
 //! constant load torques; per load the steady omega, shaft power and the inflow's hydraulic
 //! power, averaged after the wheel has settled. Efficiency against the tip-speed ratio.
 
-use super::chart::{save_chart, Area};
+use crate::output::chart::{save_chart, Area};
 use crate::gpu::Gpu;
 use crate::output::csv::{number, text, CsvTable};
 use crate::physics::hydraulic_power;

@@ -2,9 +2,9 @@
 //! about 10 thousand to 300 thousand fluid particles (finer spacings), as `scaling.csv`, a
 //! chart `scaling.png` and a Markdown table (docs/PERFORMANCE.md).
 
-use super::chart::{save_chart, Area};
 use super::speed::{measure, SpeedOptions, SpeedRecord};
 use crate::gpu::Gpu;
+use crate::output::chart::{save_chart, Area};
 use crate::output::csv::{number, write_table};
 use crate::studies::table::{Column, Table};
 use anyhow::Context;

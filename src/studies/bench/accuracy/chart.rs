@@ -3,7 +3,7 @@
 //! ringed points.
 
 use super::record::Record;
-use crate::studies::bench::chart::{save_chart, Area};
+use crate::output::chart::{save_chart, Area};
 use crate::studies::bench::grid::{Case, VARIANTS};
 use plotters::prelude::*;
 use std::path::Path;

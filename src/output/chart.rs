@@ -1,5 +1,5 @@
 //! Charts with text: a white canvas and the bundled DejaVu Sans Mono (`font/`) as plotters'
-//! "sans-serif", no system fonts; the accuracy, coupling and power charts draw on it.
+//! "sans-serif", no system fonts; the sweep chart and the studies' charts draw on it.
 
 use anyhow::anyhow;
 use plotters::prelude::*;
@@ -9,11 +9,11 @@ use std::path::Path;
 const FONT: &[u8] = include_bytes!("font/DejaVuSansMono.ttf");
 
 /// A chart's canvas.
-pub(super) type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
+pub type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
 
 /// Let `panels` draw on a white canvas of `size` pixels, with the bundled font as plotters'
 /// "sans-serif", and save it as a PNG at `path`.
-pub(super) fn save_chart(
+pub fn save_chart(
     path: &Path,
     size: (u32, u32),
     panels: impl FnOnce(&Area) -> Result<(), Box<dyn std::error::Error>>,
