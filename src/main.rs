@@ -24,7 +24,8 @@ use std::process::ExitCode;
 #[derive(Parser, Debug)]
 #[command(version, args_conflicts_with_subcommands = true)]
 struct Cli {
-    /// A scenario name (scenarios/NAME.toml) or a path to a scenario file.
+    /// A shipped scenario's name (`render scenarios` lists them) or a path to a scenario
+    /// file; a path wins over a name.
     #[arg(long, default_value = "cross")]
     scenario: String,
     /// Frames to render (default: the scenario's time.frames).
@@ -40,6 +41,9 @@ struct Cli {
     /// Write the frames but do not assemble video.mp4.
     #[arg(long)]
     no_video: bool,
+    /// Draw no frames (no PNGs, no video): only the logs, scenario.toml and checkpoints.
+    #[arg(long)]
+    no_frames: bool,
     /// Replace the frames of an earlier run in the output folder.
     #[arg(long)]
     force: bool,
@@ -60,6 +64,8 @@ enum Command {
     /// Benchmarks; each writes a CSV (and charts) and prints a Markdown table.
     #[command(subcommand)]
     Bench(Bench),
+    /// The shipped scenarios (compiled into the binary), one line each.
+    Scenarios,
 }
 
 #[derive(Subcommand, Debug)]
@@ -329,6 +335,20 @@ fn power_command(options: PowerOptions, from: Option<&Path>) -> anyhow::Result<S
     })
 }
 
+/// `render scenarios`: each shipped scenario's name and the first sentence of its comment.
+fn scenarios_command() -> String {
+    let width = mps_wheel::scenario::SHIPPED
+        .iter()
+        .map(|s| s.name.len())
+        .max()
+        .unwrap_or(0);
+    mps_wheel::scenario::SHIPPED
+        .iter()
+        .map(|s| format!("{:width$}  {}", s.name, s.summary()))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
 /// Run a `bench` subcommand; its report for the terminal.
 fn bench_command(bench: Bench) -> anyhow::Result<String> {
     match bench {
@@ -413,6 +433,7 @@ fn main() -> ExitCode {
         out: cli.out,
         overrides: cli.overrides,
         no_video: cli.no_video,
+        no_frames: cli.no_frames,
         force: cli.force,
         export_every: cli.export_every,
         resume: cli.resume,
@@ -422,6 +443,7 @@ fn main() -> ExitCode {
     let outcome = match cli.command {
         None => run(&options).map(|summary| summary.to_string()),
         Some(Command::Bench(bench)) => bench_command(bench),
+        Some(Command::Scenarios) => Ok(scenarios_command()),
     };
     match outcome {
         Ok(text) => {

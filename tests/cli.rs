@@ -68,7 +68,12 @@ fn bad_input_fails_with_a_located_message() {
     );
     assert_clean_failure(
         &render(&["--scenario", "nowhere"], &dir),
-        &["scenarios/nowhere.toml", "cannot read"],
+        &[
+            "--scenario nowhere",
+            "no such scenario",
+            "cross-drop",
+            "hydrostatic",
+        ],
     );
     assert_clean_failure(
         &render(&["--scenario", TINY, "--frames", "0"], &dir),
@@ -173,4 +178,53 @@ fn a_run_writes_every_output_and_refuses_to_overwrite() {
         &["--force"],
     );
     assert!(root.join("frames/frame_00002.png").is_file());
+}
+
+#[test]
+fn the_shipped_scenarios_travel_with_the_binary_and_a_path_wins_over_a_name() {
+    // Outside the repository: no scenarios/ folder to read.
+    let dir = scratch("shipped");
+    let listed = render(&["scenarios"], &dir);
+    let text = String::from_utf8_lossy(&listed.stdout);
+    let names: Vec<&str> = text
+        .lines()
+        .filter_map(|l| l.split_whitespace().next())
+        .collect();
+    assert_eq!(
+        names,
+        mps_wheel::scenario::shipped_names(),
+        "one line per shipped scenario: {text}"
+    );
+    let out = dir.join("hydrostatic");
+    let args = [
+        "--scenario",
+        "hydrostatic",
+        "--frames",
+        "1",
+        "--no-frames",
+        "--out",
+    ];
+    let run = render(&[&args[..], &[out.to_str().unwrap()]].concat(), &dir);
+    assert!(run.status.success(), "{}", stderr(&run));
+    let saved = std::fs::read_to_string(out.join("scenario.toml")).unwrap();
+    assert!(saved.contains("spacing = 0.02"), "{saved}");
+    assert_eq!(std::fs::read_dir(out.join("frames")).unwrap().count(), 0);
+    // A file called `cross` here is read, not the shipped cross.
+    std::fs::copy(TINY, dir.join("cross")).unwrap();
+    let mine = dir.join("mine");
+    let args = [
+        "--scenario",
+        "cross",
+        "--frames",
+        "1",
+        "--no-frames",
+        "--out",
+    ];
+    let run = render(&[&args[..], &[mine.to_str().unwrap()]].concat(), &dir);
+    assert!(run.status.success(), "{}", stderr(&run));
+    let saved = std::fs::read_to_string(mine.join("scenario.toml")).unwrap();
+    assert!(
+        saved.contains("omega = -3.0"),
+        "not the tiny wheel: {saved}"
+    );
 }

@@ -263,6 +263,13 @@ fn overrides_reach_an_entry_of_an_array_of_tables_by_index() {
     )
     .unwrap_err();
     assert!(e.to_string().contains("`water` is a list"), "{e}");
+    // An element of an array of values by its index.
+    let (s, _) = load(path.to_str().unwrap(), &set("water.0.max.1", "0.05")).unwrap();
+    assert_eq!(s.water[0].max[1], 0.05);
+    let e = load(path.to_str().unwrap(), &set("water.0.max.3", "0.05")).unwrap_err();
+    assert!(e.to_string().contains("`water.0.max` is a list"), "{e}");
+    let e = load(path.to_str().unwrap(), &set("water.0", "1")).unwrap_err();
+    assert!(e.to_string().contains("`water` is a list"), "{e}");
     let e = load(path.to_str().unwrap(), &set("particles.spacing.x", "0.1")).unwrap_err();
     assert!(
         e.to_string().contains("`particles.spacing` is a value"),

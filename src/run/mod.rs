@@ -27,6 +27,8 @@ pub struct RunOptions {
     pub out: Option<PathBuf>,
     pub overrides: Vec<(String, String)>,
     pub no_video: bool,
+    /// Draw no frames (no PNGs, so no video): the logs and checkpoints only.
+    pub no_frames: bool,
     pub force: bool,
     pub export_every: Option<u32>,
     /// Continue the interrupted run in the output folder from its last checkpoint.
@@ -123,6 +125,11 @@ fn interrupted() -> &'static AtomicBool {
         let _ = ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst));
         flag
     })
+}
+
+/// Whether Ctrl-C asked the runs of this process to stop (a sweep then starts no more).
+pub fn stop_requested() -> bool {
+    interrupted().load(Ordering::SeqCst)
 }
 
 /// The scenario, its output folder and where the frame loop starts.
@@ -336,6 +343,7 @@ pub fn run(options: &RunOptions) -> anyhow::Result<Summary> {
         folder: &folder,
         export_every: options.export_every,
         checkpoint_every: options.checkpoint_every.unwrap_or(CHECKPOINT_EVERY).max(1),
+        draw: !options.no_frames,
         quiet: options.quiet,
         stop: interrupted(),
     };
@@ -344,7 +352,8 @@ pub fn run(options: &RunOptions) -> anyhow::Result<Summary> {
     let (steps_at_start, time_at_start) = (scene.stepper.sim.steps, scene.stepper.sim.time);
     let work = make_frames(&mut scene, recorder, &folder, frames)?;
     let wall_seconds = started.elapsed().as_secs_f64();
-    let (video, video_note) = assemble_video(&folder, &scenario, options.no_video)?;
+    let (video, video_note) =
+        assemble_video(&folder, &scenario, options.no_video || options.no_frames)?;
     let initial = &scene.initial;
     let sim = &scene.stepper.sim;
     Ok(Summary {

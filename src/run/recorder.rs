@@ -24,6 +24,8 @@ pub struct Settings<'a> {
     pub folder: &'a OutputFolder,
     pub export_every: Option<u32>,
     pub checkpoint_every: u32,
+    /// Draw and write the frames (PNG); without, only the logs and checkpoints.
+    pub draw: bool,
     pub quiet: bool,
     /// Set by Ctrl-C: stop after the current frame, checkpointed.
     pub stop: &'static AtomicBool,
@@ -296,6 +298,9 @@ impl<'a> Recorder<'a> {
 
 impl FrameSink for Recorder<'_> {
     fn record(&mut self, sim: &Simulation, encoder: &mut wgpu::CommandEncoder) {
+        if !self.settings.draw {
+            return;
+        }
         let b = &sim.buffers;
         let dynamic = ParticleBuffers {
             position: &b.position,
@@ -332,10 +337,12 @@ impl FrameSink for Recorder<'_> {
         }
         let time = frame.index as f64 * self.interval;
         let folder = self.settings.folder;
-        self.pngs.submit(
-            folder.frame_path(frame.index),
-            self.renderer.read_image(&gpu.device),
-        );
+        if self.settings.draw {
+            self.pngs.submit(
+                folder.frame_path(frame.index),
+                self.renderer.read_image(&gpu.device),
+            );
+        }
         let row = self
             .wheel_log
             .is_some()

@@ -1,6 +1,7 @@
 //! Reading a scenario: the TOML file, `--set` overrides, and checks whose errors name the
 //! file, the line and the fix.
 
+use super::shipped::{shipped, Shipped, SHIPPED};
 use super::{
     Drain, Inflow, Particles, Physics, Render, Scenario, Tank, Time, Video, WaterBlock, WheelSpec,
 };
@@ -45,13 +46,47 @@ impl fmt::Display for ScenarioError {
 
 impl std::error::Error for ScenarioError {}
 
-/// Resolve `--scenario NAME_OR_PATH`: a path if it names a file, else `scenarios/NAME.toml`.
-pub fn resolve_path(name_or_path: &str) -> PathBuf {
-    let direct = PathBuf::from(name_or_path);
-    if direct.extension().is_some() || direct.components().count() > 1 {
-        return direct;
+/// Where `--scenario NAME_OR_PATH` points: a file, or a scenario compiled into the binary.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Location {
+    File(PathBuf),
+    Shipped(&'static Shipped),
+}
+
+impl Location {
+    /// The path messages name: the file, or `scenarios/NAME.toml` the shipped one came from.
+    pub fn path(&self) -> PathBuf {
+        match self {
+            Location::File(path) => path.clone(),
+            Location::Shipped(s) => Path::new("scenarios").join(format!("{}.toml", s.name)),
+        }
     }
-    Path::new("scenarios").join(format!("{name_or_path}.toml"))
+}
+
+/// Resolve `--scenario NAME_OR_PATH`: a path if it names a file or looks like one (an
+/// extension or a folder), else a shipped scenario's name; a path wins over a name.
+pub fn resolve(name_or_path: &str) -> Result<Location, ScenarioError> {
+    let direct = PathBuf::from(name_or_path);
+    if direct.is_file() || direct.extension().is_some() || direct.components().count() > 1 {
+        return Ok(Location::File(direct));
+    }
+    shipped(name_or_path)
+        .map(Location::Shipped)
+        .ok_or_else(|| ScenarioError {
+            file: format!("--scenario {name_or_path}"),
+            line: None,
+            key: None,
+            message: "no such scenario".into(),
+            fix: format!(
+                "name a .toml file, or a shipped scenario: {} (`render scenarios` lists them)",
+                shipped_names().join(", ")
+            ),
+        })
+}
+
+/// The path `--scenario NAME_OR_PATH` reads from or names (for output folder names).
+pub fn resolve_path(name_or_path: &str) -> PathBuf {
+    resolve(name_or_path).map_or_else(|_| PathBuf::from(name_or_path), |l| l.path())
 }
 
 /// Read, override and check a scenario.
@@ -59,28 +94,13 @@ pub fn load(
     name_or_path: &str,
     overrides: &[(String, String)],
 ) -> Result<(Scenario, Source), ScenarioError> {
-    let path = resolve_path(name_or_path);
-    let file = path.display().to_string();
-    let plain = |message: String, fix: &str| ScenarioError {
-        file: file.clone(),
-        line: None,
-        key: None,
-        message,
-        fix: fix.to_string(),
+    let (path, text) = match resolve(name_or_path)? {
+        Location::Shipped(s) => (Location::Shipped(s).path(), s.text.to_string()),
+        Location::File(path) => {
+            let text = read_file(&path)?;
+            (path, text)
+        }
     };
-    if path.is_dir() {
-        return Err(plain(
-            "is a directory, not a scenario file".into(),
-            "name a .toml file, or a name from scenarios/",
-        ));
-    }
-    let text = std::fs::read_to_string(&path).map_err(|e| {
-        let fix = format!(
-            "check the path; shipped scenarios are {}",
-            shipped_names().join(", ")
-        );
-        plain(format!("cannot read the scenario file: {e}"), &fix)
-    })?;
     let source = Source {
         path,
         text,
@@ -90,19 +110,33 @@ pub fn load(
     Ok((scenario, source))
 }
 
-/// The scenario names under `scenarios/`.
+/// The text of a scenario file.
+fn read_file(path: &Path) -> Result<String, ScenarioError> {
+    let plain = |message: String, fix: String| ScenarioError {
+        file: path.display().to_string(),
+        line: None,
+        key: None,
+        message,
+        fix,
+    };
+    if path.is_dir() {
+        return Err(plain(
+            "is a directory, not a scenario file".into(),
+            "name a .toml file, or a shipped scenario (`render scenarios`)".into(),
+        ));
+    }
+    std::fs::read_to_string(path).map_err(|e| {
+        let fix = format!(
+            "check the path; shipped scenarios are {}",
+            shipped_names().join(", ")
+        );
+        plain(format!("cannot read the scenario file: {e}"), fix)
+    })
+}
+
+/// The names of the shipped scenarios (compiled in), sorted.
 pub fn shipped_names() -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir("scenarios")
-        .into_iter()
-        .flatten()
-        .flatten()
-        .filter_map(|e| {
-            let p = e.path();
-            (p.extension()? == "toml").then(|| p.file_stem()?.to_str().map(str::to_string))?
-        })
-        .collect();
-    names.sort();
-    names
+    SHIPPED.iter().map(|s| s.name.to_string()).collect()
 }
 
 /// Parse, apply overrides and validate the text of a source.
@@ -204,8 +238,8 @@ fn line_of_offset(text: &str, offset: usize) -> usize {
     text[..offset.min(text.len())].matches('\n').count() + 1
 }
 
-/// Set a dotted key (`wheel.radius`, `water.0.min`) to a TOML value; a value that does not
-/// parse as TOML is taken as a string.
+/// Set a dotted key (`wheel.radius`, `water.0.min`, `inflow.velocity.1`) to a TOML value; a
+/// value that does not parse as TOML is taken as a string.
 fn apply_override(table: &mut toml::Table, key: &str, value: &str) -> Result<(), String> {
     let parsed: toml::Value = toml::from_str::<toml::Table>(&format!("v = {value}"))
         .ok()
@@ -228,16 +262,22 @@ fn apply_override(table: &mut toml::Table, key: &str, value: &str) -> Result<(),
             // An entry of an array of tables by its index: `water.0.min`.
             toml::Value::Array(items) => {
                 let count = items.len();
-                let index = path.get(depth + 1).and_then(|i| i.parse::<usize>().ok());
+                let is_last = depth + 1 == path.len();
+                let index = path.get(depth + 1).unwrap_or(last).parse::<usize>().ok();
                 match index.and_then(|i| items.get_mut(i)) {
-                    Some(toml::Value::Table(t)) => {
+                    // An element of an array of values: `inflow.velocity.1`.
+                    Some(item) if is_last && !item.is_table() => {
+                        *item = parsed;
+                        return Ok(());
+                    }
+                    Some(toml::Value::Table(t)) if !is_last => {
                         depth += 1;
                         t
                     }
                     _ => {
                         return Err(format!(
                             "`{here}` is a list: name one of its {} entries by index, \
-                             e.g. `{here}.0.KEY`",
+                             e.g. `{here}.0.KEY` (a table) or `{here}.0` (a value)",
                             count
                         ))
                     }

@@ -5,10 +5,14 @@
 
 mod generate;
 mod load;
+mod shipped;
 
 pub use crate::wheel::Coupling;
 pub use generate::{estimate_counts, InflowBody, InitialState};
-pub use load::{load, locate_key, resolve_path, shipped_names, ScenarioError, Source};
+pub use load::{
+    load, locate_key, parse, resolve, resolve_path, shipped_names, Location, ScenarioError, Source,
+};
+pub use shipped::{shipped, Shipped, SHIPPED};
 
 use serde::{Deserialize, Serialize};
 
