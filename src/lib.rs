@@ -11,5 +11,6 @@ pub mod run;
 pub mod scenario;
 pub mod sim;
 pub mod studies;
+pub mod sweep;
 pub mod walls;
 pub mod wheel;

@@ -16,6 +16,7 @@ use mps_wheel::studies::bench::{accuracy, AccuracyOptions};
 use mps_wheel::studies::stability::limits::{find_limit, Courant, LimitCase, RunCache};
 use mps_wheel::studies::stability::long_run::{from_output, long_run};
 use mps_wheel::studies::stability::{stability, StabilityOptions};
+use mps_wheel::sweep::{merge, parse_shard, parse_vary, sweep, Grid, Shard, SweepOptions, Vary};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -64,8 +65,50 @@ enum Command {
     /// Benchmarks; each writes a CSV (and charts) and prints a Markdown table.
     #[command(subcommand)]
     Bench(Bench),
+    /// A grid of ordinary runs, one resumable folder each (OUT/run_NNNN/), indexed in
+    /// OUT/sweep.csv with each run's means after --settle and a chart (docs/SWEEPS.md).
+    Sweep(SweepArgs),
     /// The shipped scenarios (compiled into the binary), one line each.
     Scenarios,
+}
+
+#[derive(clap::Args, Debug)]
+struct SweepArgs {
+    /// A shipped scenario's name or a path to a scenario file.
+    #[arg(long, default_value = "cross")]
+    scenario: String,
+    /// An axis of the grid: a dotted scenario key and its values, e.g.
+    /// --vary wheel.load_torque=0,0.25,0.5. Repeatable; the runs are every combination,
+    /// the last axis changing fastest.
+    #[arg(long = "vary", value_name = "KEY=V1,V2,...", value_parser = parse_vary)]
+    varies: Vec<Vary>,
+    /// Override a scenario value in every run, as for a render. Repeatable.
+    #[arg(long = "set", value_name = "KEY=VALUE", value_parser = parse_override)]
+    overrides: Vec<(String, String)>,
+    /// Frames per run (default: the scenario's time.frames).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(2..))]
+    frames: Option<u32>,
+    /// Frames left out of each run's means at its start (default: half the frames).
+    #[arg(long)]
+    settle: Option<u32>,
+    #[arg(long, default_value = "out/sweep")]
+    out: PathBuf,
+    /// Run only the runs whose index is K mod N (a job array's task K of N); sweep.csv is
+    /// then left to --merge.
+    #[arg(long, value_name = "K/N", value_parser = parse_shard)]
+    shard: Option<Shard>,
+    /// Do not run: index the finished runs of the sweep in DIR in DIR/sweep.csv.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["shard", "varies"])]
+    merge: Option<PathBuf>,
+    /// Draw each run's frames (PNG); by default a run writes its logs and checkpoints only.
+    #[arg(long)]
+    draw_frames: bool,
+    /// Run again the runs that failed (else they count as finished, as complete ones do).
+    #[arg(long)]
+    retry_failed: bool,
+    /// Frames between each run's checkpoints.
+    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u32).range(1..))]
+    checkpoint_every: Option<u32>,
 }
 
 #[derive(Subcommand, Debug)]
@@ -335,6 +378,55 @@ fn power_command(options: PowerOptions, from: Option<&Path>) -> anyhow::Result<S
     })
 }
 
+/// `render sweep`: the shard's runs, and the merged table of an unsharded sweep; or, with
+/// `--merge`, only the table.
+fn sweep_command(args: SweepArgs) -> anyhow::Result<String> {
+    if let Some(dir) = &args.merge {
+        return merge(dir, args.settle).map(|merged| merged.to_string());
+    }
+    let frames = match args.frames {
+        Some(frames) => frames,
+        None => {
+            mps_wheel::scenario::load(&args.scenario, &args.overrides)?
+                .0
+                .time
+                .frames
+        }
+    };
+    let shard = args.shard.unwrap_or(Shard::WHOLE);
+    let options = SweepOptions {
+        scenario: args.scenario,
+        sets: args.overrides,
+        grid: Grid::new(args.varies)?,
+        frames,
+        settle: args.settle.unwrap_or(frames / 2),
+        out: args.out,
+        shard,
+        draw_frames: args.draw_frames,
+        retry_failed: args.retry_failed,
+        checkpoint_every: args.checkpoint_every,
+        quiet: false,
+    };
+    let swept = sweep(&options)?;
+    let failed = swept
+        .runs
+        .iter()
+        .filter(|(_, d)| d.outcome().failure.is_some())
+        .count();
+    Ok(match swept.merged {
+        Some(merged) => merged.to_string(),
+        None => format!(
+            "shard {}/{}: {} runs in {} ({failed} failed); index the finished runs with \
+             `render sweep --merge {}`",
+            shard.index,
+            shard.count,
+            swept.runs.len(),
+            options.out.display(),
+            options.out.display()
+        ),
+    })
+}
+
 /// `render scenarios`: each shipped scenario's name and the first sentence of its comment.
 fn scenarios_command() -> String {
     let width = mps_wheel::scenario::SHIPPED
@@ -443,6 +535,7 @@ fn main() -> ExitCode {
     let outcome = match cli.command {
         None => run(&options).map(|summary| summary.to_string()),
         Some(Command::Bench(bench)) => bench_command(bench),
+        Some(Command::Sweep(args)) => sweep_command(args),
         Some(Command::Scenarios) => Ok(scenarios_command()),
     };
     match outcome {

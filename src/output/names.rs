@@ -32,3 +32,16 @@ pub fn frame_file(index: u32) -> String {
 pub fn particles_file(frame: u32) -> String {
     format!("{PARTICLES_DIR}/particles_{frame:05}.vtu")
 }
+
+/// A sweep's run, inside the run's folder: what the run is (written before it starts) and
+/// how it ended (written when it ends: its presence means the run is finished).
+pub const SWEEP_RUN_FILE: &str = "run.toml";
+pub const SWEEP_OUTCOME_FILE: &str = "outcome.toml";
+/// A sweep's index of its runs, and its chart, in the sweep's folder.
+pub const SWEEP_TABLE: &str = "sweep.csv";
+pub const SWEEP_CHART: &str = "sweep.png";
+
+/// `run_0007`: a sweep's run folder; more digits past 9999.
+pub fn sweep_run_dir(index: u32) -> String {
+    format!("run_{index:04}")
+}

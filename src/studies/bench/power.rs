@@ -1,18 +1,16 @@
 //! The power curve of a fed wheel (docs/WHEEL.md): the same scenario under a range of
-//! constant load torques; per load the steady omega, shaft power and the inflow's hydraulic
-//! power, averaged after the wheel has settled. Efficiency against the tip-speed ratio.
+//! constant load torques, run as a sweep (`render sweep --vary wheel.load_torque=...`); per
+//! load the steady omega, shaft power and the inflow's hydraulic power, averaged after the
+//! wheel has settled. Efficiency against the tip-speed ratio.
 
 use crate::output::chart::{save_chart, Area};
-use crate::gpu::Gpu;
 use crate::output::csv::{number, text, CsvTable};
-use crate::physics::hydraulic_power;
 use crate::scenario::{self, InitialState};
-use crate::studies::stability::run::run;
 use crate::studies::table::{Column, Table};
-use anyhow::{anyhow, bail, Context};
+use crate::sweep::{sweep, Grid, Shard, SweepOptions, Vary};
+use anyhow::{bail, Context};
 use glam::DVec3;
 use plotters::prelude::*;
-use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 
 #[derive(Debug, Clone, PartialEq)]
@@ -53,61 +51,56 @@ const CSV: [Column<PowerPoint>; 7] = [
     ("health", |p| text(p.health)),
 ];
 
-/// Run the sweep; writes `power.csv` and `power.png` under `out`.
+/// Run the loads as a sweep (`crate::sweep`: one resumable run per load in
+/// `out/run_NNNN/`, indexed in `out/sweep.csv`); writes `power.csv` and `power.png` under
+/// `out`.
 pub fn power(options: &PowerOptions) -> anyhow::Result<Vec<PowerPoint>> {
-    if options.settle >= options.frames {
-        bail!(
-            "--settle {} leaves no frame of the {} to average",
-            options.settle,
-            options.frames
-        );
+    let mut sets = options.overrides.clone();
+    sets.push(("wheel.load_coefficient".into(), "0".into()));
+    let (scenario, _) = scenario::load(&options.scenario, &sets)?;
+    let initial = InitialState::build(&scenario);
+    if initial.inflow_head().is_none() {
+        bail!("{} has no wheel or no inflow to sweep", options.scenario);
     }
-    std::fs::create_dir_all(&options.out)
-        .with_context(|| format!("cannot create {}", options.out.display()))?;
-    let gpu = Gpu::new()?;
-    let mut points = Vec::new();
-    for &load in &options.loads {
-        let mut overrides = options.overrides.clone();
-        overrides.push(("wheel.load_torque".into(), load.to_string()));
-        overrides.push(("wheel.load_coefficient".into(), "0".into()));
-        let (scenario, _) = scenario::load(&options.scenario, &overrides)?;
-        let initial = InitialState::build(&scenario);
-        let (head, speed) = initial
-            .inflow_head()
-            .ok_or_else(|| anyhow!("{} has no wheel or no inflow to sweep", options.scenario))?;
-        let g = DVec3::from(scenario.physics.gravity).length();
-        let interval = scenario.time.frame_interval;
-        let mass = scenario.physics.density * initial.spacing.powi(3);
-        let (mut omega, mut shaft, mut inflow, mut counted) = (0.0, 0.0, 0.0, 0u32);
-        let mut emitted = 0u32;
-        let outcome = run(&gpu, &scenario, &initial, options.frames, |f| {
-            let w = f.stats.wheel_omega as f64;
-            let new = f.stats.emitted - emitted;
-            emitted = f.stats.emitted;
-            if f.index >= options.settle {
-                omega += w;
-                shaft += -(f.stats.wheel_load_impulse as f64 / interval) * w;
-                inflow += hydraulic_power(new as f64 * mass / interval, head, speed, g);
-                counted += 1;
+    let g = DVec3::from(scenario.physics.gravity).length();
+    let loads = Vary {
+        key: "wheel.load_torque".into(),
+        values: options.loads.iter().map(f64::to_string).collect(),
+    };
+    let swept = sweep(&SweepOptions {
+        scenario: options.scenario.clone(),
+        sets,
+        grid: Grid::new(vec![loads])?,
+        frames: options.frames,
+        settle: options.settle,
+        out: options.out.clone(),
+        shard: Shard::WHOLE,
+        draw_frames: false,
+        retry_failed: false,
+        checkpoint_every: None,
+        quiet: false,
+    })?;
+    let merged = swept.merged.expect("an unsharded sweep merges its runs");
+    let points: Vec<PowerPoint> = merged
+        .rows
+        .iter()
+        .map(|row| {
+            let means = row.summary.means;
+            let omega = means.map_or(0.0, |m| m.omega);
+            PowerPoint {
+                load_torque: options.loads[row.spec.index as usize],
+                omega,
+                shaft_power: means.map_or(0.0, |m| m.shaft_power),
+                inflow_power: means.map_or(0.0, |m| m.inflow_power),
+                tip_speed_ratio: tip_speed_ratio(&initial, g, omega),
+                efficiency: means.map_or(0.0, |m| m.efficiency),
+                health: match row.outcome.failure {
+                    None => "-",
+                    Some(_) => "failed",
+                },
             }
-            ControlFlow::Continue(())
-        })?;
-        let n = counted.max(1) as f64;
-        let point = PowerPoint {
-            load_torque: load,
-            omega: omega / n,
-            shaft_power: shaft / n,
-            inflow_power: inflow / n,
-            tip_speed_ratio: tip_speed_ratio(&initial, g, omega / n),
-            efficiency: if inflow > 0.0 { shaft / inflow } else { 0.0 },
-            health: outcome.trouble.as_ref().map_or("-", |(_, t)| t.check),
-        };
-        eprintln!(
-            "load {load} N m: omega {:.3} rad/s, shaft {:.3} W of {:.3} W ({})",
-            point.omega, point.shaft_power, point.inflow_power, point.health
-        );
-        points.push(point);
-    }
+        })
+        .collect();
     write(&points, &options.out)?;
     Ok(points)
 }

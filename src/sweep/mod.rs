@@ -1,0 +1,356 @@
+//! `render sweep`: a grid of ordinary runs. Each run is a `render` run (`crate::run`) into
+//! its own resumable folder `OUT/run_NNNN/`; `--shard K/N` takes the runs with index K mod
+//! N, so a scheduler's job array spreads a sweep over machines, and `merge` indexes the
+//! finished runs in `sweep.csv` (with `sweep.png`). A shard writes only inside its own run
+//! folders; `sweep.csv` is written by `merge`, which an unsharded sweep calls at its end.
+
+mod chart;
+pub mod grid;
+pub mod record;
+pub mod summary;
+pub mod table;
+
+pub use grid::{parse_shard, parse_vary, Grid, Shard, Vary};
+pub use record::{Outcome, RunSpec};
+pub use table::SweepRow;
+
+use crate::gpu::Gpu;
+use crate::output::names::{sweep_run_dir, CHECKPOINT_FILE, SWEEP_CHART, SWEEP_TABLE};
+use crate::run::{run, stop_requested, RunOptions};
+use crate::sim::Checkpoint;
+use anyhow::{bail, Context};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepOptions {
+    /// `--scenario`: a shipped name or a path.
+    pub scenario: String,
+    /// `--set` overrides of every run.
+    pub sets: Vec<(String, String)>,
+    pub grid: Grid,
+    pub frames: u32,
+    /// Frames left out of each run's summary at its start.
+    pub settle: u32,
+    pub out: PathBuf,
+    pub shard: Shard,
+    /// Draw and write each run's frames (PNG); without, the logs and checkpoints only.
+    pub draw_frames: bool,
+    /// Run again the runs that failed (else a failed run is finished, as a complete one).
+    pub retry_failed: bool,
+    /// Frames between checkpoints (`run::CHECKPOINT_EVERY` when not given).
+    pub checkpoint_every: Option<u32>,
+    /// Print nothing but errors.
+    pub quiet: bool,
+}
+
+/// What a sweep did with one of its runs.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Done {
+    /// Run from its first frame.
+    Ran(Outcome),
+    /// Continued from its checkpoint.
+    Resumed(Outcome),
+    /// Finished before this invocation.
+    Skipped(Outcome),
+}
+
+impl Done {
+    pub fn outcome(&self) -> &Outcome {
+        match self {
+            Done::Ran(o) | Done::Resumed(o) | Done::Skipped(o) => o,
+        }
+    }
+}
+
+/// How a sweep went: what was done with each of the shard's runs, and for an unsharded
+/// sweep its merged table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Swept {
+    pub runs: Vec<(u32, Done)>,
+    pub merged: Option<Merged>,
+}
+
+/// Where a run of the shard starts.
+enum Start {
+    Fresh,
+    Resume,
+    Finished(Outcome),
+}
+
+impl SweepOptions {
+    /// Run `index` of the grid.
+    pub fn spec(&self, index: u32) -> RunSpec {
+        RunSpec {
+            index,
+            runs: self.grid.len(),
+            scenario: self.scenario.clone(),
+            sets: self.sets.clone(),
+            varied: self.grid.overrides(index),
+            frames: self.frames,
+            settle: self.settle,
+        }
+    }
+
+    fn check(&self) -> anyhow::Result<()> {
+        if self.grid.is_empty() {
+            bail!("the grid has no runs: give each --vary one value or more");
+        }
+        if self.settle >= self.frames {
+            bail!(
+                "--settle {} leaves none of the {} frames to average: settle for fewer frames",
+                self.settle,
+                self.frames
+            );
+        }
+        Ok(())
+    }
+}
+
+/// Where run `spec` starts in `dir`: a folder of another sweep is an error.
+fn start_of(dir: &Path, spec: &RunSpec, retry_failed: bool) -> anyhow::Result<Start> {
+    let Some(saved) = RunSpec::read(dir)? else {
+        return Ok(Start::Fresh);
+    };
+    if !saved.same_run(spec) {
+        bail!(
+            "{} holds a run of another sweep ({} with {:?}, {} frames): choose another --out, \
+             or remove that folder",
+            dir.display(),
+            saved.scenario,
+            saved.overrides(),
+            saved.frames
+        );
+    }
+    match Outcome::read(dir)? {
+        Some(o) if !(retry_failed && o.failure.is_some()) => Ok(Start::Finished(o)),
+        Some(_) => Ok(Start::Fresh),
+        None => match Checkpoint::read(&dir.join(CHECKPOINT_FILE)) {
+            // Its last frame made and checkpointed, but not marked finished.
+            Ok(c) if c.next_frame >= spec.frames => Ok(Start::Finished(Outcome {
+                failure: None,
+                wall_s: 0.0,
+            })),
+            Ok(_) => Ok(Start::Resume),
+            Err(_) => Ok(Start::Fresh),
+        },
+    }
+}
+
+/// Run (or continue) one run into `dir`; its outcome, written there. An interruption
+/// (Ctrl-C) is an error and leaves the run to be resumed.
+fn run_one(
+    options: &SweepOptions,
+    spec: &RunSpec,
+    dir: &Path,
+    resume: bool,
+) -> anyhow::Result<Outcome> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    spec.write(dir)?;
+    let started = Instant::now();
+    let result = run(&RunOptions {
+        scenario: spec.scenario.clone(),
+        frames: Some(spec.frames),
+        out: Some(dir.to_path_buf()),
+        overrides: if resume { Vec::new() } else { spec.overrides() },
+        no_video: true,
+        no_frames: !options.draw_frames,
+        force: true,
+        resume,
+        checkpoint_every: options.checkpoint_every,
+        export_every: None,
+        quiet: true,
+    });
+    if result.is_err() && stop_requested() {
+        bail!(
+            "interrupted in {}: run the same sweep again to resume it",
+            dir.display()
+        );
+    }
+    let outcome = Outcome {
+        failure: result.err().map(|e| format!("{e:#}").replace('\n', " ")),
+        wall_s: started.elapsed().as_secs_f64(),
+    };
+    outcome.write(dir)?;
+    Ok(outcome)
+}
+
+/// Run the shard's runs of the sweep: finished ones are skipped, interrupted ones resumed
+/// from their checkpoints; a failed run is recorded and the next one starts. An unsharded
+/// sweep then merges its runs into `sweep.csv`.
+pub fn sweep(options: &SweepOptions) -> anyhow::Result<Swept> {
+    options.check()?;
+    let runs: Vec<u32> = options.shard.runs(options.grid.len()).collect();
+    let starts = runs
+        .iter()
+        .map(|&index| {
+            let dir = options.out.join(sweep_run_dir(index));
+            start_of(&dir, &options.spec(index), options.retry_failed)
+        })
+        .collect::<anyhow::Result<Vec<Start>>>()?;
+    // A machine without a usable device fails the shard, not each of its runs.
+    if starts.iter().any(|s| !matches!(s, Start::Finished(_))) {
+        drop(Gpu::new()?);
+    }
+    let mut done = Vec::new();
+    for (&index, start) in runs.iter().zip(starts) {
+        let (spec, dir) = (options.spec(index), options.out.join(sweep_run_dir(index)));
+        let this = match start {
+            Start::Finished(o) => Done::Skipped(o),
+            Start::Resume => Done::Resumed(run_one(options, &spec, &dir, true)?),
+            Start::Fresh => Done::Ran(run_one(options, &spec, &dir, false)?),
+        };
+        if !options.quiet {
+            eprintln!("{}", describe(&spec, &this));
+        }
+        done.push((index, this));
+        if stop_requested() {
+            bail!("interrupted after run {index}: run the same sweep again to go on");
+        }
+    }
+    let merged = if options.shard == Shard::WHOLE {
+        Some(merge(&options.out, None)?)
+    } else {
+        None
+    };
+    Ok(Swept { runs: done, merged })
+}
+
+/// One line about a run: its folder, values, what was done and how it ended.
+fn describe(spec: &RunSpec, done: &Done) -> String {
+    let values: Vec<String> = spec
+        .varied
+        .iter()
+        .map(|(k, v)| format!("{k}={v}"))
+        .collect();
+    let what = match done {
+        Done::Ran(_) => "ran",
+        Done::Resumed(_) => "resumed",
+        Done::Skipped(_) => "already finished",
+    };
+    let outcome = done.outcome();
+    let how = match &outcome.failure {
+        None => format!("complete ({:.1} s)", outcome.wall_s),
+        Some(why) => format!("failed: {why}"),
+    };
+    format!(
+        "{} [{}]: {what}, {how}",
+        sweep_run_dir(spec.index),
+        values.join(" ")
+    )
+}
+
+/// The finished runs of a sweep folder, and which of its runs are not finished.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Merged {
+    pub rows: Vec<SweepRow>,
+    pub axes: Vec<String>,
+    /// Runs in the sweep, and the indices of those not finished (absent or interrupted).
+    pub runs: u32,
+    pub unfinished: Vec<u32>,
+    pub table: PathBuf,
+    /// `sweep.png`, where a finished run has a summary to draw.
+    pub chart: Option<PathBuf>,
+}
+
+impl std::fmt::Display for Merged {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let failed = self
+            .rows
+            .iter()
+            .filter(|r| r.outcome.failure.is_some())
+            .count();
+        write!(
+            f,
+            "{}: {} of {} runs finished ({failed} failed)",
+            self.table.display(),
+            self.rows.len(),
+            self.runs
+        )?;
+        if !self.unfinished.is_empty() {
+            let names: Vec<String> = self.unfinished.iter().map(|&i| sweep_run_dir(i)).collect();
+            write!(f, "; not finished: {}", names.join(", "))?;
+        }
+        if let Some(chart) = &self.chart {
+            write!(f, "; chart: {}", chart.display())?;
+        }
+        Ok(())
+    }
+}
+
+/// The run folders under `out` with their records, by index.
+fn run_folders(out: &Path) -> anyhow::Result<Vec<(PathBuf, RunSpec)>> {
+    let entries = std::fs::read_dir(out)
+        .with_context(|| format!("cannot read the sweep folder {}", out.display()))?;
+    let mut found = Vec::new();
+    for entry in entries {
+        let dir = entry
+            .with_context(|| format!("cannot read {}", out.display()))?
+            .path();
+        let named = dir
+            .file_name()
+            .and_then(|n| n.to_str())
+            .is_some_and(|n| n.starts_with("run_"));
+        if !(named && dir.is_dir()) {
+            continue;
+        }
+        if let Some(spec) = RunSpec::read(&dir)? {
+            found.push((dir, spec));
+        }
+    }
+    found.sort_by_key(|(_, s)| s.index);
+    Ok(found)
+}
+
+/// Index the finished runs of the sweep in `out` in `sweep.csv`, and draw `sweep.png`;
+/// each run's summary leaves out `settle` frames (default: the sweep's `--settle`).
+pub fn merge(out: &Path, settle: Option<u32>) -> anyhow::Result<Merged> {
+    let folders = run_folders(out)?;
+    let Some((_, first)) = folders.first() else {
+        bail!(
+            "{} holds no run of a sweep (no run_NNNN/run.toml): check the folder",
+            out.display()
+        );
+    };
+    let axes: Vec<String> = first.varied.iter().map(|(k, _)| k.clone()).collect();
+    let mut rows = Vec::new();
+    for (dir, spec) in &folders {
+        let keys: Vec<&String> = spec.varied.iter().map(|(k, _)| k).collect();
+        if spec.runs != first.runs || keys != axes.iter().collect::<Vec<_>>() {
+            bail!(
+                "{} belongs to another sweep than {} (its axes or run count differ): \
+                 merge one sweep's folder at a time",
+                dir.display(),
+                sweep_run_dir(first.index)
+            );
+        }
+        if let Some(outcome) = Outcome::read(dir)? {
+            let summary = summary::summarize(dir, settle.unwrap_or(spec.settle))?;
+            rows.push(SweepRow {
+                spec: spec.clone(),
+                outcome,
+                summary,
+            });
+        }
+    }
+    let unfinished = (0..first.runs)
+        .filter(|i| !rows.iter().any(|r| r.spec.index == *i))
+        .collect();
+    let table = out.join(SWEEP_TABLE);
+    table::write(&table, &axes, &rows)?;
+    let chart = rows
+        .iter()
+        .any(|r| r.summary.means.is_some())
+        .then(|| out.join(SWEEP_CHART));
+    if let Some(path) = &chart {
+        chart::draw(path, &axes, &rows)?;
+    }
+    Ok(Merged {
+        rows,
+        axes,
+        runs: first.runs,
+        unfinished,
+        table,
+        chart,
+    })
+}
