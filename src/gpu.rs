@@ -12,6 +12,44 @@ pub enum GpuError {
     NoAdapter(String),
     #[error("the GPU adapter {adapter} refused a device: {reason}")]
     NoDevice { adapter: String, reason: String },
+    #[error(
+        "{ADAPTER_VARIABLE}={wanted}: there is no such adapter; the adapters are: {found}. \
+         Fix: give the index of one of them, or unset {ADAPTER_VARIABLE}"
+    )]
+    NoSuchAdapter { wanted: String, found: String },
+}
+
+/// The environment variable that picks an adapter by its index among the machine's (one
+/// GPU per process on a machine with several: docs/SWEEPS.md).
+pub const ADAPTER_VARIABLE: &str = "MPS_WHEEL_ADAPTER";
+
+/// The adapter `ADAPTER_VARIABLE` names, or the highest-performance one.
+fn choose_adapter(
+    instance: &wgpu::Instance,
+    backends: wgpu::Backends,
+) -> Result<wgpu::Adapter, GpuError> {
+    let Ok(wanted) = std::env::var(ADAPTER_VARIABLE) else {
+        return pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+            power_preference: wgpu::PowerPreference::HighPerformance,
+            force_fallback_adapter: false,
+            compatible_surface: None,
+            apply_limit_buckets: false,
+        }))
+        .map_err(|e| GpuError::NoAdapter(e.to_string()));
+    };
+    let mut adapters = pollster::block_on(instance.enumerate_adapters(backends));
+    match wanted.trim().parse::<usize>() {
+        Ok(index) if index < adapters.len() => Ok(adapters.swap_remove(index)),
+        _ => Err(GpuError::NoSuchAdapter {
+            wanted,
+            found: adapters
+                .iter()
+                .enumerate()
+                .map(|(k, a)| format!("{k}: {}", a.get_info().name))
+                .collect::<Vec<_>>()
+                .join(", "),
+        }),
+    }
 }
 
 pub struct Gpu {
@@ -23,19 +61,15 @@ pub struct Gpu {
 }
 
 impl Gpu {
-    /// The highest-performance adapter with wgpu's default limits (so the code runs anywhere).
+    /// The highest-performance adapter (or the one `MPS_WHEEL_ADAPTER` names) with wgpu's
+    /// default limits (so the code runs anywhere).
     pub fn new() -> Result<Gpu, GpuError> {
+        let backends = wgpu::Backends::from_env().unwrap_or(wgpu::Backends::PRIMARY);
         let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
-            backends: wgpu::Backends::from_env().unwrap_or(wgpu::Backends::PRIMARY),
+            backends,
             ..wgpu::InstanceDescriptor::new_without_display_handle_from_env()
         });
-        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
-            power_preference: wgpu::PowerPreference::HighPerformance,
-            force_fallback_adapter: false,
-            compatible_surface: None,
-            apply_limit_buckets: false,
-        }))
-        .map_err(|e| GpuError::NoAdapter(e.to_string()))?;
+        let adapter = choose_adapter(&instance, backends)?;
         let info = adapter.get_info();
         let wanted =
             wgpu::Features::TIMESTAMP_QUERY | wgpu::Features::TIMESTAMP_QUERY_INSIDE_PASSES;
