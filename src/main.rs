@@ -416,11 +416,12 @@ fn sweep_command(args: SweepArgs) -> anyhow::Result<String> {
     Ok(match swept.merged {
         Some(merged) => merged.to_string(),
         None => format!(
-            "shard {}/{}: {} runs in {} ({failed} failed); index the finished runs with \
-             `render sweep --merge {}`",
+            "shard {}/{}: {} of the sweep's {} runs in {} ({failed} failed); index the \
+             finished runs with `render sweep --merge {}`",
             shard.index,
             shard.count,
             swept.runs.len(),
+            options.grid.len(),
             options.out.display(),
             options.out.display()
         ),
