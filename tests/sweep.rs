@@ -87,10 +87,7 @@ fn shards_make_the_serial_sweeps_runs_and_a_merge_indexes_what_is_finished() {
     assert_eq!(run_names(&sharded), ["run_0000", "run_0002"]);
     let partial = merge(&sharded, None).unwrap();
     let indices: Vec<u32> = partial.rows.iter().map(|r| r.spec.index).collect();
-    assert_eq!(
-        (indices, partial.unfinished),
-        (vec![0, 2], vec![1, 3])
-    );
+    assert_eq!((indices, partial.unfinished), (vec![0, 2], vec![1, 3]));
     assert_eq!(table_without_wall_times(&sharded).len(), 2);
     let second = SweepOptions {
         shard: Shard { index: 1, count: 2 },
@@ -201,4 +198,40 @@ fn an_interrupted_sweep_resumes_its_runs_and_skips_the_finished_ones() {
     for dir in [whole, killed] {
         std::fs::remove_dir_all(dir).unwrap();
     }
+}
+
+#[test]
+fn bad_sweep_input_fails_before_any_run_with_the_fix() {
+    let out = scratch("bad-input");
+    let render = |args: &[&str]| {
+        let output = Command::new(env!("CARGO_BIN_EXE_render"))
+            .arg("sweep")
+            .args(args)
+            .args(["--out", out.to_str().unwrap()])
+            .output()
+            .unwrap();
+        let text = String::from_utf8_lossy(&output.stderr).into_owned();
+        assert!(!output.status.success(), "accepted: {text}");
+        assert!(!text.contains("panicked"), "{text}");
+        text
+    };
+    let text = render(&[
+        "--scenario",
+        FEED,
+        "--vary",
+        "wheel.radus=1,2",
+        "--frames",
+        "4",
+    ]);
+    assert!(
+        text.contains("wheel.radus") && text.contains("Fix:"),
+        "{text}"
+    );
+    assert!(!out.exists(), "a run started: {text}");
+    let text = render(&["--scenario", "nowhere", "--vary", "wheel.radius=1"]);
+    assert!(text.contains("cross-drop"), "{text}");
+    let text = render(&["--scenario", FEED, "--shard", "4/4"]);
+    assert!(text.contains("K/N"), "{text}");
+    let text = render(&["--scenario", FEED, "--frames", "4", "--settle", "4"]);
+    assert!(text.contains("--settle 4"), "{text}");
 }

@@ -17,6 +17,7 @@ pub use table::SweepRow;
 use crate::gpu::Gpu;
 use crate::output::names::{sweep_run_dir, CHECKPOINT_FILE, SWEEP_CHART, SWEEP_TABLE};
 use crate::run::{run, stop_requested, RunOptions};
+use crate::scenario;
 use crate::sim::Checkpoint;
 use anyhow::{bail, Context};
 use std::path::{Path, PathBuf};
@@ -175,6 +176,25 @@ fn run_one(
     Ok(outcome)
 }
 
+/// Bad input is an error before any run starts: a grid none of whose runs loads its
+/// scenario (a wrong name, path or key), whichever shard asks. A value that only some runs
+/// cannot take makes those runs fail, each recorded.
+fn check_input(options: &SweepOptions) -> anyhow::Result<()> {
+    let mut first_error = None;
+    for index in 0..options.grid.len() {
+        match scenario::load(&options.scenario, &options.spec(index).overrides()) {
+            Ok(_) => return Ok(()),
+            Err(e) => first_error = first_error.or(Some(e)),
+        }
+    }
+    match first_error {
+        Some(e) => Err(e).context(
+            "no run of the sweep loads its scenario (each --vary value is applied as a --set)",
+        ),
+        None => Ok(()),
+    }
+}
+
 /// Run the shard's runs of the sweep: finished ones are skipped, interrupted ones resumed
 /// from their checkpoints; a failed run is recorded and the next one starts. An unsharded
 /// sweep then merges its runs into `sweep.csv`.
@@ -188,8 +208,9 @@ pub fn sweep(options: &SweepOptions) -> anyhow::Result<Swept> {
             start_of(&dir, &options.spec(index), options.retry_failed)
         })
         .collect::<anyhow::Result<Vec<Start>>>()?;
-    // A machine without a usable device fails the shard, not each of its runs.
+    // Bad input, or a machine without a usable device, fails the shard, not each run.
     if starts.iter().any(|s| !matches!(s, Start::Finished(_))) {
+        check_input(options)?;
         drop(Gpu::new()?);
     }
     let mut done = Vec::new();
