@@ -56,7 +56,8 @@ fn means(wheel: &CsvTable, settle: usize) -> anyhow::Result<Option<Means>> {
         return Ok(None);
     }
     let n = omega.len() as f64;
-    let mean = |values: &[f64]| values.iter().sum::<f64>() / n;
+    // (+ 0.0: a stalled wheel's power is 0, not -0.)
+    let mean = |values: &[f64]| values.iter().sum::<f64>() / n + 0.0;
     let (shaft_power, inflow_power) = (mean(&shaft), mean(&inflow));
     Ok(Some(Means {
         omega: mean(&omega),
