@@ -15,8 +15,6 @@ pub struct Means {
     pub inflow_power: f64,
     /// Mean shaft power over mean inflow power (0 without inflow).
     pub efficiency: f64,
-    /// Frames averaged.
-    pub frames: usize,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -68,6 +66,5 @@ fn means(wheel: &CsvTable, settle: usize) -> anyhow::Result<Option<Means>> {
         } else {
             0.0
         },
-        frames: omega.len(),
     }))
 }

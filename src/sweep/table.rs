@@ -47,7 +47,7 @@ impl SweepRow {
 }
 
 /// The columns after the run index and the axes.
-pub const SUMMARY_COLUMNS: &str =
+const SUMMARY_COLUMNS: &str =
     "health,frames,wall_s,omega_rad_s,shaft_power_w,inflow_power_w,efficiency,failure";
 
 /// Write `sweep.csv` at `path`: the header names the axes by their keys.
