@@ -91,6 +91,7 @@ struct SweepArgs {
     /// Frames left out of each run's means at its start (default: half the frames).
     #[arg(long)]
     settle: Option<u32>,
+    /// The sweep's folder: a folder per run and sweep.csv.
     #[arg(long, default_value = "out/sweep")]
     out: PathBuf,
     /// Run only the runs whose index is K mod N (a job array's task K of N); sweep.csv is
