@@ -150,6 +150,8 @@ fn run_one(
 ) -> anyhow::Result<Outcome> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     spec.write(dir)?;
+    // A failed run run again is unfinished until it ends again.
+    Outcome::remove(dir)?;
     let started = Instant::now();
     let result = run(&RunOptions {
         scenario: spec.scenario.clone(),

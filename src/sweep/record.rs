@@ -76,6 +76,17 @@ impl Outcome {
     pub fn write(&self, dir: &Path) -> anyhow::Result<()> {
         write_toml(&dir.join(SWEEP_OUTCOME_FILE), self)
     }
+
+    /// Mark the run in `dir` unfinished.
+    pub fn remove(dir: &Path) -> anyhow::Result<()> {
+        let path = dir.join(SWEEP_OUTCOME_FILE);
+        match std::fs::remove_file(&path) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                Err(e).with_context(|| format!("cannot remove {}", path.display()))
+            }
+            _ => Ok(()),
+        }
+    }
 }
 
 /// A TOML file, or none where there is no file.
