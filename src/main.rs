@@ -110,6 +110,16 @@ struct SweepArgs {
     /// Frames between each run's checkpoints.
     #[arg(long, value_name = "K", value_parser = clap::value_parser!(u32).range(1..))]
     checkpoint_every: Option<u32>,
+    /// Start every run from the checkpoint of the run in DIR (its scenario.toml with the
+    /// run's --set and --vary on top), e.g. a wheel already running with full buckets;
+    /// --frames and --settle count from there.
+    #[arg(
+        long,
+        value_name = "DIR",
+        conflicts_with = "scenario",
+        requires = "frames"
+    )]
+    start_from: Option<PathBuf>,
 }
 
 #[derive(Subcommand, Debug)]
@@ -406,6 +416,7 @@ fn sweep_command(args: SweepArgs) -> anyhow::Result<String> {
         draw_frames: args.draw_frames,
         retry_failed: args.retry_failed,
         checkpoint_every: args.checkpoint_every,
+        start_from: args.start_from,
         quiet: false,
     };
     let swept = sweep(&options)?;

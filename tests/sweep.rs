@@ -32,6 +32,7 @@ fn options(varies: &[&str], frames: u32, out: &Path) -> SweepOptions {
         draw_frames: false,
         retry_failed: false,
         checkpoint_every: None,
+        start_from: None,
         quiet: true,
     }
 }
@@ -234,4 +235,74 @@ fn bad_sweep_input_fails_before_any_run_with_the_fix() {
     assert!(text.contains("K/N"), "{text}");
     let text = render(&["--scenario", FEED, "--frames", "4", "--settle", "4"]);
     assert!(text.contains("--settle 4"), "{text}");
+}
+
+/// Copy the files of a run folder (not its frames) into `to`.
+fn copy_run(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to.join("frames")).unwrap();
+    for file in ["scenario.toml", "wheel.csv", "stats.csv", "checkpoint.bin"] {
+        std::fs::copy(from.join(file), to.join(file)).unwrap();
+    }
+}
+
+#[test]
+fn a_sweep_can_start_its_runs_from_a_running_wheels_checkpoint() {
+    use mps_wheel::run::{run, RunOptions};
+    let (base, swept, by_hand) = (scratch("base"), scratch("from"), scratch("by-hand"));
+    let quiet = |out: &Path, frames: u32| RunOptions {
+        scenario: FEED.into(),
+        frames: Some(frames),
+        out: Some(out.to_path_buf()),
+        overrides: vec![("wheel.omega".into(), "-2".into())],
+        no_frames: true,
+        checkpoint_every: Some(5),
+        quiet: true,
+        ..Default::default()
+    };
+    run(&quiet(&base, 10)).unwrap_or_else(|e| panic!("{e:#}"));
+    let mut from = options(&["wheel.load_torque=0,0.02"], 6, &swept);
+    from.settle = 2;
+    from.start_from = Some(base.clone());
+    let merged = sweep(&from)
+        .unwrap_or_else(|e| panic!("{e:#}"))
+        .merged
+        .unwrap();
+    assert!(merged.rows.iter().all(|r| r.outcome.failure.is_none()));
+    assert!(merged.rows.iter().all(|r| r.summary.frames == 16));
+    // The same as continuing the run by hand under the other load.
+    copy_run(&base, &by_hand);
+    let mut resumed = quiet(&by_hand, 16);
+    resumed.resume = true;
+    resumed.overrides = vec![("wheel.load_torque".into(), "0.02".into())];
+    run(&resumed).unwrap_or_else(|e| panic!("{e:#}"));
+    for log in ["wheel.csv", "stats.csv"] {
+        let (a, b) = (
+            std::fs::read(swept.join("run_0001").join(log)).unwrap(),
+            std::fs::read(by_hand.join(log)).unwrap(),
+        );
+        assert!(
+            a == b,
+            "run_0001/{log} differs from the run continued by hand"
+        );
+    }
+    let first_rows = |path: PathBuf| -> Vec<String> {
+        let text = std::fs::read_to_string(path).unwrap();
+        text.lines().take(11).map(str::to_string).collect()
+    };
+    assert_eq!(
+        first_rows(swept.join("run_0000/wheel.csv")),
+        first_rows(base.join("wheel.csv")),
+        "the run starts where the base run was"
+    );
+    let saved = std::fs::read_to_string(swept.join("run_0001/scenario.toml")).unwrap();
+    assert!(saved.contains("load_torque = 0.02"), "{saved}");
+    // Run again: both finished.
+    let again = sweep(&from).unwrap();
+    assert!(again
+        .runs
+        .iter()
+        .all(|(_, d)| matches!(d, Done::Skipped(_))));
+    for dir in [base, swept, by_hand] {
+        std::fs::remove_dir_all(dir).unwrap();
+    }
 }

@@ -93,7 +93,8 @@ pub fn merge(out: &Path, settle: Option<u32>) -> anyhow::Result<Merged> {
             );
         }
         if let Some(outcome) = Outcome::read(dir)? {
-            let summary = summary::summarize(dir, settle.unwrap_or(spec.settle))?;
+            let settle = spec.first_frame + settle.unwrap_or(spec.settle);
+            let summary = summary::summarize(dir, settle)?;
             rows.push(SweepRow {
                 spec: spec.clone(),
                 outcome,

@@ -17,8 +17,9 @@ pub use record::{Outcome, RunSpec};
 pub use table::SweepRow;
 
 use crate::gpu::Gpu;
-use crate::output::names::{sweep_run_dir, CHECKPOINT_FILE};
-use crate::run::{run, stop_requested, RunOptions};
+use crate::output::names::{sweep_run_dir, CHECKPOINT_FILE, SCENARIO_FILE, STATS_LOG, WHEEL_LOG};
+use crate::output::{write_atomic, OutputFolder};
+use crate::run::{run, stop_requested, RunOptions, Summary};
 use crate::scenario;
 use crate::sim::Checkpoint;
 use anyhow::{bail, Context};
@@ -43,6 +44,10 @@ pub struct SweepOptions {
     pub retry_failed: bool,
     /// Frames between checkpoints (`run::CHECKPOINT_EVERY` when not given).
     pub checkpoint_every: Option<u32>,
+    /// Start every run from this run folder's checkpoint (its scenario with the run's
+    /// overrides on top, e.g. a running wheel under another load), not from the scenario's
+    /// initial state; `frames` and `settle` count from there.
+    pub start_from: Option<PathBuf>,
     /// Print nothing but errors.
     pub quiet: bool,
 }
@@ -82,17 +87,38 @@ enum Start {
 }
 
 impl SweepOptions {
-    /// Run `index` of the grid.
-    pub fn spec(&self, index: u32) -> RunSpec {
+    /// Run `index` of the grid, its first frame `first_frame` (`start_frame`).
+    fn spec(&self, index: u32, first_frame: u32) -> RunSpec {
+        let start_from = self.start_from.as_ref().map(|d| d.display().to_string());
         RunSpec {
             index,
             runs: self.grid.len(),
-            scenario: self.scenario.clone(),
+            scenario: match &self.start_from {
+                Some(dir) => dir.join(SCENARIO_FILE).display().to_string(),
+                None => self.scenario.clone(),
+            },
             sets: self.sets.clone(),
             varied: self.grid.overrides(index),
             frames: self.frames,
             settle: self.settle,
+            start_from,
+            first_frame,
         }
+    }
+
+    /// The frame the runs start at: `start_from`'s checkpoint's, or 0.
+    fn start_frame(&self) -> anyhow::Result<u32> {
+        let Some(dir) = &self.start_from else {
+            return Ok(0);
+        };
+        let checkpoint = Checkpoint::read(&dir.join(CHECKPOINT_FILE)).with_context(|| {
+            format!(
+                "--start-from {}: no checkpoint to start from; name a run folder with a \
+                 checkpoint.bin (a finished run or a sweep's run_NNNN)",
+                dir.display()
+            )
+        })?;
+        Ok(checkpoint.next_frame)
     }
 
     fn check(&self) -> anyhow::Result<()> {
@@ -130,7 +156,7 @@ fn start_of(dir: &Path, spec: &RunSpec, retry_failed: bool) -> anyhow::Result<St
         Some(_) => Ok(Start::Fresh),
         None => match Checkpoint::read(&dir.join(CHECKPOINT_FILE)) {
             // Its last frame made and checkpointed, but not marked finished.
-            Ok(c) if c.next_frame >= spec.frames => Ok(Start::Finished(Outcome {
+            Ok(c) if c.next_frame >= spec.end_frame() => Ok(Start::Finished(Outcome {
                 failure: None,
                 wall_s: 0.0,
             })),
@@ -153,19 +179,7 @@ fn run_one(
     // A failed run run again is unfinished until it ends again.
     Outcome::remove(dir)?;
     let started = Instant::now();
-    let result = run(&RunOptions {
-        scenario: spec.scenario.clone(),
-        frames: Some(spec.frames),
-        out: Some(dir.to_path_buf()),
-        overrides: if resume { Vec::new() } else { spec.overrides() },
-        no_video: true,
-        no_frames: !options.draw_frames,
-        force: true,
-        resume,
-        checkpoint_every: options.checkpoint_every,
-        export_every: None,
-        quiet: true,
-    });
+    let result = begin(options, spec, dir, resume);
     if result.is_err() && stop_requested() {
         bail!(
             "interrupted in {}: run the same sweep again to resume it",
@@ -180,13 +194,65 @@ fn run_one(
     Ok(outcome)
 }
 
+/// The run in `dir`: continued from its checkpoint, begun as a copy of the run it starts
+/// from, or from the scenario's initial state.
+fn begin(
+    options: &SweepOptions,
+    spec: &RunSpec,
+    dir: &Path,
+    resume: bool,
+) -> anyhow::Result<Summary> {
+    let seeded = match (&spec.start_from, resume) {
+        (Some(from), false) => {
+            seed(dir, spec, Path::new(from))?;
+            true
+        }
+        _ => false,
+    };
+    run(&RunOptions {
+        scenario: spec.scenario.clone(),
+        frames: Some(spec.end_frame()),
+        out: Some(dir.to_path_buf()),
+        overrides: if resume || seeded {
+            Vec::new()
+        } else {
+            spec.overrides()
+        },
+        no_video: true,
+        no_frames: !options.draw_frames,
+        force: true,
+        resume: resume || seeded,
+        checkpoint_every: options.checkpoint_every,
+        export_every: None,
+        quiet: true,
+    })
+}
+
+/// Make `dir` the run `from` was at its checkpoint, with the scenario `spec` gives (its
+/// file with the run's overrides): the logs, then the checkpoint, which makes it resumable.
+fn seed(dir: &Path, spec: &RunSpec, from: &Path) -> anyhow::Result<()> {
+    let (scenario, _) = scenario::load(&spec.scenario, &spec.overrides())?;
+    let folder = OutputFolder::prepare(dir, true)?;
+    folder.write_scenario(&scenario)?;
+    for file in [WHEEL_LOG, STATS_LOG, CHECKPOINT_FILE] {
+        let source = from.join(file);
+        if source.is_file() {
+            let bytes = std::fs::read(&source)
+                .with_context(|| format!("cannot read {}", source.display()))?;
+            write_atomic(&dir.join(file), &bytes)?;
+        }
+    }
+    Ok(())
+}
+
 /// Bad input is an error before any run starts: a grid none of whose runs loads its
 /// scenario (a wrong name, path or key), whichever shard asks. A value that only some runs
 /// cannot take makes those runs fail, each recorded.
 fn check_input(options: &SweepOptions) -> anyhow::Result<()> {
     let mut first_error = None;
     for index in 0..options.grid.len() {
-        match scenario::load(&options.scenario, &options.spec(index).overrides()) {
+        let spec = options.spec(index, 0);
+        match scenario::load(&spec.scenario, &spec.overrides()) {
             Ok(_) => return Ok(()),
             Err(e) => first_error = first_error.or(Some(e)),
         }
@@ -204,12 +270,17 @@ fn check_input(options: &SweepOptions) -> anyhow::Result<()> {
 /// sweep then merges its runs into `sweep.csv`.
 pub fn sweep(options: &SweepOptions) -> anyhow::Result<Swept> {
     options.check()?;
+    let first_frame = options.start_frame()?;
     let runs: Vec<u32> = options.shard.runs(options.grid.len()).collect();
     let starts = runs
         .iter()
         .map(|&index| {
             let dir = options.out.join(sweep_run_dir(index));
-            start_of(&dir, &options.spec(index), options.retry_failed)
+            start_of(
+                &dir,
+                &options.spec(index, first_frame),
+                options.retry_failed,
+            )
         })
         .collect::<anyhow::Result<Vec<Start>>>()?;
     // Bad input, or a machine without a usable device, fails the shard, not each run.
@@ -219,7 +290,8 @@ pub fn sweep(options: &SweepOptions) -> anyhow::Result<Swept> {
     }
     let mut done = Vec::new();
     for (&index, start) in runs.iter().zip(starts) {
-        let (spec, dir) = (options.spec(index), options.out.join(sweep_run_dir(index)));
+        let spec = options.spec(index, first_frame);
+        let dir = options.out.join(sweep_run_dir(index));
         let this = match start {
             Start::Finished(o) => Done::Skipped(o),
             Start::Resume => Done::Resumed(run_one(options, &spec, &dir, true)?),

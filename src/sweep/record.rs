@@ -20,15 +20,27 @@ pub struct RunSpec {
     /// The sweep's `--set` overrides, then this run's value of each `--vary` axis.
     pub sets: Vec<(String, String)>,
     pub varied: Vec<(String, String)>,
+    /// Frames the run makes (after `first_frame`).
     pub frames: u32,
     /// Frames left out of the run's summary at its start (not part of what the run is).
     pub settle: u32,
+    /// The run folder whose checkpoint the run starts from (`--start-from`), and that
+    /// checkpoint's frame; none: the run starts from the scenario's initial state.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub start_from: Option<String>,
+    #[serde(default)]
+    pub first_frame: u32,
 }
 
 impl RunSpec {
     /// The overrides of the run: the sets, then the varied values.
     pub fn overrides(&self) -> Vec<(String, String)> {
         self.sets.iter().chain(&self.varied).cloned().collect()
+    }
+
+    /// The frame the run ends before: its logs' length when it is complete.
+    pub fn end_frame(&self) -> u32 {
+        self.first_frame + self.frames
     }
 
     /// Whether `other` is the same run (the settling is only how it is summarised).

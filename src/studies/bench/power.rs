@@ -78,6 +78,7 @@ pub fn power(options: &PowerOptions) -> anyhow::Result<Vec<PowerPoint>> {
         draw_frames: false,
         retry_failed: false,
         checkpoint_every: None,
+        start_from: None,
         quiet: false,
     })?;
     let merged = swept.merged.expect("an unsharded sweep merges its runs");
