@@ -17,6 +17,8 @@ struct Frame {
     wall: vec4<f32>,
     colour_by_speed: u32,
     show_walls: u32,
+    // Bit k set: particles of kind code k are drawn.
+    drawn_kinds: u32,
 }
 
 @group(0) @binding(0) var<uniform> frame: Frame;
@@ -74,7 +76,8 @@ fn vs_main(@builtin(vertex_index) corner_index: u32, particle: Particle) -> Vary
     let to_eye = frame.eye - centre;
     let distance = length(to_eye);
     let r = frame.radius;
-    let hidden = kind > WHEEL || (kind == WALL && frame.show_walls == 0u);
+    let hidden = kind > WHEEL || ((frame.drawn_kinds >> kind) & 1u) == 0u
+        || (kind == WALL && frame.show_walls == 0u);
     if hidden || distance <= r {
         // A point outside the clip volume: nothing is rasterised.
         out.clip = vec4<f32>(2.0, 2.0, 2.0, 1.0);

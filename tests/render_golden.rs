@@ -16,7 +16,7 @@ use glam::{DVec3, Vec3};
 use mps_wheel::gpu::Gpu;
 use mps_wheel::particle::Kind;
 use mps_wheel::render::{FrameRenderer, ParticleBuffers, View};
-use mps_wheel::scenario::{ColourBy, Render};
+use mps_wheel::scenario::{ColourBy, Render, Stage, Style};
 use std::sync::OnceLock;
 use wgpu::util::DeviceExt;
 
@@ -317,4 +317,107 @@ fn rows_are_unpadded_at_any_width() {
         }
     }
     assert!(rows > 30, "the sphere covers {rows} rows");
+}
+
+/// The surface style's settings of the tiny scenes.
+fn surface_settings(stage: Stage) -> Render {
+    let mut render = settings();
+    render.style = Style::Surface;
+    render.surface.stage = stage;
+    render
+}
+
+/// A pool with a fast stream falling into it, in front of and around a wheel's hub.
+fn splash_scene() -> Vec<Particle> {
+    let l0 = SPACING as f32;
+    let mut particles = speed_gradient_block([30, 5, 15], 1.0);
+    let stream = lattice([18, 8, 5], [22, 18, 10])
+        .map(|p| particle(p, Vec3::new(0.0, -3.0, 0.0), Kind::Fluid));
+    particles.extend(stream);
+    let hub = Vec3::new(0.1, 0.06, 0.075);
+    for (i, j, k) in cube(5) {
+        let p = hub + Vec3::new(i, j, k) * l0;
+        particles.push(particle(p, Vec3::ZERO, Kind::Wheel));
+    }
+    particles
+}
+
+/// Offsets -n/2..=n/2 (in l0) of an n x n x n cube.
+fn cube(n: i32) -> impl Iterator<Item = (f32, f32, f32)> {
+    let h = n / 2;
+    (-h..=h).flat_map(move |i| {
+        (-h..=h).flat_map(move |j| (-h..=h).map(move |k| (i as f32, j as f32, k as f32)))
+    })
+}
+
+/// Mean FLIP error accepted for the surface style: the particles' 0.01 (device rounding
+/// of edges and shading), doubled, as its single-sampled silhouettes flip whole pixels.
+const SURFACE_THRESHOLD: f32 = 0.02;
+
+#[test]
+fn surface_splash_over_a_wheel() {
+    let render = surface_settings(Stage::Final);
+    let image = draw_frame(&view_of(&render, [30.0, 20.0, 15.0]), &splash_scene(), None);
+    assert_matches_golden("surface_splash", &image, SURFACE_THRESHOLD);
+}
+
+#[test]
+fn surface_stages_of_the_splash() {
+    for (stage, name) in [
+        (Stage::SmoothedDepth, "surface_smoothed_depth"),
+        (Stage::Thickness, "surface_thickness"),
+        (Stage::Normals, "surface_normals"),
+    ] {
+        let render = surface_settings(stage);
+        let image = draw_frame(&view_of(&render, [30.0, 20.0, 15.0]), &splash_scene(), None);
+        assert_matches_golden(name, &image, SURFACE_THRESHOLD);
+    }
+}
+
+/// A still, flat pool seen from straight above: its smoothed surface's normal (the normals
+/// stage writes the world normal n as (n + 1) / 2) is up over every interior pixel.
+#[test]
+fn surface_of_a_flat_still_pool_is_flat() {
+    let mut render = surface_settings(Stage::Normals);
+    render.camera.eye = Some([0.15, 0.6, 0.1]);
+    render.camera.target = Some([0.15, 0.0, 0.1]);
+    let view = view_of(&render, [30.0, 10.0, 20.0]);
+    let pool = lattice([0; 3], [30, 6, 20]).map(|p| particle(p, Vec3::ZERO, Kind::Fluid));
+    let image = draw_frame(&view, &pool.collect::<Vec<_>>(), None);
+    let normal = |x, y| {
+        let p = image.get_pixel(x, y);
+        Vec3::from_array([0, 1, 2].map(|c| f32::from(p[c]) / 255.0 * 2.0 - 1.0))
+    };
+    // The pool's top (y = 0.06 m) covers x in [0, 0.3], z in [0, 0.2]: its middle 60 %.
+    let mut worst: f32 = 1.0;
+    let mut sum = Vec3::ZERO;
+    let mut pixels = 0;
+    for y in 0..image.height() {
+        for x in 0..image.width() {
+            let ray = view.view_proj.inverse().project_point3(Vec3::new(
+                (x as f32 + 0.5) / image.width() as f32 * 2.0 - 1.0,
+                1.0 - (y as f32 + 0.5) / image.height() as f32 * 2.0,
+                0.5,
+            ));
+            let along = (ray - view.eye).normalize();
+            let top = view.eye + along * ((0.06 - view.eye.y) / along.y);
+            if (0.06..0.24).contains(&top.x) && (0.04..0.16).contains(&top.z) {
+                let n = normal(x, y);
+                worst = worst.min(n.normalize().y);
+                sum += n;
+                pixels += 1;
+            }
+        }
+    }
+    assert!(pixels > 3000, "{pixels} interior pixels");
+    let mean = sum / pixels as f32;
+    assert!(
+        worst > 0.99,
+        "a normal {:.1} degrees off up",
+        worst.acos().to_degrees()
+    );
+    assert!(
+        mean.y > 0.99 && mean.x.abs() < 0.02 && mean.z.abs() < 0.02,
+        "mean normal {mean}"
+    );
 }

@@ -176,6 +176,18 @@ fn broken() -> Vec<(&'static str, String, Option<usize>, &'static str)> {
             Some(19),
             "8192",
         ),
+        (
+            "unknown-style",
+            format!("{GOOD}\n[render]\nstyle = \"glass\"\n"),
+            Some(19),
+            "unknown variant",
+        ),
+        (
+            "wide-smoothing",
+            format!("{GOOD}\n[render.surface]\nsmoothing_radius = 50.0\n"),
+            Some(19),
+            "smoothing_radius",
+        ),
         ("empty", String::new(), None, "empty"),
         (
             "still-inflow",

@@ -68,11 +68,15 @@ pub fn fitted_eye(target: Vec3, bounds: Bounds, fov_y: f32, aspect: f32) -> Vec3
     target + back * distance
 }
 
+/// World to the eye's frame, which looks along its -z with y up.
+pub fn world_to_eye(eye: Vec3, target: Vec3) -> Mat4 {
+    Mat4::look_at_rh(eye, target, up_for(target - eye))
+}
+
 /// World to clip space for an eye looking at `target`, with near and far planes that hold
 /// `bounds` and as much again around it (splashes above the rim).
 pub fn view_projection(eye: Vec3, target: Vec3, fov_y: f32, aspect: f32, bounds: Bounds) -> Mat4 {
-    let forward = target - eye;
-    let view = Mat4::look_at_rh(eye, target, up_for(forward));
+    let view = world_to_eye(eye, target);
     let reach = (bounds.max - bounds.min).length();
     let distance = (bounds.centre() - eye).length();
     let far = distance + reach;

@@ -1,4 +1,5 @@
-//! Off-screen rendering of the particles as shaded spheres, read back as RGBA8 images.
+//! Off-screen rendering, read back as RGBA8 images: the particles as shaded spheres
+//! (`particles`), or the water as a surface over the solids (`surface`, `surface/`).
 //!
 //! The particle buffers are the simulation's own (`array<vec4<f32>>`, xyz and the kind code
 //! in w for positions), bound as instance-rate vertex buffers: they need `VERTEX` usage.
@@ -7,14 +8,16 @@ mod camera;
 mod outline;
 mod readback;
 mod sprites;
+mod surface;
 mod targets;
 
-use crate::scenario::{ColourBy, Render};
+use crate::scenario::{ColourBy, Render, Stage, Style};
 use camera::Bounds;
 use glam::{DVec3, Mat4, Vec3};
 use outline::Outline;
 use readback::Readback;
 use sprites::Sprites;
+use surface::FluidSurface;
 use targets::Targets;
 
 /// Room (in l0) the default camera leaves around the inner box for shown walls (three
@@ -28,7 +31,13 @@ pub struct View {
     pub height: u32,
     /// World (m) to clip space.
     pub view_proj: Mat4,
+    /// World to the eye's frame (looking along -z, y up).
+    pub world_to_eye: Mat4,
+    /// Vertical field of view (radians).
+    pub fov_y: f32,
     pub eye: Vec3,
+    pub style: Style,
+    pub surface: SurfaceLook,
     /// Sphere radius (m).
     pub particle_radius: f32,
     pub colour_by: ColourBy,
@@ -73,12 +82,27 @@ impl View {
             to_vec3,
         );
         let colour = |c: [f64; 3]| c.map(|x| x as f32);
+        let particle_radius = (render.particle_radius * spacing) as f32;
+        let s = &render.surface;
+        let fluid_radius = (s.particle_radius * spacing) as f32;
         View {
             width: render.width,
             height: render.height,
             view_proj: camera::view_projection(eye, target, fov_y, aspect, framed),
+            world_to_eye: camera::world_to_eye(eye, target),
+            fov_y,
             eye,
-            particle_radius: (render.particle_radius * spacing) as f32,
+            style: render.style,
+            surface: SurfaceLook {
+                particle_radius: fluid_radius,
+                smoothing_radius: s.smoothing_radius as f32 * fluid_radius,
+                depth_range: s.depth_range as f32 * fluid_radius,
+                absorption: s.absorption.map(|a| a as f32),
+                refraction: s.refraction as f32,
+                white_water_speed: s.white_water_speed as f32,
+                stage: s.stage,
+            },
+            particle_radius,
             colour_by: render.colour_by,
             speed_scale: render.speed_scale as f32,
             background: colour(render.background),
@@ -90,6 +114,21 @@ impl View {
             tank_max: tank.max,
         }
     }
+}
+
+/// The surface style's constants, in metres.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SurfaceLook {
+    /// The fluid's spheres.
+    pub particle_radius: f32,
+    pub smoothing_radius: f32,
+    pub depth_range: f32,
+    /// Per metre, red, green, blue.
+    pub absorption: [f32; 3],
+    pub refraction: f32,
+    /// 0: no white water.
+    pub white_water_speed: f32,
+    pub stage: Stage,
 }
 
 /// Particles to draw: the first `count` entries of a position and a velocity buffer, or
@@ -104,26 +143,65 @@ pub struct ParticleBuffers<'a> {
     pub drawn: Option<&'a wgpu::Buffer>,
 }
 
-/// Draws frames of one fixed view and reads them back.
-pub struct FrameRenderer {
+/// Today's look: every particle a sphere, 4x multisampled.
+struct Spheres {
     sprites: Sprites,
     outline: Outline,
     targets: Targets,
-    readback: Readback,
     background: wgpu::Color,
     show_walls: bool,
 }
 
-impl FrameRenderer {
-    pub fn new(device: &wgpu::Device, view: &View) -> FrameRenderer {
+impl Spheres {
+    fn new(device: &wgpu::Device, view: &View) -> Spheres {
         let [r, g, b] = linear(view.background).map(f64::from);
-        FrameRenderer {
-            sprites: Sprites::new(device, view),
-            outline: Outline::new(device, view),
+        Spheres {
+            sprites: Sprites::new(device, view, targets::SAMPLES, sprites::ALL_KINDS),
+            outline: Outline::new(device, view, targets::SAMPLES),
             targets: Targets::new(device, view.width, view.height),
-            readback: Readback::new(device, view.width, view.height),
             background: wgpu::Color { r, g, b, a: 1.0 },
             show_walls: view.show_walls,
+        }
+    }
+
+    fn encode(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        dynamic: ParticleBuffers,
+        walls: Option<ParticleBuffers>,
+    ) {
+        let mut pass = self.targets.begin_pass(encoder, self.background);
+        self.sprites.draw(&mut pass, dynamic);
+        if self.show_walls {
+            if let Some(walls) = walls {
+                self.sprites.draw(&mut pass, walls);
+            }
+        } else {
+            self.outline.draw(&mut pass);
+        }
+    }
+}
+
+/// The drawing of one style.
+enum Drawing {
+    Particles(Box<Spheres>),
+    Surface(Box<FluidSurface>),
+}
+
+/// Draws frames of one fixed view and reads them back.
+pub struct FrameRenderer {
+    drawing: Drawing,
+    readback: Readback,
+}
+
+impl FrameRenderer {
+    pub fn new(device: &wgpu::Device, view: &View) -> FrameRenderer {
+        FrameRenderer {
+            drawing: match view.style {
+                Style::Particles => Drawing::Particles(Box::new(Spheres::new(device, view))),
+                Style::Surface => Drawing::Surface(Box::new(FluidSurface::new(device, view))),
+            },
+            readback: Readback::new(device, view.width, view.height),
         }
     }
 
@@ -135,18 +213,17 @@ impl FrameRenderer {
         dynamic: ParticleBuffers,
         walls: Option<ParticleBuffers>,
     ) {
-        {
-            let mut pass = self.targets.begin_pass(encoder, self.background);
-            self.sprites.draw(&mut pass, dynamic);
-            if self.show_walls {
-                if let Some(walls) = walls {
-                    self.sprites.draw(&mut pass, walls);
-                }
-            } else {
-                self.outline.draw(&mut pass);
+        let image = match &self.drawing {
+            Drawing::Particles(spheres) => {
+                spheres.encode(encoder, dynamic, walls);
+                spheres.targets.resolved()
             }
-        }
-        self.readback.copy_from(encoder, self.targets.resolved());
+            Drawing::Surface(surface) => {
+                surface.encode(encoder, dynamic, walls);
+                surface.image()
+            }
+        };
+        self.readback.copy_from(encoder, image);
     }
 
     /// After the submission holding `encode` completed: map, copy out RGBA8 rows (unpadded),

@@ -1,7 +1,7 @@
 //! The tank outline: the 12 edges of the inner box as a line list (`shaders/outline.wgsl`).
 
 use super::camera::Bounds;
-use super::targets::{COLOUR_FORMAT, DEPTH_FORMAT, SAMPLES};
+use super::targets::{COLOUR_FORMAT, DEPTH_FORMAT};
 use super::{linear, View};
 use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
@@ -38,7 +38,8 @@ pub struct Outline {
 }
 
 impl Outline {
-    pub fn new(device: &wgpu::Device, view: &View) -> Outline {
+    /// The outline for targets of `samples` per pixel.
+    pub fn new(device: &wgpu::Device, view: &View, samples: u32) -> Outline {
         let shader = device.create_shader_module(wgpu::include_wgsl!("../../shaders/outline.wgsl"));
         let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("tank outline"),
@@ -65,7 +66,7 @@ impl Outline {
                 bias: Default::default(),
             }),
             multisample: wgpu::MultisampleState {
-                count: SAMPLES,
+                count: samples,
                 ..Default::default()
             },
             fragment: Some(wgpu::FragmentState {

@@ -1,6 +1,6 @@
 //! The particles: instanced sphere impostors (`shaders/sprite.wgsl`).
 
-use super::targets::{COLOUR_FORMAT, DEPTH_FORMAT, SAMPLES};
+use super::targets::{COLOUR_FORMAT, DEPTH_FORMAT};
 use super::{camera, ParticleBuffers, View};
 use crate::scenario::ColourBy;
 use bytemuck::{Pod, Zeroable};
@@ -28,11 +28,16 @@ struct Uniforms {
     wall: [f32; 4],
     colour_by_speed: u32,
     show_walls: u32,
-    padding: [u32; 2],
+    drawn_kinds: u32,
+    padding: u32,
 }
 
+/// Bits of `drawn_kinds`: every kind, or the solids only.
+pub const ALL_KINDS: u32 = 0b111;
+pub const SOLIDS: u32 = 0b110;
+
 impl Uniforms {
-    fn new(view: &View) -> Uniforms {
+    fn new(view: &View, drawn_kinds: u32) -> Uniforms {
         let rgba = |[r, g, b]: [f32; 3]| [r, g, b, 1.0];
         Uniforms {
             view_proj: view.view_proj.to_cols_array_2d(),
@@ -46,13 +51,14 @@ impl Uniforms {
             wall: rgba(view.wall_colour),
             colour_by_speed: u32::from(view.colour_by == ColourBy::Speed),
             show_walls: u32::from(view.show_walls),
-            padding: [0; 2],
+            drawn_kinds,
+            padding: 0,
         }
     }
 }
 
 /// A buffer read once per instance: one particle per quad.
-fn per_particle(attributes: &[wgpu::VertexAttribute]) -> wgpu::VertexBufferLayout<'_> {
+pub fn per_particle(attributes: &[wgpu::VertexAttribute]) -> wgpu::VertexBufferLayout<'_> {
     wgpu::VertexBufferLayout {
         array_stride: STRIDE,
         step_mode: wgpu::VertexStepMode::Instance,
@@ -66,7 +72,8 @@ pub struct Sprites {
 }
 
 impl Sprites {
-    pub fn new(device: &wgpu::Device, view: &View) -> Sprites {
+    /// Sprites of the kinds `drawn_kinds` selects, into targets of `samples` per pixel.
+    pub fn new(device: &wgpu::Device, view: &View, samples: u32, drawn_kinds: u32) -> Sprites {
         let shader = device.create_shader_module(wgpu::include_wgsl!("../../shaders/sprite.wgsl"));
         let position = wgpu::vertex_attr_array![0 => Float32x4];
         let velocity = wgpu::vertex_attr_array![1 => Float32x4];
@@ -91,7 +98,7 @@ impl Sprites {
                 bias: Default::default(),
             }),
             multisample: wgpu::MultisampleState {
-                count: SAMPLES,
+                count: samples,
                 ..Default::default()
             },
             fragment: Some(wgpu::FragmentState {
@@ -105,7 +112,7 @@ impl Sprites {
         });
         let uniforms = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("sprite uniforms"),
-            contents: bytemuck::bytes_of(&Uniforms::new(view)),
+            contents: bytemuck::bytes_of(&Uniforms::new(view, drawn_kinds)),
             usage: wgpu::BufferUsages::UNIFORM,
         });
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -122,19 +129,23 @@ impl Sprites {
         }
     }
 
-    /// One quad (a four-vertex strip) per particle.
     pub fn draw(&self, pass: &mut wgpu::RenderPass, particles: ParticleBuffers) {
-        if particles.count == 0 {
-            return;
-        }
-        let bytes = STRIDE * u64::from(particles.count);
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, &self.bind_group, &[]);
-        pass.set_vertex_buffer(0, particles.position.slice(..bytes));
-        pass.set_vertex_buffer(1, particles.velocity.slice(..bytes));
-        match particles.drawn {
-            Some(arguments) => pass.draw_indirect(arguments, 0),
-            None => pass.draw(0..4, 0..particles.count),
-        }
+        draw_quads(pass, particles);
+    }
+}
+
+/// One quad (a four-vertex strip) per particle, with the pipeline and its bindings set.
+pub fn draw_quads(pass: &mut wgpu::RenderPass, particles: ParticleBuffers) {
+    if particles.count == 0 {
+        return;
+    }
+    let bytes = STRIDE * u64::from(particles.count);
+    pass.set_vertex_buffer(0, particles.position.slice(..bytes));
+    pass.set_vertex_buffer(1, particles.velocity.slice(..bytes));
+    match particles.drawn {
+        Some(arguments) => pass.draw_indirect(arguments, 0),
+        None => pass.draw(0..4, 0..particles.count),
     }
 }

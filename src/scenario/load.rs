@@ -2,7 +2,8 @@
 //! file, the line and the fix.
 
 use super::{
-    Drain, Inflow, Particles, Physics, Render, Scenario, Tank, Time, Video, WaterBlock, WheelSpec,
+    Drain, Inflow, Particles, Physics, Render, Scenario, Surface, Tank, Time, Video, WaterBlock,
+    WheelSpec,
 };
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -705,7 +706,62 @@ fn check_render(r: &Render) -> Result<(), Invalid> {
             "give sRGB channels between 0 and 1",
         )?;
     }
-    Ok(())
+    check_surface(&r.surface)
+}
+
+/// `[render.surface]`: the filter's size and range, the water's optics.
+fn check_surface(s: &Surface) -> Result<(), Invalid> {
+    check(
+        s.particle_radius > 0.0 && s.particle_radius <= 4.0,
+        "render.surface.particle_radius",
+        format!(
+            "particle_radius must be in (0, 4] spacings, got {}",
+            s.particle_radius
+        ),
+        "use 1",
+    )?;
+    check(
+        s.smoothing_radius >= 0.0 && s.smoothing_radius <= 8.0,
+        "render.surface.smoothing_radius",
+        format!(
+            "smoothing_radius must be 0 to 8 particle radii, got {}",
+            s.smoothing_radius
+        ),
+        "use 2",
+    )?;
+    check(
+        s.depth_range > 0.0 && s.depth_range <= 20.0,
+        "render.surface.depth_range",
+        format!(
+            "depth_range must be in (0, 20] particle radii, got {}",
+            s.depth_range
+        ),
+        "use 2",
+    )?;
+    check(
+        s.absorption.iter().all(|a| (0.0..=1000.0).contains(a)),
+        "render.surface.absorption",
+        format!(
+            "absorption {:?} must be 0 to 1000 per metre in each channel",
+            s.absorption
+        ),
+        "use [14, 5, 2]",
+    )?;
+    check(
+        (0.0..=10.0).contains(&s.refraction),
+        "render.surface.refraction",
+        format!("refraction must be 0 to 10, got {}", s.refraction),
+        "use 0.6",
+    )?;
+    check(
+        s.white_water_speed >= 0.0,
+        "render.surface.white_water_speed",
+        format!(
+            "white_water_speed must be 0 (none) or a speed in m/s, got {}",
+            s.white_water_speed
+        ),
+        "use 2.5",
+    )
 }
 
 /// `[video]`: frame rate and x264's crf.

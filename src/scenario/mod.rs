@@ -313,11 +313,72 @@ impl Default for Camera {
     }
 }
 
+/// How the water is drawn.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum Style {
+    /// Every particle a shaded sphere.
+    Particles,
+    /// A screen-space fluid surface over the solids (`docs/RENDERING.md`).
+    Surface,
+}
+
+/// What the surface style shows: the finished image, or one of its stages.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Stage {
+    Final,
+    Depth,
+    SmoothedDepth,
+    Thickness,
+    Normals,
+}
+
+/// `[render.surface]`: the constants of the surface style.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Surface {
+    /// Radius of the fluid's spheres in l0: from 0.71 a still lattice has no gaps to see
+    /// through.
+    pub particle_radius: f64,
+    /// Radius of the depth smoothing, in particle radii (so in pixels it follows the
+    /// projected particle size).
+    pub smoothing_radius: f64,
+    /// Depth range of the narrow-range filter, in particle radii: farther samples are left
+    /// out, nearer ones clamped.
+    pub depth_range: f64,
+    /// Beer-Lambert absorption of red, green and blue light (1/m).
+    pub absorption: [f64; 3],
+    /// Offset of what is seen through the water: the normal's tilt times the thickness
+    /// times this (1 bends like a lens of the water's thickness).
+    pub refraction: f64,
+    /// Speed (m/s) from which the water turns white (spray); 0 for none.
+    pub white_water_speed: f64,
+    pub stage: Stage,
+}
+
+impl Default for Surface {
+    fn default() -> Self {
+        Surface {
+            particle_radius: 1.0,
+            smoothing_radius: 2.0,
+            depth_range: 2.0,
+            absorption: [14.0, 5.0, 2.0],
+            refraction: 0.6,
+            white_water_speed: 2.5,
+            stage: Stage::Final,
+        }
+    }
+}
+
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct Render {
     pub width: u32,
     pub height: u32,
+    /// `particles` by default; the shipped wheel scenes ask for `surface`.
+    pub style: Style,
+    pub surface: Surface,
     pub camera: Camera,
     pub colour_by: ColourBy,
     /// Speed (m/s) drawn as the lightest water colour.
@@ -338,6 +399,8 @@ impl Default for Render {
         Render {
             width: 1280,
             height: 720,
+            style: Style::Particles,
+            surface: Surface::default(),
             camera: Camera::default(),
             colour_by: ColourBy::Speed,
             speed_scale: 2.0,

@@ -1,0 +1,125 @@
+// Surface style, pass 6: the water shaded from the smoothed depth's normals over the solids:
+// Fresnel (Schlick) reflection of a sky, refraction of the scene behind (offset along the
+// normal by the thickness), Beer-Lambert absorption by the thickness towards the water's
+// colour, a specular highlight, and white water. `stage` shows a pass's result instead.
+
+@group(1) @binding(0) var scene: texture_2d<f32>;
+@group(1) @binding(1) var depth: texture_2d<f32>;
+@group(1) @binding(2) var smoothed: texture_2d<f32>;
+@group(1) @binding(3) var thickness: texture_2d<f32>;
+@group(1) @binding(4) var bilinear: sampler;
+
+// Reflectance of water at normal incidence, ((1.33 - 1) / (1.33 + 1))^2.
+const F0: f32 = 0.02;
+const SPECULAR: f32 = 0.8;
+const SHININESS: f32 = 150.0;
+const ZENITH: vec3<f32> = vec3<f32>(0.30, 0.48, 0.78);
+const HORIZON: vec3<f32> = vec3<f32>(0.85, 0.90, 0.95);
+const GROUND: vec3<f32> = vec3<f32>(0.35, 0.35, 0.33);
+const WHITE_WATER: vec3<f32> = vec3<f32>(0.92, 0.94, 0.96);
+// Thickness (m) drawn as 63 % grey in the thickness stage.
+const THICKNESS_SCALE: f32 = 0.05;
+
+fn sky(direction: vec3<f32>) -> vec3<f32> {
+    let height = dot(direction, frame.up);
+    if height < 0.0 {
+        return mix(HORIZON, GROUND, sqrt(-height));
+    }
+    return mix(HORIZON, ZENITH, sqrt(height));
+}
+
+// The eye-frame difference to the neighbour along `step` on the side whose depth is nearer
+// the pixel's (a one-sided difference at edges), or `fallback` with neither in range.
+fn difference(pixel: vec2<i32>, step: vec2<i32>, centre: vec3<f32>, fallback: vec3<f32>) -> vec3<f32> {
+    let at = vec2<f32>(pixel) + 0.5;
+    let last = vec2<i32>(frame.size) - 1;
+    let forward = textureLoad(smoothed, min(pixel + step, last), 0).r;
+    let backward = textureLoad(smoothed, max(pixel - step, vec2<i32>(0)), 0).r;
+    let z = -centre.z;
+    let forward_ok = forward > 0.0 && abs(forward - z) < frame.depth_range;
+    let backward_ok = backward > 0.0 && abs(backward - z) < frame.depth_range;
+    if forward_ok && (!backward_ok || abs(forward - z) <= abs(backward - z)) {
+        return eye_position(at + vec2<f32>(step), forward) - centre;
+    }
+    if backward_ok {
+        return centre - eye_position(at - vec2<f32>(step), backward);
+    }
+    return fallback;
+}
+
+// Unit normal (eye frame) of the smoothed surface at a pixel of depth z.
+fn normal_at(pixel: vec2<i32>, z: f32) -> vec3<f32> {
+    let centre = eye_position(vec2<f32>(pixel) + 0.5, z);
+    let dx = difference(pixel, vec2<i32>(1, 0), centre, vec3<f32>(1.0, 0.0, 0.0));
+    let dy = difference(pixel, vec2<i32>(0, 1), centre, vec3<f32>(0.0, -1.0, 0.0));
+    return normalize(cross(dy, dx));
+}
+
+fn grey_depth(z: f32) -> vec3<f32> {
+    if z <= 0.0 {
+        return vec3<f32>(0.0);
+    }
+    return vec3<f32>(clamp((frame.depth_far - z) / (frame.depth_far - frame.depth_near), 0.0, 1.0));
+}
+
+// What `stage` asks for, as the bytes to store (sRGB-encoded here, so the image holds the
+// values themselves).
+fn stage_value(pixel: vec2<i32>, uv: vec2<f32>) -> vec3<f32> {
+    let z = textureLoad(smoothed, pixel, 0).r;
+    switch frame.stage {
+        case 1u: {
+            return linear(grey_depth(textureLoad(depth, pixel, 0).r));
+        }
+        case 2u: {
+            return linear(grey_depth(z));
+        }
+        case 3u: {
+            let t = textureSampleLevel(thickness, bilinear, uv, 0.0).r;
+            return linear(vec3<f32>(1.0 - exp(-t / THICKNESS_SCALE)));
+        }
+        default: {
+            if z <= 0.0 {
+                return vec3<f32>(0.0);
+            }
+            let eye_to_world = transpose(mat3x3<f32>(
+                frame.world_to_eye[0].xyz,
+                frame.world_to_eye[1].xyz,
+                frame.world_to_eye[2].xyz,
+            ));
+            return linear(eye_to_world * normal_at(pixel, z) * 0.5 + 0.5);
+        }
+    }
+}
+
+fn water(pixel: vec2<i32>, at: vec2<f32>, z: f32) -> vec3<f32> {
+    let n = normal_at(pixel, z);
+    let to_eye = normalize(-eye_position(at, z));
+    let layer = textureSampleLevel(thickness, bilinear, at / frame.size, 0.0);
+    // What lies behind, seen through the tilted surface.
+    let shift = n.xy * layer.r * frame.refraction * frame.focal / z;
+    let behind_uv = (at + vec2<f32>(shift.x, -shift.y)) / frame.size;
+    let behind = textureSampleLevel(scene, bilinear, behind_uv, 0.0).rgb;
+    let transmitted = exp(-frame.absorption * layer.r);
+    var body = mix(frame.water * 0.6, behind, transmitted);
+    let white = clamp(layer.g / max(layer.r, 1e-6), 0.0, 1.0);
+    body = mix(body, linear(WHITE_WATER), white);
+    let cosine = max(dot(n, to_eye), 0.0);
+    let fresnel = F0 + (1.0 - F0) * pow(1.0 - cosine, 5.0);
+    let reflected = sky(reflect(-to_eye, n));
+    let light = (frame.world_to_eye * vec4<f32>(frame.light, 0.0)).xyz;
+    let highlight = SPECULAR * pow(max(dot(n, normalize(light + to_eye)), 0.0), SHININESS);
+    return mix(body, reflected, fresnel * (1.0 - white)) + highlight;
+}
+
+@fragment
+fn fs_main(@builtin(position) at: vec4<f32>) -> @location(0) vec4<f32> {
+    let pixel = vec2<i32>(at.xy);
+    if frame.stage != 0u {
+        return vec4<f32>(stage_value(pixel, at.xy / frame.size), 1.0);
+    }
+    let z = textureLoad(smoothed, pixel, 0).r;
+    if z <= 0.0 {
+        return vec4<f32>(textureLoad(scene, pixel, 0).rgb, 1.0);
+    }
+    return vec4<f32>(water(pixel, at.xy, z), 1.0);
+}

@@ -1,0 +1,167 @@
+//! The surface style: a screen-space fluid surface over the solids (`docs/RENDERING.md`).
+//! Six passes, each with its shader `shaders/surface_*.wgsl` (after `surface_common.wgsl`):
+//! the solids, the fluid's depth, its smoothing, its thickness, the thickness's blur, and
+//! the shading into the image.
+
+mod fluid;
+mod passes;
+mod scene;
+mod separable;
+mod shade;
+mod targets;
+
+use super::{camera, linear, ParticleBuffers, View};
+use crate::scenario::Stage;
+use bytemuck::{Pod, Zeroable};
+use glam::Vec3;
+use wgpu::util::DeviceExt;
+
+pub use targets::SurfaceTargets;
+
+/// `SurfaceFrame` in `surface_common.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+struct Uniforms {
+    view_proj: [[f32; 4]; 4],
+    world_to_eye: [[f32; 4]; 4],
+    eye: [f32; 3],
+    radius: f32,
+    light: [f32; 3],
+    focal: f32,
+    up: [f32; 3],
+    smoothing_radius: f32,
+    absorption: [f32; 3],
+    depth_range: f32,
+    water: [f32; 3],
+    refraction: f32,
+    background: [f32; 3],
+    white_water_speed: f32,
+    size: [f32; 2],
+    tan_half: [f32; 2],
+    floor_min: [f32; 2],
+    floor_max: [f32; 2],
+    stage: u32,
+    thickness_radius: f32,
+    tile: f32,
+    depth_near: f32,
+    depth_far: f32,
+    padding: [f32; 3],
+}
+
+/// Floor tiles along the tank's shorter horizontal side.
+const TILES_ACROSS: f32 = 4.0;
+
+fn stage_code(stage: Stage) -> u32 {
+    match stage {
+        Stage::Final => 0,
+        Stage::Depth => 1,
+        Stage::SmoothedDepth => 2,
+        Stage::Thickness => 3,
+        Stage::Normals => 4,
+    }
+}
+
+impl Uniforms {
+    fn new(view: &View) -> Uniforms {
+        let tan_y = (view.fov_y * 0.5).tan();
+        let aspect = view.width as f32 / view.height as f32;
+        let focal = view.height as f32 * 0.5 / tan_y;
+        let tank = camera::Bounds {
+            min: view.tank_min,
+            max: view.tank_max,
+        };
+        let depths = (0..8).map(|i| -view.world_to_eye.transform_point3(tank.corner(i)).z);
+        let (near, far) = depths.fold((f32::MAX, f32::MIN), |(n, f), z| (n.min(z), f.max(z)));
+        let distance = view.eye.distance((tank.min + tank.max) * 0.5);
+        let look = &view.surface;
+        let size = view.tank_max - view.tank_min;
+        Uniforms {
+            view_proj: view.view_proj.to_cols_array_2d(),
+            world_to_eye: view.world_to_eye.to_cols_array_2d(),
+            eye: view.eye.to_array(),
+            radius: look.particle_radius,
+            light: camera::key_light(view.view_proj, view.eye).to_array(),
+            focal,
+            up: view.world_to_eye.transform_vector3(Vec3::Y).to_array(),
+            smoothing_radius: look.smoothing_radius,
+            absorption: look.absorption,
+            depth_range: look.depth_range,
+            water: linear(view.water_colour),
+            refraction: look.refraction,
+            background: linear(view.background),
+            white_water_speed: look.white_water_speed,
+            size: [view.width as f32, view.height as f32],
+            tan_half: [tan_y * aspect, tan_y],
+            floor_min: [view.tank_min.x, view.tank_min.z],
+            floor_max: [view.tank_max.x, view.tank_max.z],
+            stage: stage_code(look.stage),
+            // Half the smoothing, at half resolution.
+            thickness_radius: 0.25 * look.smoothing_radius * focal / distance,
+            tile: size.x.min(size.z) / TILES_ACROSS,
+            depth_near: near,
+            depth_far: far,
+            padding: [0.0; 3],
+        }
+    }
+}
+
+/// Draws frames in the surface style into `SurfaceTargets::image`.
+pub struct FluidSurface {
+    targets: SurfaceTargets,
+    scene: scene::Scene,
+    fluid: fluid::Fluid,
+    smoothing: separable::Separable,
+    blur: separable::Separable,
+    shade: shade::Shade,
+}
+
+impl FluidSurface {
+    pub fn new(device: &wgpu::Device, view: &View) -> FluidSurface {
+        let uniforms = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("surface uniforms"),
+            contents: bytemuck::bytes_of(&Uniforms::new(view)),
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let targets = SurfaceTargets::new(device, view.width, view.height);
+        let t = &targets;
+        FluidSurface {
+            scene: scene::Scene::new(device, view, &uniforms),
+            fluid: fluid::Fluid::new(device, &uniforms),
+            smoothing: separable::Separable::new(
+                device,
+                &uniforms,
+                separable::Filter::NarrowRange,
+                [&t.depth, &t.depth_across, &t.smoothed],
+            ),
+            blur: separable::Separable::new(
+                device,
+                &uniforms,
+                separable::Filter::Thickness,
+                [&t.thickness, &t.thickness_across, &t.thickness],
+            ),
+            shade: shade::Shade::new(device, &uniforms, t),
+            targets,
+        }
+    }
+
+    /// Record the six passes of one frame: the fluid and the wheel from `dynamic`, the
+    /// walls drawn only where they are shown.
+    pub fn encode(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        dynamic: ParticleBuffers,
+        walls: Option<ParticleBuffers>,
+    ) {
+        let t = &self.targets;
+        self.scene.encode(encoder, t, dynamic, walls);
+        self.fluid.encode_depth(encoder, t, dynamic);
+        self.smoothing.encode(encoder);
+        self.fluid.encode_thickness(encoder, t, dynamic);
+        self.blur.encode(encoder);
+        self.shade.encode(encoder, t);
+    }
+
+    pub fn image(&self) -> &wgpu::Texture {
+        &self.targets.image
+    }
+}

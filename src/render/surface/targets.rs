@@ -1,0 +1,77 @@
+//! The surface style's textures, all single-sampled.
+
+use crate::render::targets::{COLOUR_FORMAT, DEPTH_FORMAT};
+
+/// Eye-frame depth (m); 0 where there is no fluid.
+pub const FLUID_DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
+/// Thickness (m) and its white-water part, additive.
+pub const THICKNESS_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+
+pub struct SurfaceTargets {
+    /// The solids over the background, and their depth.
+    pub scene: wgpu::TextureView,
+    pub scene_depth: wgpu::TextureView,
+    /// The fluid's depth, after the horizontal filter, and smoothed.
+    pub depth: wgpu::TextureView,
+    pub depth_across: wgpu::TextureView,
+    pub smoothed: wgpu::TextureView,
+    /// Half resolution: the thickness (blurred in place) and its horizontal blur.
+    pub thickness: wgpu::TextureView,
+    pub thickness_across: wgpu::TextureView,
+    /// The finished frame, to read back.
+    pub image: wgpu::Texture,
+    pub image_view: wgpu::TextureView,
+}
+
+impl SurfaceTargets {
+    pub fn new(device: &wgpu::Device, width: u32, height: u32) -> SurfaceTargets {
+        let texture = |label, (width, height), format, usage| {
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size: wgpu::Extent3d {
+                    width,
+                    height,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+        };
+        let full = (width, height);
+        let half = (width.div_ceil(2), height.div_ceil(2));
+        let drawn = wgpu::TextureUsages::RENDER_ATTACHMENT;
+        let read = drawn | wgpu::TextureUsages::TEXTURE_BINDING;
+        let view = |t: wgpu::Texture| t.create_view(&Default::default());
+        let image = texture(
+            "surface image",
+            full,
+            COLOUR_FORMAT,
+            drawn | wgpu::TextureUsages::COPY_SRC,
+        );
+        SurfaceTargets {
+            scene: view(texture("surface scene", full, COLOUR_FORMAT, read)),
+            scene_depth: view(texture("surface scene depth", full, DEPTH_FORMAT, drawn)),
+            depth: view(texture("fluid depth", full, FLUID_DEPTH_FORMAT, read)),
+            depth_across: view(texture(
+                "fluid depth across",
+                full,
+                FLUID_DEPTH_FORMAT,
+                read,
+            )),
+            smoothed: view(texture(
+                "fluid depth smoothed",
+                full,
+                FLUID_DEPTH_FORMAT,
+                read,
+            )),
+            thickness: view(texture("thickness", half, THICKNESS_FORMAT, read)),
+            thickness_across: view(texture("thickness across", half, THICKNESS_FORMAT, read)),
+            image_view: image.create_view(&Default::default()),
+            image,
+        }
+    }
+}
