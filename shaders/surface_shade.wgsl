@@ -17,6 +17,8 @@ const ZENITH: vec3<f32> = vec3<f32>(0.30, 0.48, 0.78);
 const HORIZON: vec3<f32> = vec3<f32>(0.85, 0.90, 0.95);
 const GROUND: vec3<f32> = vec3<f32>(0.35, 0.35, 0.33);
 const WHITE_WATER: vec3<f32> = vec3<f32>(0.92, 0.94, 0.96);
+// Farthest refraction offset, in smoothing radii.
+const MOST_BENT: f32 = 1.0;
 // Thickness (m) drawn as 63 % grey in the thickness stage.
 const THICKNESS_SCALE: f32 = 0.05;
 
@@ -95,8 +97,9 @@ fn water(pixel: vec2<i32>, at: vec2<f32>, z: f32) -> vec3<f32> {
     let n = normal_at(pixel, z);
     let to_eye = normalize(-eye_position(at, z));
     let layer = textureSampleLevel(thickness, bilinear, at / frame.size, 0.0);
-    // What lies behind, seen through the tilted surface.
-    let shift = n.xy * layer.r * frame.refraction * frame.focal / z;
+    // What lies behind, seen through the tilted surface, at most `MOST_BENT` away.
+    let bent = min(layer.r * frame.refraction, MOST_BENT * frame.smoothing_radius);
+    let shift = n.xy * bent * frame.focal / z;
     let behind_uv = (at + vec2<f32>(shift.x, -shift.y)) / frame.size;
     let behind = textureSampleLevel(scene, bilinear, behind_uv, 0.0).rgb;
     let transmitted = exp(-frame.absorption * layer.r);

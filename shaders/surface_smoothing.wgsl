@@ -4,8 +4,8 @@
 // out samples farther than `depth_range` behind the pixel (another sheet of water, or no
 // water) and clamps nearer ones to `depth_range` in front (eq. 4), so edges stay sharp.
 // Run horizontally, then vertically. Either pass also fills a hole of up to `HOLE` pixels
-// between water on both sides (a ray that passed between the spheres), so the surface has
-// none.
+// between water on both sides (a ray that passed between the spheres, to no water or to
+// water farther than `depth_range` behind), so the surface has none.
 
 @group(1) @binding(0) var depth_in: texture_2d<f32>;
 
@@ -19,22 +19,26 @@ fn depth_at(pixel: vec2<i32>) -> f32 {
     return textureLoad(depth_in, clamp(pixel, vec2<i32>(0), vec2<i32>(frame.size) - 1), 0).r;
 }
 
+// Whether a depth is water in front of `behind` by more than the range.
+fn in_front(z: f32, behind: f32) -> bool {
+    return z > 0.0 && (behind <= 0.0 || z < behind - frame.depth_range);
+}
+
 // The depth at a pixel, or in a hole between water on both sides along `step`, theirs.
 fn filled(pixel: vec2<i32>, step: vec2<i32>) -> f32 {
     let z = depth_at(pixel);
-    if z > 0.0 {
-        return z;
-    }
     var before = 0.0;
     var after = 0.0;
     for (var i = 1; i <= HOLE; i++) {
-        before = select(before, depth_at(pixel - i * step), before <= 0.0);
-        after = select(after, depth_at(pixel + i * step), after <= 0.0);
+        let b = depth_at(pixel - i * step);
+        let a = depth_at(pixel + i * step);
+        before = select(before, b, before <= 0.0 && in_front(b, z));
+        after = select(after, a, after <= 0.0 && in_front(a, z));
     }
     if before > 0.0 && after > 0.0 && abs(before - after) < frame.depth_range {
         return 0.5 * (before + after);
     }
-    return 0.0;
+    return z;
 }
 
 fn narrow_range(pixel: vec2<i32>, step: vec2<i32>) -> f32 {

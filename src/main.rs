@@ -30,6 +30,10 @@ struct Cli {
     /// Frames to render (default: the scenario's time.frames).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
     frames: Option<u32>,
+    /// Write one frame only, the one at simulated time T (s), e.g. for a figure at
+    /// `--set render.width=3840 --set render.height=2160`; no video.
+    #[arg(long, value_name = "T", conflicts_with_all = ["frames", "resume"])]
+    still: Option<f64>,
     /// Output folder (default: out/NAME/).
     #[arg(long)]
     out: Option<PathBuf>,
@@ -64,7 +68,8 @@ enum Command {
 
 #[derive(Subcommand, Debug)]
 enum Bench {
-    /// Particle-steps per second of each scenario and the time per pass of a step.
+    /// Particle-steps per second of each scenario, the time per pass of a step, and the
+    /// time of a drawn frame in each style.
     Speed {
         /// Cases: scenario names or paths, NAME@KEY=VALUE,KEY=VALUE for overrides
         /// (default: every shipped scenario and the dam break at ~30k fluid particles).
@@ -343,6 +348,7 @@ fn bench_command(bench: Bench) -> anyhow::Result<String> {
             frames,
             repeats,
             warm_up,
+            drawn: true,
             out,
         }),
         Bench::Scaling {
@@ -361,6 +367,7 @@ fn bench_command(bench: Bench) -> anyhow::Result<String> {
                 frames,
                 repeats,
                 warm_up: 1,
+                drawn: false,
                 out,
             };
             scaling(&spacings, &options).map(|sizes| scaling_markdown(&sizes))
@@ -410,6 +417,7 @@ fn main() -> ExitCode {
     let options = RunOptions {
         scenario: cli.scenario,
         frames: cli.frames,
+        still: cli.still,
         out: cli.out,
         overrides: cli.overrides,
         no_video: cli.no_video,

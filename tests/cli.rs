@@ -174,3 +174,36 @@ fn a_run_writes_every_output_and_refuses_to_overwrite() {
     );
     assert!(root.join("frames/frame_00002.png").is_file());
 }
+
+/// `--still T` writes the one frame at simulated time T (the tiny scene's frames are
+/// 0.03 s apart), larger where asked, and no video.
+#[test]
+fn a_still_is_the_one_frame_at_its_time() {
+    let dir = scratch("still");
+    let out = dir.join("out");
+    let args = [
+        "--scenario",
+        TINY,
+        "--still",
+        "0.06",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    let sized = [
+        "--set",
+        "render.width=400",
+        "--set",
+        "render.style=\"surface\"",
+    ];
+    let run = render(&[&args[..], &sized[..]].concat(), &dir);
+    assert!(run.status.success(), "{}", stderr(&run));
+    let frames: Vec<_> = std::fs::read_dir(out.join("frames"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    assert_eq!(frames, ["frame_00002.png"]);
+    let image = image::open(out.join("frames/frame_00002.png")).unwrap();
+    assert_eq!((image.width(), image.height()), (400, 180));
+    assert!(!out.join("video.mp4").exists());
+    std::fs::remove_dir_all(&dir).ok();
+}

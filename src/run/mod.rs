@@ -24,6 +24,8 @@ use std::time::Instant;
 pub struct RunOptions {
     pub scenario: String,
     pub frames: Option<u32>,
+    /// Draw only the frame at this simulated time (s), and make no video.
+    pub still: Option<f64>,
     pub out: Option<PathBuf>,
     pub overrides: Vec<(String, String)>,
     pub no_video: bool,
@@ -171,6 +173,9 @@ fn start(options: &RunOptions) -> anyhow::Result<Start> {
     if let Some(frames) = options.frames {
         scenario.time.frames = frames;
     }
+    if let Some(time) = options.still {
+        scenario.time.frames = still_frame(time, scenario.time.frame_interval)? + 1;
+    }
     let folder = OutputFolder::prepare(&out, options.force)?;
     std::fs::remove_file(out.join(CHECKPOINT_FILE)).ok();
     folder.write_scenario(&scenario)?;
@@ -180,6 +185,15 @@ fn start(options: &RunOptions) -> anyhow::Result<Start> {
         folder,
         checkpoint: None,
     })
+}
+
+/// The index of the frame at simulated time `time` (the nearest).
+fn still_frame(time: f64, interval: f64) -> anyhow::Result<u32> {
+    let index = (time / interval).round();
+    if !(0.0..=f64::from(u32::MAX - 1)).contains(&index) {
+        bail!("--still {time}: give a simulated time of 0 s or more");
+    }
+    Ok(index as u32)
 }
 
 /// The device, the scene on it and where its frames start.
@@ -343,13 +357,15 @@ pub fn run(options: &RunOptions) -> anyhow::Result<Summary> {
         checkpoint_every: options.checkpoint_every.unwrap_or(CHECKPOINT_EVERY).max(1),
         quiet: options.quiet,
         stop: interrupted(),
+        drawn_from: options.still.map_or(0, |_| frames - 1),
     };
     let recorder = Recorder::new(&scene.gpu, &scenario, &scene.initial, first_frame, settings)?;
     let started = Instant::now();
     let (steps_at_start, time_at_start) = (scene.stepper.sim.steps, scene.stepper.sim.time);
     let work = make_frames(&mut scene, recorder, &folder, frames)?;
     let wall_seconds = started.elapsed().as_secs_f64();
-    let (video, video_note) = assemble_video(&folder, &scenario, options.no_video)?;
+    let no_video = options.no_video || options.still.is_some();
+    let (video, video_note) = assemble_video(&folder, &scenario, no_video)?;
     let initial = &scene.initial;
     let sim = &scene.stepper.sim;
     Ok(Summary {

@@ -27,6 +27,8 @@ pub struct Settings<'a> {
     pub quiet: bool,
     /// Set by Ctrl-C: stop after the current frame, checkpointed.
     pub stop: &'static AtomicBool,
+    /// The first frame drawn and written (a still draws only the last).
+    pub drawn_from: u32,
 }
 
 /// Fluid and all particles times steps so far, for the throughput.
@@ -89,6 +91,8 @@ pub struct Recorder<'a> {
     fixed_particles: usize,
     bar: ProgressBar,
     frames: u32,
+    /// The index of the frame being made.
+    next_frame: u32,
     started: Instant,
     pub work: Work,
 }
@@ -186,6 +190,7 @@ impl<'a> Recorder<'a> {
             fixed_particles: initial.count(Kind::Wheel) + initial.count(Kind::Wall),
             bar,
             frames,
+            next_frame: first_frame,
             started: Instant::now(),
             work: Work::default(),
             settings,
@@ -296,6 +301,9 @@ impl<'a> Recorder<'a> {
 
 impl FrameSink for Recorder<'_> {
     fn record(&mut self, sim: &Simulation, encoder: &mut wgpu::CommandEncoder) {
+        if self.next_frame < self.settings.drawn_from {
+            return;
+        }
         let b = &sim.buffers;
         let dynamic = ParticleBuffers {
             position: &b.position,
@@ -332,10 +340,13 @@ impl FrameSink for Recorder<'_> {
         }
         let time = frame.index as f64 * self.interval;
         let folder = self.settings.folder;
-        self.pngs.submit(
-            folder.frame_path(frame.index),
-            self.renderer.read_image(&gpu.device),
-        );
+        self.next_frame = frame.index + 1;
+        if frame.index >= self.settings.drawn_from {
+            self.pngs.submit(
+                folder.frame_path(frame.index),
+                self.renderer.read_image(&gpu.device),
+            );
+        }
         let row = self
             .wheel_log
             .is_some()

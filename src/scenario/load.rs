@@ -745,7 +745,7 @@ fn check_surface(s: &Surface) -> Result<(), Invalid> {
             "absorption {:?} must be 0 to 1000 per metre in each channel",
             s.absorption
         ),
-        "use [14, 5, 2]",
+        "use [30, 10, 4]",
     )?;
     check(
         (0.0..=10.0).contains(&s.refraction),

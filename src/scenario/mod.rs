@@ -350,7 +350,7 @@ pub struct Surface {
     /// Beer-Lambert absorption of red, green and blue light (1/m).
     pub absorption: [f64; 3],
     /// Offset of what is seen through the water: the normal's tilt times the thickness
-    /// times this (1 bends like a lens of the water's thickness).
+    /// times this, at most one smoothing radius.
     pub refraction: f64,
     /// Speed (m/s) from which the water turns white (spray); 0 for none.
     pub white_water_speed: f64,
@@ -363,7 +363,7 @@ impl Default for Surface {
             particle_radius: 1.0,
             smoothing_radius: 2.0,
             depth_range: 2.0,
-            absorption: [14.0, 5.0, 2.0],
+            absorption: [30.0, 10.0, 4.0],
             refraction: 0.6,
             white_water_speed: 2.5,
             stage: Stage::Final,

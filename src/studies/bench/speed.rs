@@ -1,11 +1,13 @@
 //! `render bench speed`: particle-steps per second of each scenario, and where a step's time
-//! goes per pass (wgpu timestamp queries where the adapter has them, else wall-clock batches).
+//! goes per pass (wgpu timestamp queries where the adapter has them, else wall-clock batches),
+//! and the wall time of a whole frame, steps and drawing and readback, in either style.
 
 use crate::gpu::Gpu;
 use crate::output::csv::{number, text, write_table};
 use crate::particle::Kind;
-use crate::scenario::{self, InitialState};
-use crate::sim::{EachFrame, Frame, NoSink, Pass, Simulation, Stepper};
+use crate::render::{FrameRenderer, ParticleBuffers, View};
+use crate::scenario::{self, InitialState, Scenario, Style};
+use crate::sim::{EachFrame, Frame, FrameSink, NoSink, Pass, Simulation, Stepper};
 use anyhow::Context;
 use std::fmt::Write as _;
 use std::ops::ControlFlow;
@@ -22,6 +24,8 @@ pub struct SpeedOptions {
     pub repeats: u32,
     /// Frames run before timing (pipelines compiled, the flow under way).
     pub warm_up: u32,
+    /// Also time drawn frames in both styles (`SpeedRecord::frame_ms`).
+    pub drawn: bool,
     pub out: PathBuf,
 }
 
@@ -42,6 +46,64 @@ pub struct SpeedRecord {
     pub passes: Vec<(Pass, f64)>,
     /// "timestamps" or "batches".
     pub timing: &'static str,
+    /// Median wall time (ms) of a frame with its steps, drawn and read back, in the
+    /// particles and the surface style, where asked for.
+    pub frame_ms: Option<[f64; 2]>,
+}
+
+/// Draws every frame in one style and reads its image back, as `render` does.
+struct Drawn(FrameRenderer);
+
+impl FrameSink for Drawn {
+    fn record(&mut self, sim: &Simulation, encoder: &mut wgpu::CommandEncoder) {
+        let b = &sim.buffers;
+        let dynamic = ParticleBuffers {
+            position: &b.position,
+            velocity: &b.velocity,
+            count: b.dynamic_count,
+            drawn: Some(&b.active_draw),
+        };
+        self.0.encode(encoder, dynamic, None);
+    }
+
+    fn frame(&mut self, gpu: &Gpu, _: &Simulation, _: &Frame) -> anyhow::Result<ControlFlow<()>> {
+        self.0.read_image(&gpu.device);
+        Ok(ControlFlow::Continue(()))
+    }
+}
+
+/// Median ms per drawn frame of each style, the styles taking turns over `repeats` runs of
+/// `frames` frames (so both see the same stretch of the flow).
+fn frame_times(
+    gpu: &Gpu,
+    stepper: &mut Stepper,
+    scenario: &Scenario,
+    initial: &InitialState,
+    options: &SpeedOptions,
+) -> anyhow::Result<[f64; 2]> {
+    let mut sinks = [Style::Particles, Style::Surface].map(|style| {
+        let mut render = scenario.render.clone();
+        render.style = style;
+        let view = View::new(&render, initial.spacing, initial.tank_size);
+        Drawn(FrameRenderer::new(&gpu.device, &view))
+    });
+    let mut times = [Vec::new(), Vec::new()];
+    // One frame of each first: pipelines compiled.
+    for round in 0..=options.repeats.max(1) {
+        let frames = if round == 0 { 1 } else { options.frames.max(1) };
+        for (sink, times) in sinks.iter_mut().zip(&mut times) {
+            let started = Instant::now();
+            let until = stepper.next_frame() + frames;
+            stepper.run(gpu, until, sink)?;
+            if round > 0 {
+                times.push(started.elapsed().as_secs_f64() * 1e3 / frames as f64);
+            }
+        }
+    }
+    Ok(times.map(|mut t| {
+        t.sort_by(f64::total_cmp);
+        t[t.len() / 2]
+    }))
 }
 
 /// The default cases: every shipped scenario, and the dam break at about 30k fluid
@@ -173,6 +235,16 @@ pub fn measure(gpu: &Gpu, case: &str, options: &SpeedOptions) -> anyhow::Result<
     }
     runs.sort_by(|a, b| a.0.total_cmp(&b.0));
     let (seconds, steps, fluid_steps) = runs[runs.len() / 2];
+    let frame_ms = match options.drawn {
+        true => Some(frame_times(
+            gpu,
+            &mut stepper,
+            &scenario,
+            &initial,
+            options,
+        )?),
+        false => None,
+    };
     let sim = &mut stepper.sim;
     let (passes, timing) = profile(gpu, sim, 20);
     let wheel = initial.count(Kind::Wheel);
@@ -194,20 +266,27 @@ pub fn measure(gpu: &Gpu, case: &str, options: &SpeedOptions) -> anyhow::Result<
             .filter(|(pass, _)| sim.has(*pass))
             .collect(),
         timing,
+        frame_ms,
     })
 }
 
 fn table_row(r: &SpeedRecord) -> String {
     let total: f64 = r.passes.iter().map(|(_, ms)| ms).sum();
+    let drawn = r.frame_ms.map_or("-".into(), |[particles, surface]| {
+        format!(
+            "{particles:.0} / {surface:.0} ({:.2}x)",
+            surface / particles
+        )
+    });
     let mut row = format!(
-        "| {} | {} | {} | {} | {} | {:.3e} | {:.3e} |",
+        "| {} | {} | {} | {} | {} | {:.3e} | {:.3e} | {drawn} |",
         r.case,
         r.fluid,
         r.wheel,
         r.walls,
         r.steps,
         r.fluid_steps_per_second,
-        r.particle_steps_per_second
+        r.particle_steps_per_second,
     );
     for (pass, ms) in &r.passes {
         let _ = write!(row, " {pass:?} {ms:.2} ms ({:.0}%),", 100.0 * ms / total);
@@ -218,7 +297,7 @@ fn table_row(r: &SpeedRecord) -> String {
 /// A Markdown table of the records, for docs/PERFORMANCE.md.
 pub fn to_markdown(records: &[SpeedRecord]) -> String {
     let mut text = String::from(
-        "| case | fluid | wheel | walls | steps | fluid-particle-steps/s | all-particle-steps/s | ms per step by pass |\n|---|---|---|---|---|---|---|---|\n",
+        "| case | fluid | wheel | walls | steps | fluid-particle-steps/s | all-particle-steps/s | ms per drawn frame, particles / surface | ms per step by pass |\n|---|---|---|---|---|---|---|---|---|\n",
     );
     for r in records {
         text.push_str(&table_row(r));
@@ -229,7 +308,7 @@ pub fn to_markdown(records: &[SpeedRecord]) -> String {
 
 /// `speed.csv`'s columns.
 const HEADER: &str = "case,device,fluid,wheel,walls,steps,seconds,fluid_steps_per_s,\
-    particle_steps_per_s,timing,pass_ms";
+    particle_steps_per_s,timing,pass_ms,frame_ms_particles,frame_ms_surface";
 
 /// A record as a row of `speed.csv`; text fields quoted where they need it (a case's
 /// overrides hold commas and quotes).
@@ -251,5 +330,7 @@ fn csv_row(r: &SpeedRecord) -> Vec<String> {
         number(r.particle_steps_per_second),
         r.timing.to_string(),
         passes.join(";"),
+        r.frame_ms.map_or(String::new(), |t| number(t[0])),
+        r.frame_ms.map_or(String::new(), |t| number(t[1])),
     ]
 }
