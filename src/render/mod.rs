@@ -11,7 +11,7 @@ mod sprites;
 mod surface;
 mod targets;
 
-use crate::scenario::{ColourBy, Render, Stage, Style};
+use crate::scenario::{ColourBy, Framing, Render, Scenario, Stage, Style, WheelSpec};
 use camera::Bounds;
 use glam::{DVec3, Mat4, Vec3};
 use outline::Outline;
@@ -60,6 +60,20 @@ impl View {
     /// Without an eye, the camera looks from the front-left, above, at the whole tank (and
     /// its walls when they are shown).
     pub fn new(render: &Render, spacing: f64, tank_size: DVec3) -> View {
+        View::framing(render, spacing, tank_size, None)
+    }
+
+    /// The view of a scenario: as `new`, framing what `render.camera.frame` asks for.
+    pub fn of_scene(scenario: &Scenario, spacing: f64, tank_size: DVec3) -> View {
+        let subject = match (scenario.render.camera.frame, &scenario.wheel) {
+            (Framing::Wheel, Some(wheel)) => Some(wheel_and_inflow(wheel, scenario, tank_size)),
+            _ => None,
+        };
+        View::framing(&scenario.render, spacing, tank_size, subject)
+    }
+
+    /// As `new`, the default eye and target framing `subject` instead of the tank.
+    fn framing(render: &Render, spacing: f64, tank_size: DVec3, subject: Option<Bounds>) -> View {
         let tank = Bounds {
             min: Vec3::ZERO,
             max: tank_size.as_vec3(),
@@ -69,14 +83,15 @@ impl View {
         } else {
             0.0
         };
-        let framed = tank.grown(walls as f32);
+        let depth_range = tank.grown(walls as f32);
+        let framed = subject.unwrap_or(depth_range);
         let to_vec3 = |p: [f64; 3]| DVec3::from(p).as_vec3();
         let fov_y = (render.camera.fov_deg as f32).to_radians();
         let aspect = render.width as f32 / render.height as f32;
         let target = render
             .camera
             .target
-            .map_or((tank.min + tank.max) * 0.5, to_vec3);
+            .map_or((framed.min + framed.max) * 0.5, to_vec3);
         let eye = render.camera.eye.map_or_else(
             || camera::fitted_eye(target, framed, fov_y, aspect),
             to_vec3,
@@ -88,7 +103,7 @@ impl View {
         View {
             width: render.width,
             height: render.height,
-            view_proj: camera::view_projection(eye, target, fov_y, aspect, framed),
+            view_proj: camera::view_projection(eye, target, fov_y, aspect, depth_range),
             world_to_eye: camera::world_to_eye(eye, target),
             fov_y,
             eye,
@@ -113,6 +128,25 @@ impl View {
             tank_min: tank.min,
             tank_max: tank.max,
         }
+    }
+}
+
+/// The wheel's box (a cube of its radius round its centre) and the inflow's, from the floor
+/// up, within the tank.
+fn wheel_and_inflow(wheel: &WheelSpec, scenario: &Scenario, tank_size: DVec3) -> Bounds {
+    let around = |centre: [f64; 3], half: f64| {
+        let c = DVec3::from(centre);
+        (c - half, c + half)
+    };
+    let (mut min, mut max) = around(wheel.centre, wheel.radius);
+    if let Some(inflow) = &scenario.inflow {
+        let (low, high) = around(inflow.centre, 0.5 * inflow.size[0].max(inflow.size[1]));
+        (min, max) = (min.min(low), max.max(high));
+    }
+    min.y = 0.0;
+    Bounds {
+        min: min.clamp(DVec3::ZERO, tank_size).as_vec3(),
+        max: max.clamp(DVec3::ZERO, tank_size).as_vec3(),
     }
 }
 
@@ -284,6 +318,25 @@ mod tests {
         );
         let centre = TANK.as_vec3() * 0.5;
         assert!(shown.eye.distance(centre) > hidden.eye.distance(centre));
+    }
+
+    #[test]
+    fn the_wheel_framing_comes_nearer_and_keeps_the_wheel_in_the_picture() {
+        let (mut scenario, _) = crate::scenario::load("cross", &[]).unwrap();
+        let tank = DVec3::from(scenario.tank.size);
+        let wheel = View::of_scene(&scenario, 0.0125, tank);
+        scenario.render.camera.frame = Framing::Tank;
+        let whole = View::of_scene(&scenario, 0.0125, tank);
+        let centre = tank.as_vec3() * 0.5;
+        assert!(wheel.eye.distance(centre) < 0.8 * whole.eye.distance(centre));
+        let spec = scenario.wheel.unwrap();
+        let hub = DVec3::from(spec.centre).as_vec3();
+        for offset in [Vec3::X, Vec3::Y, Vec3::NEG_X, Vec3::NEG_Y] {
+            let tip = wheel
+                .view_proj
+                .project_point3(hub + offset * spec.radius as f32);
+            assert!(tip.x.abs() < 1.0 && tip.y.abs() < 1.0 && (0.0..1.0).contains(&tip.z));
+        }
     }
 
     #[test]

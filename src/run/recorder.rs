@@ -168,7 +168,7 @@ impl<'a> Recorder<'a> {
             Some(_) => Some(PvdSeries::create(out)?),
             None => None,
         };
-        let view = View::new(&scenario.render, initial.spacing, initial.tank_size);
+        let view = View::of_scene(scenario, initial.spacing, initial.tank_size);
         let workers = std::thread::available_parallelism()
             .map_or(2, |n| n.get())
             .max(2);

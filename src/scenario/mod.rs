@@ -301,6 +301,8 @@ pub struct Camera {
     pub target: Option<[f64; 3]>,
     /// Vertical field of view (degrees).
     pub fov_deg: f64,
+    /// What the default eye and target frame.
+    pub frame: Framing,
 }
 
 impl Default for Camera {
@@ -309,8 +311,20 @@ impl Default for Camera {
             eye: None,
             target: None,
             fov_deg: 35.0,
+            frame: Framing::Tank,
         }
     }
+}
+
+/// What the default camera frames.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum Framing {
+    /// The whole tank.
+    Tank,
+    /// The wheel, the inflow and the water below them, from the floor up, the tank's whole
+    /// depth (the whole tank where there is no wheel).
+    Wheel,
 }
 
 /// How the water is drawn.

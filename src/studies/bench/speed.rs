@@ -82,9 +82,9 @@ fn frame_times(
     options: &SpeedOptions,
 ) -> anyhow::Result<[f64; 2]> {
     let mut sinks = [Style::Particles, Style::Surface].map(|style| {
-        let mut render = scenario.render.clone();
-        render.style = style;
-        let view = View::new(&render, initial.spacing, initial.tank_size);
+        let mut styled = scenario.clone();
+        styled.render.style = style;
+        let view = View::of_scene(&styled, initial.spacing, initial.tank_size);
         Drawn(FrameRenderer::new(&gpu.device, &view))
     });
     let mut times = [Vec::new(), Vec::new()];
