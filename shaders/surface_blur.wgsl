@@ -1,9 +1,9 @@
 // Surface style, pass 5: the thickness blurred by a separable Gaussian of `thickness_radius`
-// half-resolution pixels, horizontally, then vertically.
+// thickness-resolution pixels, horizontally, then vertically.
 
 @group(1) @binding(0) var thickness_in: texture_2d<f32>;
 
-const MAX_TAPS: i32 = 6;
+const MAX_TAPS: i32 = 4;
 
 fn gaussian(pixel: vec2<i32>, step: vec2<i32>) -> vec4<f32> {
     let radius = max(frame.thickness_radius, 1.0);

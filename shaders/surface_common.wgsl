@@ -35,7 +35,7 @@ struct SurfaceFrame {
     floor_max: vec2<f32>,
     // `Stage` code: 0 final, 1 depth, 2 smoothed depth, 3 thickness, 4 normals.
     stage: u32,
-    // Thickness blur radius (half-resolution pixels).
+    // Thickness blur radius (pixels of the thickness target).
     thickness_radius: f32,
     // Checker tile of the floor (m).
     tile: f32,

@@ -10,7 +10,7 @@
 @group(1) @binding(0) var depth_in: texture_2d<f32>;
 
 // Samples on each side, at most: wider kernels space them out.
-const MAX_TAPS: i32 = 10;
+const MAX_TAPS: i32 = 6;
 
 // Widest hole filled (pixels).
 const HOLE: i32 = 3;

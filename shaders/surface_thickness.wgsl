@@ -1,4 +1,4 @@
-// Surface style, pass 4: the water's thickness along each ray at half resolution, every
+// Surface style, pass 4: the water's thickness along each ray at a quarter of the resolution, every
 // sphere's chord added (no depth test), and in the second channel the part of it that is
 // white water (particles from 0.6 to 1 times `white_water_speed`, fading in).
 

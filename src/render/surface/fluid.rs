@@ -1,5 +1,5 @@
 //! Passes 2 and 4: the fluid's spheres as eye-frame depth, nearest first and hidden behind
-//! the solids (`shaders/surface_depth.wgsl`), and as added thickness at half resolution
+//! the solids (`shaders/surface_depth.wgsl`), and as added thickness at a quarter of the resolution
 //! (`shaders/surface_thickness.wgsl`).
 
 use super::passes::{self, Drawing};

@@ -17,6 +17,7 @@ use glam::Vec3;
 use wgpu::util::DeviceExt;
 
 pub use targets::SurfaceTargets;
+use targets::THICKNESS_SCALE;
 
 /// `SurfaceFrame` in `surface_common.wgsl`.
 #[repr(C)]
@@ -95,8 +96,8 @@ impl Uniforms {
             floor_min: [view.tank_min.x, view.tank_min.z],
             floor_max: [view.tank_max.x, view.tank_max.z],
             stage: stage_code(look.stage),
-            // Half the smoothing, at half resolution.
-            thickness_radius: 0.25 * look.smoothing_radius * focal / distance,
+            // Half the smoothing, at a quarter of the resolution.
+            thickness_radius: 0.5 * look.smoothing_radius * focal / distance / THICKNESS_SCALE as f32,
             tile: size.x.min(size.z) / TILES_ACROSS,
             depth_near: near,
             depth_far: far,

@@ -6,6 +6,8 @@ use crate::render::targets::{COLOUR_FORMAT, DEPTH_FORMAT};
 pub const FLUID_DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
 /// Thickness (m) and its white-water part, additive.
 pub const THICKNESS_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+/// The thickness is drawn at 1 / this of the image's width and height (it is blurred).
+pub const THICKNESS_SCALE: u32 = 4;
 
 pub struct SurfaceTargets {
     /// The solids over the background, and their depth.
@@ -15,7 +17,8 @@ pub struct SurfaceTargets {
     pub depth: wgpu::TextureView,
     pub depth_across: wgpu::TextureView,
     pub smoothed: wgpu::TextureView,
-    /// Half resolution: the thickness (blurred in place) and its horizontal blur.
+    /// At 1 / THICKNESS_SCALE of the resolution: the thickness (blurred in place) and its
+    /// horizontal blur.
     pub thickness: wgpu::TextureView,
     pub thickness_across: wgpu::TextureView,
     /// The finished frame, to read back.
@@ -42,7 +45,7 @@ impl SurfaceTargets {
             })
         };
         let full = (width, height);
-        let half = (width.div_ceil(2), height.div_ceil(2));
+        let coarse = (width.div_ceil(THICKNESS_SCALE), height.div_ceil(THICKNESS_SCALE));
         let drawn = wgpu::TextureUsages::RENDER_ATTACHMENT;
         let read = drawn | wgpu::TextureUsages::TEXTURE_BINDING;
         let view = |t: wgpu::Texture| t.create_view(&Default::default());
@@ -68,8 +71,8 @@ impl SurfaceTargets {
                 FLUID_DEPTH_FORMAT,
                 read,
             )),
-            thickness: view(texture("thickness", half, THICKNESS_FORMAT, read)),
-            thickness_across: view(texture("thickness across", half, THICKNESS_FORMAT, read)),
+            thickness: view(texture("thickness", coarse, THICKNESS_FORMAT, read)),
+            thickness_across: view(texture("thickness across", coarse, THICKNESS_FORMAT, read)),
             image_view: image.create_view(&Default::default()),
             image,
         }
