@@ -29,6 +29,8 @@ pub struct Settings<'a> {
     pub quiet: bool,
     /// Set by Ctrl-C: stop after the current frame, checkpointed.
     pub stop: &'static AtomicBool,
+    /// The first frame drawn and written (a still draws only the last).
+    pub drawn_from: u32,
 }
 
 /// Fluid and all particles times steps so far, for the throughput.
@@ -91,6 +93,8 @@ pub struct Recorder<'a> {
     fixed_particles: usize,
     bar: ProgressBar,
     frames: u32,
+    /// The index of the frame being made.
+    next_frame: u32,
     started: Instant,
     pub work: Work,
 }
@@ -166,7 +170,7 @@ impl<'a> Recorder<'a> {
             Some(_) => Some(PvdSeries::create(out)?),
             None => None,
         };
-        let view = View::new(&scenario.render, initial.spacing, initial.tank_size);
+        let view = View::of_scene(scenario, initial.spacing, initial.tank_size);
         let workers = std::thread::available_parallelism()
             .map_or(2, |n| n.get())
             .max(2);
@@ -188,6 +192,7 @@ impl<'a> Recorder<'a> {
             fixed_particles: initial.count(Kind::Wheel) + initial.count(Kind::Wall),
             bar,
             frames,
+            next_frame: first_frame,
             started: Instant::now(),
             work: Work::default(),
             settings,
@@ -296,9 +301,17 @@ impl<'a> Recorder<'a> {
     }
 }
 
+impl Recorder<'_> {
+    /// Whether frame `index` is drawn and written (not with `--no-frames`, and only the
+    /// last with `--still`).
+    fn draws(&self, index: u32) -> bool {
+        self.settings.draw && index >= self.settings.drawn_from
+    }
+}
+
 impl FrameSink for Recorder<'_> {
     fn record(&mut self, sim: &Simulation, encoder: &mut wgpu::CommandEncoder) {
-        if !self.settings.draw {
+        if !self.draws(self.next_frame) {
             return;
         }
         let b = &sim.buffers;
@@ -337,7 +350,8 @@ impl FrameSink for Recorder<'_> {
         }
         let time = frame.index as f64 * self.interval;
         let folder = self.settings.folder;
-        if self.settings.draw {
+        self.next_frame = frame.index + 1;
+        if self.draws(frame.index) {
             self.pngs.submit(
                 folder.frame_path(frame.index),
                 self.renderer.read_image(&gpu.device),

@@ -212,6 +212,7 @@ fn begin(
     run(&RunOptions {
         scenario: spec.scenario.clone(),
         frames: Some(spec.end_frame()),
+        still: None,
         out: Some(dir.to_path_buf()),
         overrides: if resume || seeded {
             Vec::new()
