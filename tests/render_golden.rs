@@ -17,6 +17,7 @@ use mps_wheel::gpu::Gpu;
 use mps_wheel::particle::Kind;
 use mps_wheel::render::{FrameRenderer, ParticleBuffers, View};
 use mps_wheel::scenario::{ColourBy, Render, Stage, Style};
+use mps_wheel::sim::FrameStats;
 use std::sync::OnceLock;
 use wgpu::util::DeviceExt;
 
@@ -420,4 +421,63 @@ fn surface_of_a_flat_still_pool_is_flat() {
         mean.y > 0.99 && mean.x.abs() < 0.02 && mean.z.abs() < 0.02,
         "mean normal {mean}"
     );
+}
+
+/// The overlay's panel (the image's top-left 240 x 90 pixels) over a particles frame.
+fn overlay_panel(frame: u32, time: f64, omega: f32, power: f32) -> image::RgbaImage {
+    let Gpu { device, queue, .. } = gpu();
+    let render = Render {
+        width: 480,
+        height: 270,
+        ..Render::default()
+    };
+    let interval = 1.0 / 60.0;
+    let stats = FrameStats {
+        wheel_omega: omega,
+        // P = -T_load omega, the load's torque its impulse over the frame.
+        wheel_load_impulse: -power / omega * interval as f32,
+        ..Default::default()
+    };
+    let stats = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("frame stats"),
+        contents: bytemuck::bytes_of(&stats),
+        usage: wgpu::BufferUsages::STORAGE,
+    });
+    let mut renderer = FrameRenderer::new(device, &view_of(&render, [30.0, 20.0, 15.0]));
+    renderer.add_overlay(device, queue, &stats, true, interval);
+    renderer.set_frame(queue, frame, time);
+    let block = Uploaded::new(&speed_gradient_block([10, 6, 6], 2.0));
+    let mut encoder = device.create_command_encoder(&Default::default());
+    renderer.encode(&mut encoder, block.buffers(), None);
+    queue.submit([encoder.finish()]);
+    let image = renderer.read_image(device);
+    image::imageops::crop_imm(&image, 0, 0, 240, 90).to_image()
+}
+
+/// The overlay's panel against its golden: a mean FLIP error of at most 0.01 as for the
+/// particles, and no pixel more than 40 levels off in any channel. Its glyphs are
+/// rasterised on the CPU and loaded texel for texel, so another device moves a pixel by
+/// the rounding of the blend only, while one digit changed (frame 181 for 180) moves 36
+/// pixels and a lost minus sign 3 (measured), which mean FLIP errors of 0.0013 and 0.0003
+/// would hide.
+fn assert_panel_matches(name: &str, panel: &image::RgbaImage) {
+    assert_matches_golden(name, panel, THRESHOLD);
+    let golden = common::golden::read(name);
+    let apart = golden
+        .pixels()
+        .zip(panel.pixels())
+        .filter(|(g, p)| (0..3).any(|c| g[c].abs_diff(p[c]) > 40))
+        .count();
+    assert_eq!(
+        apart, 0,
+        "{name}: {apart} pixels differ from the golden's by over 40 levels"
+    );
+}
+
+/// The overlay reads t 3.00 s, omega -8.13 rad/s, P 3.30 W and frame 180, the wheel's two
+/// values written by the shader from frame statistics that say so.
+#[test]
+fn overlay_of_time_omega_power_and_frame() {
+    let panel = overlay_panel(180, 3.0, -8.13, 3.3);
+    assert_panel_matches("overlay", &panel);
 }

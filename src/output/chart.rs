@@ -6,7 +6,8 @@ use plotters::prelude::*;
 use plotters::style::{register_font, FontStyle};
 use std::path::Path;
 
-const FONT: &[u8] = include_bytes!("font/DejaVuSansMono.ttf");
+/// DejaVu Sans Mono (`font/LICENSE`): the charts' text and the frames' overlay.
+pub const FONT: &[u8] = include_bytes!("font/DejaVuSansMono.ttf");
 
 /// A chart's canvas.
 pub type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;

@@ -9,7 +9,7 @@ const DEFAULT_DIRECTION: Vec3 = Vec3::new(-0.6, 0.55, 1.0);
 const FILL: f32 = 0.92;
 
 /// The axis-aligned box the camera frames.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Bounds {
     pub min: Vec3,
     pub max: Vec3,

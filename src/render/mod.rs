@@ -6,6 +6,8 @@
 
 mod camera;
 mod outline;
+mod overlay;
+mod passes;
 mod readback;
 mod sprites;
 mod surface;
@@ -15,6 +17,7 @@ use crate::scenario::{ColourBy, Framing, Render, Scenario, Stage, Style, WheelSp
 use camera::Bounds;
 use glam::{DVec3, Mat4, Vec3};
 use outline::Outline;
+use overlay::Overlay;
 use readback::Readback;
 use sprites::Sprites;
 use surface::FluidSurface;
@@ -36,6 +39,11 @@ pub struct View {
     /// Vertical field of view (radians).
     pub fov_y: f32,
     pub eye: Vec3,
+    pub target: Vec3,
+    /// The eye circles the target's vertical at this rate (rad per simulated second).
+    pub orbit: f32,
+    /// What the near and far planes hold.
+    depth_bounds: Bounds,
     pub style: Style,
     pub surface: SurfaceLook,
     /// Sphere radius (m).
@@ -107,6 +115,9 @@ impl View {
             world_to_eye: camera::world_to_eye(eye, target),
             fov_y,
             eye,
+            target,
+            orbit: (render.camera.orbit_deg_per_s as f32).to_radians(),
+            depth_bounds: depth_range,
             style: render.style,
             surface: SurfaceLook {
                 particle_radius: fluid_radius,
@@ -127,6 +138,28 @@ impl View {
             show_walls: render.show_walls,
             tank_min: tank.min,
             tank_max: tank.max,
+        }
+    }
+}
+
+impl View {
+    /// The view at simulated `time`: the eye carried round the target's vertical by the
+    /// orbit, still looking at the target.
+    pub fn at(&self, time: f64) -> View {
+        let turn = glam::Quat::from_rotation_y(self.orbit * time as f32);
+        let eye = self.target + turn * (self.eye - self.target);
+        let aspect = self.width as f32 / self.height as f32;
+        View {
+            view_proj: camera::view_projection(
+                eye,
+                self.target,
+                self.fov_y,
+                aspect,
+                self.depth_bounds,
+            ),
+            world_to_eye: camera::world_to_eye(eye, self.target),
+            eye,
+            ..self.clone()
         }
     }
 }
@@ -222,42 +255,92 @@ enum Drawing {
     Surface(Box<FluidSurface>),
 }
 
-/// Draws frames of one fixed view and reads them back.
+impl Drawing {
+    fn set_view(&self, queue: &wgpu::Queue, view: &View) {
+        match self {
+            Drawing::Particles(spheres) => {
+                spheres.sprites.set_view(queue, view);
+                spheres.outline.set_view(queue, view);
+            }
+            Drawing::Surface(surface) => surface.set_view(queue, view),
+        }
+    }
+
+    /// The finished image (single-sampled).
+    fn image(&self) -> &wgpu::Texture {
+        match self {
+            Drawing::Particles(spheres) => spheres.targets.resolved(),
+            Drawing::Surface(surface) => surface.image(),
+        }
+    }
+}
+
+/// Draws frames of one view (its camera moving where it orbits) and reads them back.
 pub struct FrameRenderer {
+    view: View,
     drawing: Drawing,
+    image: wgpu::TextureView,
+    overlay: Option<Overlay>,
     readback: Readback,
 }
 
 impl FrameRenderer {
     pub fn new(device: &wgpu::Device, view: &View) -> FrameRenderer {
+        let drawing = match view.style {
+            Style::Particles => Drawing::Particles(Box::new(Spheres::new(device, view))),
+            Style::Surface => Drawing::Surface(Box::new(FluidSurface::new(device, view))),
+        };
         FrameRenderer {
-            drawing: match view.style {
-                Style::Particles => Drawing::Particles(Box::new(Spheres::new(device, view))),
-                Style::Surface => Drawing::Surface(Box::new(FluidSurface::new(device, view))),
-            },
+            image: drawing.image().create_view(&Default::default()),
+            drawing,
+            overlay: None,
             readback: Readback::new(device, view.width, view.height),
+            view: view.clone(),
+        }
+    }
+
+    /// Write the time and the frame number (and, with a wheel, its omega and shaft power,
+    /// read from the simulation's frame statistics `stats`) over every frame.
+    pub fn add_overlay(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        stats: &wgpu::Buffer,
+        wheel: bool,
+        interval: f64,
+    ) {
+        let size = [self.view.width, self.view.height];
+        self.overlay = Some(Overlay::new(device, queue, size, stats, wheel, interval));
+    }
+
+    /// Before encoding the frame `index` at simulated `time`: the camera where the orbit
+    /// has taken it, the overlay's numbers.
+    pub fn set_frame(&self, queue: &wgpu::Queue, index: u32, time: f64) {
+        if self.view.orbit != 0.0 {
+            self.drawing.set_view(queue, &self.view.at(time));
+        }
+        if let Some(overlay) = &self.overlay {
+            overlay.set_frame(queue, index, time);
         }
     }
 
     /// Record drawing of one frame (particles; walls drawn only if `view.show_walls`, else a
-    /// tank outline of the inner box) and the copy of the image into the readback buffer.
+    /// tank outline of the inner box), the overlay over it, and the copy of the image into
+    /// the readback buffer.
     pub fn encode(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         dynamic: ParticleBuffers,
         walls: Option<ParticleBuffers>,
     ) {
-        let image = match &self.drawing {
-            Drawing::Particles(spheres) => {
-                spheres.encode(encoder, dynamic, walls);
-                spheres.targets.resolved()
-            }
-            Drawing::Surface(surface) => {
-                surface.encode(encoder, dynamic, walls);
-                surface.image()
-            }
-        };
-        self.readback.copy_from(encoder, image);
+        match &self.drawing {
+            Drawing::Particles(spheres) => spheres.encode(encoder, dynamic, walls),
+            Drawing::Surface(surface) => surface.encode(encoder, dynamic, walls),
+        }
+        if let Some(overlay) = &self.overlay {
+            overlay.encode(encoder, &self.image);
+        }
+        self.readback.copy_from(encoder, self.drawing.image());
     }
 
     /// After the submission holding `encode` completed: map, copy out RGBA8 rows (unpadded),
@@ -292,6 +375,24 @@ mod tests {
         assert_eq!((view.tank_min, view.tank_max), (Vec3::ZERO, TANK.as_vec3()));
         let centre = view.view_proj.project_point3(TANK.as_vec3() * 0.5);
         assert!(centre.x.abs() < 1e-5 && centre.y.abs() < 1e-5, "{centre}");
+    }
+
+    #[test]
+    fn an_orbit_carries_the_eye_round_the_target_anticlockwise_from_above() {
+        let mut render = Render::default();
+        render.camera.orbit_deg_per_s = 90.0;
+        let view = View::new(&render, 0.01, TANK);
+        assert_eq!(view.at(0.0), view);
+        let quarter = view.at(1.0);
+        let (from, to) = (view.eye - view.target, quarter.eye - view.target);
+        assert!((from.length() - to.length()).abs() < 1e-5 && (from.y - to.y).abs() < 1e-5);
+        // Seen from above (+y), x to the right and -z up the page: a quarter turn to the left.
+        let turned = Vec3::new(from.z, from.y, -from.x);
+        assert!((to - turned).length() < 1e-5, "{to} and not {turned}");
+        // Still looking at the target, which stays in the middle of the picture.
+        let centre = quarter.view_proj.project_point3(view.target);
+        assert!(centre.x.abs() < 1e-5 && centre.y.abs() < 1e-5, "{centre}");
+        assert!((view.at(4.0).eye - view.eye).length() < 1e-4);
     }
 
     #[test]

@@ -17,6 +17,16 @@ struct Uniforms {
     colour: [f32; 4],
 }
 
+impl Uniforms {
+    fn new(view: &View) -> Uniforms {
+        let [r, g, b] = linear(COLOUR);
+        Uniforms {
+            view_proj: view.view_proj.to_cols_array_2d(),
+            colour: [r, g, b, 1.0],
+        }
+    }
+}
+
 /// The two ends of each edge of the box: from each corner, along each axis it is at the
 /// minimum of.
 fn edges(tank: Bounds) -> Vec<[f32; 3]> {
@@ -33,6 +43,7 @@ fn edges(tank: Bounds) -> Vec<[f32; 3]> {
 pub struct Outline {
     pipeline: wgpu::RenderPipeline,
     bind_group: wgpu::BindGroup,
+    uniforms: wgpu::Buffer,
     lines: wgpu::Buffer,
     vertices: u32,
 }
@@ -78,14 +89,10 @@ impl Outline {
             multiview_mask: None,
             cache: None,
         });
-        let [r, g, b] = linear(COLOUR);
         let uniforms = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("outline uniforms"),
-            contents: bytemuck::bytes_of(&Uniforms {
-                view_proj: view.view_proj.to_cols_array_2d(),
-                colour: [r, g, b, 1.0],
-            }),
-            usage: wgpu::BufferUsages::UNIFORM,
+            contents: bytemuck::bytes_of(&Uniforms::new(view)),
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("outline uniforms"),
@@ -107,9 +114,15 @@ impl Outline {
         Outline {
             pipeline,
             bind_group,
+            uniforms,
             lines,
             vertices: ends.len() as u32,
         }
+    }
+
+    /// Look from `view`'s camera from the next submission on.
+    pub fn set_view(&self, queue: &wgpu::Queue, view: &View) {
+        queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&Uniforms::new(view)));
     }
 
     pub fn draw(&self, pass: &mut wgpu::RenderPass) {

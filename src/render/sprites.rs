@@ -69,6 +69,8 @@ pub fn per_particle(attributes: &[wgpu::VertexAttribute]) -> wgpu::VertexBufferL
 pub struct Sprites {
     pipeline: wgpu::RenderPipeline,
     bind_group: wgpu::BindGroup,
+    uniforms: wgpu::Buffer,
+    drawn_kinds: u32,
 }
 
 impl Sprites {
@@ -113,7 +115,7 @@ impl Sprites {
         let uniforms = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("sprite uniforms"),
             contents: bytemuck::bytes_of(&Uniforms::new(view, drawn_kinds)),
-            usage: wgpu::BufferUsages::UNIFORM,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("sprite uniforms"),
@@ -126,7 +128,15 @@ impl Sprites {
         Sprites {
             pipeline,
             bind_group,
+            uniforms,
+            drawn_kinds,
         }
+    }
+
+    /// Look from `view`'s camera from the next submission on.
+    pub fn set_view(&self, queue: &wgpu::Queue, view: &View) {
+        let uniforms = Uniforms::new(view, self.drawn_kinds);
+        queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
     }
 
     pub fn draw(&self, pass: &mut wgpu::RenderPass, particles: ParticleBuffers) {

@@ -367,7 +367,14 @@ pub fn run(options: &RunOptions) -> anyhow::Result<Summary> {
         stop: interrupted(),
         drawn_from: options.still.map_or(0, |_| frames - 1),
     };
-    let recorder = Recorder::new(&scene.gpu, &scenario, &scene.initial, first_frame, settings)?;
+    let recorder = Recorder::new(
+        &scene.gpu,
+        &scene.stepper.sim,
+        &scenario,
+        &scene.initial,
+        first_frame,
+        settings,
+    )?;
     let started = Instant::now();
     let (steps_at_start, time_at_start) = (scene.stepper.sim.steps, scene.stepper.sim.time);
     let work = make_frames(&mut scene, recorder, &folder, frames)?;

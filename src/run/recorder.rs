@@ -79,6 +79,8 @@ pub struct Recorder<'a> {
     settings: Settings<'a>,
     view: View,
     renderer: FrameRenderer,
+    /// The camera's and the overlay's values are written for each frame.
+    queue: wgpu::Queue,
     /// Where the walls are fields and are to be shown: their sites.
     drawn_walls: Option<DrawnWalls>,
     workers: usize,
@@ -136,8 +138,10 @@ pub fn export(
 
 impl<'a> Recorder<'a> {
     /// Open the logs (continued after `first_frame` rows when resuming) and the drawing.
+    /// A recorder of `sim`'s frames from `first_frame` on.
     pub fn new(
         gpu: &Gpu,
+        sim: &Simulation,
         scenario: &Scenario,
         initial: &InitialState,
         first_frame: u32,
@@ -178,9 +182,16 @@ impl<'a> Recorder<'a> {
         let bar = progress(frames, settings.quiet);
         bar.set_position(first_frame as u64);
         let fields = initial.wall_field.is_some();
+        let mut renderer = FrameRenderer::new(&gpu.device, &view);
+        if scenario.render.overlay {
+            let wheel = scenario.wheel.is_some();
+            let stats = &sim.buffers.stats;
+            renderer.add_overlay(&gpu.device, &gpu.queue, stats, wheel, interval);
+        }
         Ok(Recorder {
             drawn_walls: (view.show_walls && fields).then(|| DrawnWalls::new(&gpu.device, initial)),
-            renderer: FrameRenderer::new(&gpu.device, &view),
+            renderer,
+            queue: gpu.queue.clone(),
             view,
             workers,
             pngs: PngWriter::new(workers),
@@ -314,6 +325,8 @@ impl FrameSink for Recorder<'_> {
         if !self.draws(self.next_frame) {
             return;
         }
+        let time = self.next_frame as f64 * self.interval;
+        self.renderer.set_frame(&self.queue, self.next_frame, time);
         let b = &sim.buffers;
         let dynamic = ParticleBuffers {
             position: &b.position,

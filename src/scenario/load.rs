@@ -724,6 +724,15 @@ fn check_render(r: &Render) -> Result<(), Invalid> {
         "use 35",
     )?;
     check(
+        r.camera.orbit_deg_per_s.abs() <= 3600.0,
+        "render.camera.orbit_deg_per_s",
+        format!(
+            "orbit_deg_per_s must be -3600 to 3600 degrees per simulated second, got {}",
+            r.camera.orbit_deg_per_s
+        ),
+        "use 10 for a turn in 36 s, or 0 for a still camera",
+    )?;
+    check(
         r.particle_radius > 0.0 && r.particle_radius <= 4.0,
         "render.particle_radius",
         format!(

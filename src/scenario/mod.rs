@@ -307,6 +307,9 @@ pub struct Camera {
     pub fov_deg: f64,
     /// What the default eye and target frame.
     pub frame: Framing,
+    /// The eye circles the target about the vertical, at this many degrees per simulated
+    /// second (positive: anticlockwise seen from above); 0 keeps it still.
+    pub orbit_deg_per_s: f64,
 }
 
 impl Default for Camera {
@@ -316,6 +319,7 @@ impl Default for Camera {
             target: None,
             fov_deg: 35.0,
             frame: Framing::Tank,
+            orbit_deg_per_s: 0.0,
         }
     }
 }
@@ -398,6 +402,9 @@ pub struct Render {
     pub style: Style,
     pub surface: Surface,
     pub camera: Camera,
+    /// Simulated time, the frame number and, with a wheel, its omega and shaft power in
+    /// the top-left corner.
+    pub overlay: bool,
     pub colour_by: ColourBy,
     /// Speed (m/s) drawn as the lightest water colour.
     pub speed_scale: f64,
@@ -420,6 +427,7 @@ impl Default for Render {
             style: Style::Particles,
             surface: Surface::default(),
             camera: Camera::default(),
+            overlay: false,
             colour_by: ColourBy::Speed,
             speed_scale: 2.0,
             particle_radius: 0.6,

@@ -21,6 +21,13 @@ fn failure_dir() -> PathBuf {
         .join("golden-failures")
 }
 
+/// The golden `name`, as committed.
+pub fn read(name: &str) -> RgbaImage {
+    image::open(golden_path(name))
+        .unwrap_or_else(|e| panic!("golden {name}: {e}"))
+        .into_rgba8()
+}
+
 fn flip_image(image: &RgbaImage) -> nv_flip::FlipImageRgb8 {
     let rgb = image::DynamicImage::ImageRgba8(image.clone()).into_rgb8();
     nv_flip::FlipImageRgb8::with_data(rgb.width(), rgb.height(), &rgb)

@@ -2,8 +2,8 @@
 //! the solids (`shaders/surface_depth.wgsl`), and as added thickness at a quarter of the resolution
 //! (`shaders/surface_thickness.wgsl`).
 
-use super::passes::{self, Drawing};
 use super::targets::{SurfaceTargets, FLUID_DEPTH_FORMAT, THICKNESS_FORMAT};
+use crate::render::passes::{self, Drawing};
 use crate::render::sprites::{draw_quads, per_particle};
 use crate::render::targets::DEPTH_FORMAT;
 use crate::render::ParticleBuffers;

@@ -4,7 +4,6 @@
 //! the shading into the image.
 
 mod fluid;
-mod passes;
 mod scene;
 mod separable;
 mod shade;
@@ -97,7 +96,9 @@ impl Uniforms {
             floor_max: [view.tank_max.x, view.tank_max.z],
             stage: stage_code(look.stage),
             // Half the smoothing, at a quarter of the resolution.
-            thickness_radius: 0.5 * look.smoothing_radius * focal / distance / THICKNESS_SCALE as f32,
+            thickness_radius: 0.5 * look.smoothing_radius * focal
+                / distance
+                / THICKNESS_SCALE as f32,
             tile: size.x.min(size.z) / TILES_ACROSS,
             depth_near: near,
             depth_far: far,
@@ -108,6 +109,7 @@ impl Uniforms {
 
 /// Draws frames in the surface style into `SurfaceTargets::image`.
 pub struct FluidSurface {
+    uniforms: wgpu::Buffer,
     targets: SurfaceTargets,
     scene: scene::Scene,
     fluid: fluid::Fluid,
@@ -121,7 +123,7 @@ impl FluidSurface {
         let uniforms = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("surface uniforms"),
             contents: bytemuck::bytes_of(&Uniforms::new(view)),
-            usage: wgpu::BufferUsages::UNIFORM,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
         let targets = SurfaceTargets::new(device, view.width, view.height);
         let t = &targets;
@@ -142,7 +144,14 @@ impl FluidSurface {
             ),
             shade: shade::Shade::new(device, &uniforms, t),
             targets,
+            uniforms,
         }
+    }
+
+    /// Look from `view`'s camera from the next submission on.
+    pub fn set_view(&self, queue: &wgpu::Queue, view: &View) {
+        queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&Uniforms::new(view)));
+        self.scene.set_view(queue, view);
     }
 
     /// Record the six passes of one frame: the fluid and the wheel from `dynamic`, the

@@ -2,9 +2,9 @@
 //! floor (`shaders/surface_floor.wgsl`), the wheel's spheres (`sprite.wgsl`, fluid left
 //! out) and the tank's outline, or its walls where they are shown.
 
-use super::passes::{self, Drawing};
 use super::targets::SurfaceTargets;
 use crate::render::outline::Outline;
+use crate::render::passes::{self, Drawing};
 use crate::render::sprites::{Sprites, SOLIDS};
 use crate::render::targets::{COLOUR_FORMAT, DEPTH_FORMAT};
 use crate::render::{linear, ParticleBuffers, View};
@@ -53,6 +53,13 @@ impl Scene {
             show_walls: view.show_walls,
             background: wgpu::Color { r, g, b, a: 1.0 },
         }
+    }
+
+    /// The wheel and the outline look from `view`'s camera from the next submission on
+    /// (the floor reads the surface's uniforms).
+    pub fn set_view(&self, queue: &wgpu::Queue, view: &View) {
+        self.solids.set_view(queue, view);
+        self.outline.set_view(queue, view);
     }
 
     pub fn encode(

@@ -2,8 +2,8 @@
 //! the next: the narrow-range filter of the fluid depth (`shaders/surface_smoothing.wgsl`)
 //! and the thickness's blur (`shaders/surface_blur.wgsl`).
 
-use super::passes;
 use super::targets::{FLUID_DEPTH_FORMAT, THICKNESS_FORMAT};
+use crate::render::passes;
 
 #[derive(Debug, Clone, Copy)]
 pub enum Filter {

@@ -1,7 +1,7 @@
 //! Pass 6: the water shaded over the solids into the image (`shaders/surface_shade.wgsl`).
 
-use super::passes;
 use super::targets::SurfaceTargets;
+use crate::render::passes;
 use crate::render::targets::COLOUR_FORMAT;
 
 pub struct Shade {

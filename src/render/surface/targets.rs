@@ -45,7 +45,10 @@ impl SurfaceTargets {
             })
         };
         let full = (width, height);
-        let coarse = (width.div_ceil(THICKNESS_SCALE), height.div_ceil(THICKNESS_SCALE));
+        let coarse = (
+            width.div_ceil(THICKNESS_SCALE),
+            height.div_ceil(THICKNESS_SCALE),
+        );
         let drawn = wgpu::TextureUsages::RENDER_ATTACHMENT;
         let read = drawn | wgpu::TextureUsages::TEXTURE_BINDING;
         let view = |t: wgpu::Texture| t.create_view(&Default::default());

@@ -1,7 +1,8 @@
-//! What the surface passes share: their shaders, pipelines, bindings and attachments.
+//! What the drawing passes share: pipelines, bindings and attachments, and the surface
+//! passes' common shader.
 
 /// The common part of every surface shader.
-const COMMON: &str = include_str!("../../../shaders/surface_common.wgsl");
+const COMMON: &str = include_str!("../../shaders/surface_common.wgsl");
 
 /// A pass's shader: `surface_common.wgsl`, then the pass's own source.
 pub fn shader(device: &wgpu::Device, label: &str, source: &str) -> wgpu::ShaderModule {
