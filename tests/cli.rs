@@ -230,7 +230,8 @@ fn the_shipped_scenarios_travel_with_the_binary_and_a_path_wins_over_a_name() {
 }
 
 /// `--still T` writes the one frame at simulated time T (the tiny scene's frames are
-/// 0.03 s apart), larger where asked, and no video.
+/// 0.03 s apart), larger where asked, and no video (here with the overlay and a moving
+/// camera).
 #[test]
 fn a_still_is_the_one_frame_at_its_time() {
     let dir = scratch("still");
@@ -248,6 +249,10 @@ fn a_still_is_the_one_frame_at_its_time() {
         "render.width=400",
         "--set",
         "render.style=\"surface\"",
+        "--set",
+        "render.overlay=true",
+        "--set",
+        "render.camera.orbit_deg_per_s=30",
     ];
     let run = render(&[&args[..], &sized[..]].concat(), &dir);
     assert!(run.status.success(), "{}", stderr(&run));

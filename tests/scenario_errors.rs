@@ -188,6 +188,12 @@ fn broken() -> Vec<(&'static str, String, Option<usize>, &'static str)> {
             Some(19),
             "smoothing_radius",
         ),
+        (
+            "spinning-camera",
+            format!("{GOOD}\n[render.camera]\norbit_deg_per_s = nan\n"),
+            Some(19),
+            "orbit_deg_per_s",
+        ),
         ("empty", String::new(), None, "empty"),
         (
             "still-inflow",
