@@ -1,6 +1,10 @@
 // Step 6: pressure gradient (eq. 9) and the correction of velocity and position:
 // grad P_i = d / n0 sum_j (P_j - Pmin_i) r_ij / |r_ij|^2 w(r_ij), with Pmin_i the smallest
 // pressure among i and its neighbours; u' = -dt grad P / rho; u += u'; r += dt u'.
+// Optionally, for interior particles (the moment matrix M_i = d / n0 sum_j w r_ij r_ij^T /
+// |r_ij|^2, the identity in a full lattice, with det M_i over INTERIOR_DETERMINANT): the
+// gradient corrected, M_i^-1 grad P_i (Khayyer & Gotoh), and the position shifted by
+// -SHIFTING l0^2 d / n0 sum_j r_ij / |r_ij|^2 w(r_ij) (Lind et al. 2012).
 // The neighbours come from the list step 5 made (positions have not moved since), or from
 // the grid when the list overflowed. Walls that are fields join with their sites at the
 // water's pressure extrapolated to them (`wall_terms`, walls/field.rs). Written into the scratch buffer, since neighbours still
@@ -23,6 +27,17 @@ struct GradientSums {
     pressure_weighted: f32,
     offset_weighted: vec3<f32>,
     weights: f32,
+    moment: mat3x3<f32>,
+}
+
+// The corrected gradient and the shifting (`physics.gradient_correction`, `.shifting`).
+override CORRECTED: bool = false;
+override SHIFTING: f32 = 0.0;
+override INTERIOR_DETERMINANT: f32 = 0.85;
+
+fn inverse3(m: mat3x3<f32>) -> mat3x3<f32> {
+    let rows = mat3x3<f32>(cross(m[1], m[2]), cross(m[2], m[0]), cross(m[0], m[1]));
+    return transpose(rows) * (1.0 / dot(m[0], rows[0]));
 }
 
 fn add_neighbour(sums: ptr<function, GradientSums>, x: vec3<f32>, pressure: f32) {
@@ -32,6 +47,9 @@ fn add_neighbour(sums: ptr<function, GradientSums>, x: vec3<f32>, pressure: f32)
         (*sums).weighted_pressure += pressure * term;
         (*sums).weighted += term;
         (*sums).smallest = min((*sums).smallest, pressure);
+        if CORRECTED || SHIFTING > 0.0 {
+            (*sums).moment += mat3x3<f32>(x * x.x, x * x.y, x * x.z) * (gradient_weight(sqrt(r2)) / r2);
+        }
         if !WALL_PARTICLES {
             let w = gradient_weight(sqrt(r2));
             (*sums).pressure_weighted += pressure * w;
@@ -72,7 +90,7 @@ fn correct(@builtin(global_invocation_id) gid: vec3<u32>) {
     if kind_of(p) != FLUID {
         return;
     }
-    var sums = GradientSums(vec3<f32>(0.0), vec3<f32>(0.0), u.w, 0.0, vec3<f32>(0.0), 0.0);
+    var sums = GradientSums(vec3<f32>(0.0), vec3<f32>(0.0), u.w, 0.0, vec3<f32>(0.0), 0.0, mat3x3<f32>());
     let list = i * NEIGHBOUR_SLOTS;
     let listed = neighbours[list];
     if listed < NEIGHBOUR_SLOTS {
@@ -106,8 +124,18 @@ fn correct(@builtin(global_invocation_id) gid: vec3<u32>) {
     if !WALL_PARTICLES {
         sum += wall_terms(p.xyz, u.w, &sums);
     }
-    let gradient = 3.0 / scene.n0_gradient * sum;
+    var gradient = 3.0 / scene.n0_gradient * sum;
+    let moment = sums.moment * (3.0 / scene.n0_gradient);
+    let interior = determinant(moment) > INTERIOR_DETERMINANT;
+    if CORRECTED && interior {
+        gradient = inverse3(moment) * gradient;
+    }
+    var shift = vec3<f32>(0.0);
+    if SHIFTING > 0.0 && interior {
+        let l0 = 1.0 / scene.inverse_spacing;
+        shift = -SHIFTING * l0 * l0 * (3.0 / scene.n0_gradient) * sums.weighted;
+    }
     let correction = -scene.dt / scene.density * gradient;
-    scratch[i] = vec4<f32>(p.xyz + scene.dt * correction, p.w);
+    scratch[i] = vec4<f32>(p.xyz + scene.dt * correction + shift, p.w);
     scratch[scene.dynamic_count + i] = vec4<f32>(u.xyz + correction, u.w);
 }

@@ -28,7 +28,14 @@ pub struct Constants {
     pub lambda0: f64,
     pub collision_distance: f64,
     pub restitution: f64,
+    pub gradient_correction: bool,
+    pub shifting: f64,
 }
+
+/// A particle whose moment matrix (d / n0 sum w r r^T / r^2 over its gradient neighbours,
+/// the identity in a full lattice) has a determinant below this is at a surface or a wall:
+/// its gradient is not corrected and it is not shifted.
+pub const INTERIOR_DETERMINANT: f64 = 0.85;
 
 impl Constants {
     pub fn new(physics: &Physics, spacing: f64) -> Constants {
@@ -63,6 +70,8 @@ impl Constants {
             lambda0: weighted_r2 / n0_density,
             collision_distance: physics.collision_distance * spacing,
             restitution: physics.restitution,
+            gradient_correction: physics.gradient_correction,
+            shifting: physics.shifting,
         }
     }
 

@@ -154,6 +154,51 @@ fn pressure_gradient_matches_the_reference() {
     }
 }
 
+/// The same with the corrected gradient and shifting (`physics.gradient_correction`,
+/// `physics.shifting`): the same particles corrected and shifted on both sides, and both
+/// options at work (the reference without each differs).
+#[test]
+fn corrected_and_shifted_gradient_matches_the_reference() {
+    for boundary in BOUNDARIES {
+        let gpu = gpu();
+        let (initial, physics) = random_state(4, false, boundary);
+        let corrected = |correction: bool, shifting: f64| {
+            let mut physics = physics.clone();
+            physics.gradient_correction = correction;
+            physics.shifting = shifting;
+            let mut reference = Reference::new(&initial, &physics);
+            reference.update_pressure();
+            reference.correct(DT);
+            reference
+        };
+        let reference = corrected(true, 0.02);
+        let (plain, unshifted) = (corrected(false, 0.0), corrected(true, 0.0));
+        let mut options = physics.clone();
+        options.gradient_correction = true;
+        options.shifting = 0.02;
+        let mut sim = Simulation::new(&gpu, &initial, &options).unwrap();
+        run_pass(&mut sim, &gpu, Pass::PressureGradient);
+        let (dr, du) = differences(&sim.snapshot(&gpu), &reference);
+        assert!(
+            dr < 1e-5 && du < 1e-5,
+            "{boundary:?}: position {dr} l0, velocity {du} m/s"
+        );
+        let l0 = reference.constants.spacing;
+        let apart = |a: &[DVec3], b: &[DVec3], by: f64| {
+            a.iter()
+                .zip(b)
+                .filter(|(a, b)| (**a - **b).length() > by)
+                .count()
+        };
+        let corrected_ones = apart(&reference.velocity, &plain.velocity, 1e-4);
+        let shifted = apart(&reference.position, &unshifted.position, 1e-4 * l0);
+        assert!(
+            corrected_ones > 0 && shifted > 0,
+            "{boundary:?}: {corrected_ones} corrected, {shifted} shifted"
+        );
+    }
+}
+
 #[test]
 fn viscosity_matches_the_reference() {
     for boundary in BOUNDARIES {

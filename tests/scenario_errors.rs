@@ -189,6 +189,12 @@ fn broken() -> Vec<(&'static str, String, Option<usize>, &'static str)> {
             "smoothing_radius",
         ),
         (
+            "restless-shifting",
+            format!("{GOOD}\n[physics]\nshifting = 0.5\n"),
+            Some(19),
+            "physics.shifting",
+        ),
+        (
             "spinning-camera",
             format!("{GOOD}\n[render.camera]\norbit_deg_per_s = nan\n"),
             Some(19),

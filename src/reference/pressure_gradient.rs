@@ -2,20 +2,28 @@
 
 use super::Reference;
 use crate::particle::Kind;
-use crate::physics::DIMENSION;
-use glam::DVec3;
+use crate::physics::{DIMENSION, INTERIOR_DETERMINANT};
+use glam::{DMat3, DVec3};
+
+/// Eq. 9 at one fluid particle, and what the options make of it.
+pub(super) struct Gradient {
+    /// grad P_i, corrected where asked and interior.
+    pub pressure: DVec3,
+    /// The shift of its position (zero without shifting, or outside the interior).
+    pub shift: DVec3,
+}
 
 impl Reference {
-    /// Fluid only: u' = -dt grad P_i / rho0; u += u', r += dt u'. Every gradient is taken at
-    /// the positions before any particle is corrected.
+    /// Fluid only: u' = -dt grad P_i / rho0; u += u', r += dt u' (+ the shift). Every
+    /// gradient is taken at the positions before any particle is corrected.
     pub fn correct(&mut self, dt: f64) {
-        let gradient = self.pressure_gradient();
+        let gradients = self.pressure_gradient();
         let density = self.constants.density;
-        for (i, gradient) in gradient.into_iter().enumerate() {
+        for (i, gradient) in gradients.into_iter().enumerate() {
             if self.kind[i] == Kind::Fluid {
-                let correction = -dt * gradient / density;
+                let correction = -dt * gradient.pressure / density;
                 self.velocity[i] += correction;
-                self.position[i] += dt * correction;
+                self.position[i] += dt * correction + gradient.shift;
             }
         }
     }
@@ -23,26 +31,38 @@ impl Reference {
     /// Eq. 9 for every fluid i (zero for the others), with Pmin_i = min(P_i, min_j P_j):
     /// grad P_i = d / n0_grad sum_{j within re_g} (P_j - Pmin_i) (r_j - r_i) / r_ij^2 w_grad(r_ij).
     /// Where the walls are fields, their sites join the sum (not Pmin_i) at the water's
-    /// pressure extrapolated to them, P_j = P~_i + f_i rho0 g . x_j: (P~_i - Pmin_i) V(r_i)
-    /// + f_i rho0 H(r_i) (walls/field.rs, `water_pressure_around`).
-    pub(super) fn pressure_gradient(&self) -> Vec<DVec3> {
+    /// pressure extrapolated to them, P_j = P~_i + f_i rho0 g . x_j, adding
+    /// (P~_i - Pmin_i) V(r_i) + f_i rho0 H(r_i) (walls/field.rs, `water_pressure_around`).
+    ///
+    /// With `gradient_correction` or `shifting`, for interior i (det M_i over
+    /// INTERIOR_DETERMINANT, M_i = d / n0_grad sum_j w_grad r r^T / r^2): grad P_i becomes
+    /// M_i^-1 grad P_i, and the shift is -shifting l0^2 d / n0_grad sum_j (r_j - r_i) / r^2
+    /// w_grad.
+    pub(super) fn pressure_gradient(&self) -> Vec<Gradient> {
         let c = &self.constants;
         let grid = self.grid();
         let coefficient = DIMENSION / c.n0_gradient;
         (0..self.len())
             .map(|i| {
                 if self.kind[i] != Kind::Fluid {
-                    return DVec3::ZERO;
+                    return Gradient {
+                        pressure: DVec3::ZERO,
+                        shift: DVec3::ZERO,
+                    };
                 }
                 let mut p_min = self.pressure[i];
                 grid.for_each_neighbour(&self.position, i, c.re_gradient, |j, _, _| {
                     p_min = p_min.min(self.pressure[j]);
                 });
-                let mut sum = DVec3::ZERO;
+                let (mut sum, mut concentration, mut moment) =
+                    (DVec3::ZERO, DVec3::ZERO, DMat3::ZERO);
                 grid.for_each_neighbour(&self.position, i, c.re_gradient, |j, x, r| {
                     // w_grad(0) = 0: a coincident particle adds nothing (and no 0 / 0).
                     if r > 0.0 {
-                        sum += (self.pressure[j] - p_min) * x / (r * r) * c.gradient_weight(r);
+                        let term = x / (r * r) * c.gradient_weight(r);
+                        sum += (self.pressure[j] - p_min) * term;
+                        concentration += term;
+                        moment += DMat3::from_cols(x * term.x, x * term.y, x * term.z);
                     }
                 });
                 if let Some(walls) = &self.walls {
@@ -50,7 +70,18 @@ impl Reference {
                     let (base, head) = self.water_pressure_around(&grid, i);
                     sum += (base - p_min) * s.gradient + head * c.density * s.hydrostatic;
                 }
-                coefficient * sum
+                let moment = coefficient * moment;
+                let interior = moment.determinant() > INTERIOR_DETERMINANT;
+                let mut pressure = coefficient * sum;
+                if c.gradient_correction && interior {
+                    pressure = moment.inverse() * pressure;
+                }
+                let shift = if c.shifting > 0.0 && interior {
+                    -c.shifting * c.spacing * c.spacing * coefficient * concentration
+                } else {
+                    DVec3::ZERO
+                };
+                Gradient { pressure, shift }
             })
             .collect()
     }

@@ -140,7 +140,7 @@ fn lattice_interior_has_reference_density_and_no_pressure_gradient() {
         r.number_density[centre] > r.constants.n0_density && p > 1000.0,
         "{p}"
     );
-    let gradient = r.pressure_gradient()[centre];
+    let gradient = r.pressure_gradient()[centre].pressure;
     assert!(gradient.length() < 1e-9 * p / L0, "{gradient}");
     r.correct(1e-4);
     assert!(r.velocity[centre].length() < 1e-12);
@@ -403,7 +403,7 @@ fn walls_as_fields_give_a_linear_pressure_its_exact_gradient() {
     for i in 0..r.len() {
         r.pressure[i] = c.density * c.gravity.length() * (depth - r.position[i].y);
     }
-    let gradient = r.pressure_gradient();
+    let gradient: Vec<DVec3> = r.pressure_gradient().iter().map(|g| g.pressure).collect();
     let expected = c.density * c.gravity;
     let mut checked = 0;
     for i in (0..r.len()).filter(|&i| r.position[i].y < depth - 2.5 * L0) {
@@ -416,6 +416,63 @@ fn walls_as_fields_give_a_linear_pressure_its_exact_gradient() {
         checked += 1;
     }
     assert_eq!(checked, 6 * 6 * 8);
+}
+
+#[test]
+fn the_corrected_gradient_is_exact_for_a_linear_pressure_on_a_squeezed_lattice() {
+    // The block and its wall particles squeezed to 0.93 l0 in y, P = rho0 g (h - y): eq. 9
+    // alone gives M grad P (its weights assume the lattice), the corrected gradient
+    // (physics.gradient_correction) gives grad P wherever the neighbourhood is full.
+    let mut scenario = still_block(Boundary::Particles);
+    let initial = InitialState::build(&scenario);
+    let squeeze = 0.93;
+    let depth = 10.0 * L0 * squeeze;
+    let mut errors = Vec::new();
+    for correction in [false, true] {
+        scenario.physics.gradient_correction = correction;
+        let mut r = Reference::new(&initial, &scenario.physics);
+        let c = r.constants.clone();
+        for i in 0..r.len() {
+            r.position[i].y *= squeeze;
+            r.pressure[i] = c.density * c.gravity.length() * (depth - r.position[i].y);
+        }
+        let gradient = r.pressure_gradient();
+        let expected = c.density * c.gravity;
+        let interior = (0..r.len())
+            .filter(|&i| r.kind[i] == Kind::Fluid && r.position[i].y < depth - 2.5 * L0);
+        let worst = interior
+            .map(|i| (gradient[i].pressure - expected).length() / expected.length())
+            .fold(0.0, f64::max);
+        errors.push(worst);
+    }
+    // 11 % off without the correction, rounding with it.
+    assert!(errors[0] > 0.05 && errors[1] < 1e-9, "{errors:?}");
+}
+
+#[test]
+fn shifting_moves_a_displaced_particle_back_towards_its_site() {
+    // An interior particle 0.2 l0 off its lattice site along x: the shift (physics.shifting)
+    // points back, along -x, and is about shifting times the offset's share of l0.
+    let mut scenario = still_block(Boundary::Particles);
+    scenario.physics.shifting = 0.01;
+    let initial = InitialState::build(&scenario);
+    let mut r = Reference::new(&initial, &scenario.physics);
+    let site = DVec3::new(2.5, 4.5, 2.5) * L0;
+    let i = (0..r.len())
+        .find(|&i| (r.position[i] - site).length() < 1e-9)
+        .expect("an interior site");
+    r.position[i].x += 0.2 * L0;
+    let shift = r.pressure_gradient()[i].shift;
+    assert!(shift.x < 0.0, "{shift}");
+    assert!(
+        shift.y.abs() < 1e-12 * L0 && shift.z.abs() < 1e-12 * L0,
+        "{shift}"
+    );
+    assert!(
+        (1e-4..1e-2).contains(&(-shift.x / L0)),
+        "{} l0",
+        shift.x / L0
+    );
 }
 
 #[test]

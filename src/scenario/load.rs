@@ -664,6 +664,15 @@ fn check_physics(p: &Physics) -> Result<(), Invalid> {
         "physics.restitution",
         format!("restitution must be in [0, 1], got {}", p.restitution),
         "use 0.2",
+    )?;
+    check(
+        (0.0..=0.05).contains(&p.shifting),
+        "physics.shifting",
+        format!(
+            "shifting must be 0 to 0.05 (a step moves a particle by about shifting l0), got {}",
+            p.shifting
+        ),
+        "use 0.01, or 0 for none",
     )
 }
 

@@ -243,6 +243,12 @@ pub struct Physics {
     pub collision_distance: f64,
     /// Restitution coefficient of that collision.
     pub restitution: f64,
+    /// Eq. 9 multiplied by the inverse of the neighbours' moment matrix (Khayyer & Gotoh's
+    /// corrected gradient) for interior particles (docs/METHOD.md); off: the seed's.
+    pub gradient_correction: bool,
+    /// Particle shifting after eq. 9: interior particles move by -shifting l0^2 times the
+    /// gradient of their neighbours' concentration, each step (Lind et al. 2012); 0: none.
+    pub shifting: f64,
 }
 
 impl Default for Physics {
@@ -257,6 +263,8 @@ impl Default for Physics {
             density_weight: DensityWeight::Smooth,
             collision_distance: 0.9,
             restitution: 0.2,
+            gradient_correction: false,
+            shifting: 0.0,
         }
     }
 }

@@ -197,7 +197,7 @@ impl Simulation {
             wheel_pressure: coupled.then(|| WheelPressure::new(&context)),
             inflow: initial.inflow.map(|body| Inflow::new(&context, body)),
             pressure: Pressure::new(&context, !coupled),
-            pressure_gradient: PressureGradient::new(&context),
+            pressure_gradient: PressureGradient::new(&context, &constants),
             frame_stats: FrameStatsPass::new(&context),
             buffers,
             scene,

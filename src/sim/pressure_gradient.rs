@@ -1,17 +1,27 @@
 //! Step 6: pressure gradient and correction (eq. 9). `shaders/pressure_gradient.wgsl`.
 
 use super::kernel::{Context, Kernel, Shader};
+use crate::physics::{Constants, INTERIOR_DETERMINANT};
 
 pub struct PressureGradient {
     kernel: Kernel,
 }
 
 impl PressureGradient {
-    pub fn new(context: &Context) -> PressureGradient {
+    /// With the corrected gradient and the shifting that `constants` ask for.
+    pub fn new(context: &Context, constants: &Constants) -> PressureGradient {
         let wgsl = include_str!("../../shaders/pressure_gradient.wgsl");
         let shader = Shader::new(context, "pressure_gradient", wgsl);
+        let options = [
+            (
+                "CORRECTED",
+                f64::from(u8::from(constants.gradient_correction)),
+            ),
+            ("SHIFTING", constants.shifting),
+            ("INTERIOR_DETERMINANT", INTERIOR_DETERMINANT),
+        ];
         PressureGradient {
-            kernel: shader.kernel(context, "correct", &[]),
+            kernel: shader.kernel(context, "correct", &options),
         }
     }
 
