@@ -94,16 +94,7 @@ fn vs_impostor(@builtin(vertex_index) corner_index: u32, particle: Particle) -> 
         out.clip = vec4<f32>(2.0, 2.0, 2.0, 1.0);
         return out;
     }
-    let back = to_eye / distance;
-    var helper = vec3<f32>(0.0, 1.0, 0.0);
-    if abs(back.y) > 0.99 {
-        helper = vec3<f32>(1.0, 0.0, 0.0);
-    }
-    let right = normalize(cross(helper, back));
-    let up = cross(back, right);
-    let half_size = r / sqrt(1.0 - (r / distance) * (r / distance));
-    let corner = vec2<f32>(f32(corner_index & 1u), f32(corner_index >> 1u)) * 2.0 - 1.0;
-    let offset = (right * corner.x + up * corner.y) * half_size;
+    let offset = impostor_corner(to_eye, distance, r, corner_index);
     out.clip = frame.view_proj * vec4<f32>(centre + offset, 1.0);
     out.offset = offset;
     out.centre = centre;

@@ -4,11 +4,19 @@
 /// The common part of every surface shader.
 const COMMON: &str = include_str!("../../shaders/surface_common.wgsl");
 
-/// A pass's shader: `surface_common.wgsl`, then the pass's own source.
+/// The sphere impostor's quad, which the sprites and the surface's fluid passes share.
+const IMPOSTOR: &str = include_str!("../../shaders/impostor.wgsl");
+
+/// A surface pass's shader: `impostor.wgsl`, `surface_common.wgsl`, then its own source.
 pub fn shader(device: &wgpu::Device, label: &str, source: &str) -> wgpu::ShaderModule {
+    with_impostor(device, label, &format!("{COMMON}\n{source}"))
+}
+
+/// A shader of `source` after `impostor.wgsl`.
+pub fn with_impostor(device: &wgpu::Device, label: &str, source: &str) -> wgpu::ShaderModule {
     device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some(label),
-        source: wgpu::ShaderSource::Wgsl(format!("{COMMON}\n{source}").into()),
+        source: wgpu::ShaderSource::Wgsl(format!("{IMPOSTOR}\n{source}").into()),
     })
 }
 

@@ -1,7 +1,7 @@
 //! The particles: instanced sphere impostors (`shaders/sprite.wgsl`).
 
 use super::targets::{COLOUR_FORMAT, DEPTH_FORMAT};
-use super::{camera, ParticleBuffers, View};
+use super::{camera, passes, ParticleBuffers, View};
 use crate::scenario::ColourBy;
 use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
@@ -76,7 +76,8 @@ pub struct Sprites {
 impl Sprites {
     /// Sprites of the kinds `drawn_kinds` selects, into targets of `samples` per pixel.
     pub fn new(device: &wgpu::Device, view: &View, samples: u32, drawn_kinds: u32) -> Sprites {
-        let shader = device.create_shader_module(wgpu::include_wgsl!("../../shaders/sprite.wgsl"));
+        let source = include_str!("../../shaders/sprite.wgsl");
+        let shader = passes::with_impostor(device, "sprites", source);
         let position = wgpu::vertex_attr_array![0 => Float32x4];
         let velocity = wgpu::vertex_attr_array![1 => Float32x4];
         let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
