@@ -14,6 +14,7 @@ mod surface;
 mod targets;
 
 use crate::scenario::{ColourBy, Framing, Render, Scenario, Stage, Style, WheelSpec};
+use crate::sim::Simulation;
 use camera::Bounds;
 use glam::{DVec3, Mat4, Vec3};
 use outline::Outline;
@@ -208,6 +209,19 @@ pub struct ParticleBuffers<'a> {
     /// Draw arguments written on the device (`wgpu::util::DrawIndirectArgs`): only the
     /// first particles it counts are drawn (the simulation's active ones).
     pub drawn: Option<&'a wgpu::Buffer>,
+}
+
+impl<'a> ParticleBuffers<'a> {
+    /// The simulation's moving particles (fluid and wheel), the active ones drawn.
+    pub fn moving(sim: &'a Simulation) -> ParticleBuffers<'a> {
+        let b = &sim.buffers;
+        ParticleBuffers {
+            position: &b.position,
+            velocity: &b.velocity,
+            count: b.dynamic_count,
+            drawn: Some(&b.active_draw),
+        }
+    }
 }
 
 /// Today's look: every particle a sphere, 4x multisampled.

@@ -328,12 +328,7 @@ impl FrameSink for Recorder<'_> {
         let time = self.next_frame as f64 * self.interval;
         self.renderer.set_frame(&self.queue, self.next_frame, time);
         let b = &sim.buffers;
-        let dynamic = ParticleBuffers {
-            position: &b.position,
-            velocity: &b.velocity,
-            count: b.dynamic_count,
-            drawn: Some(&b.active_draw),
-        };
+        let dynamic = ParticleBuffers::moving(sim);
         let walls = match &self.drawn_walls {
             Some(w) => Some(ParticleBuffers {
                 position: &w.position,

@@ -56,13 +56,7 @@ struct Drawn(FrameRenderer);
 
 impl FrameSink for Drawn {
     fn record(&mut self, sim: &Simulation, encoder: &mut wgpu::CommandEncoder) {
-        let b = &sim.buffers;
-        let dynamic = ParticleBuffers {
-            position: &b.position,
-            velocity: &b.velocity,
-            count: b.dynamic_count,
-            drawn: Some(&b.active_draw),
-        };
+        let dynamic = ParticleBuffers::moving(sim);
         self.0.encode(encoder, dynamic, None);
     }
 
