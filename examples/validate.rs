@@ -1,13 +1,14 @@
 //! Prints every measurement of the validation cases at the shipped resolutions, for
 //! docs/ACCURACY.md and docs/WHEEL.md: `cargo run --release --example validate --
-//! [dam-break] [hydrostatic] [wheel] [precision] [torque] [--set KEY=VALUE]...` (every case
-//! without names; the overrides apply to every case but `torque`, e.g.
-//! `--set tank.boundary=particles`; `torque` runs both boundaries itself).
+//! [dam-break] [dam-break-series] [hydrostatic] [wheel] [precision] [torque]
+//! [--set KEY=VALUE]...` (every case but the series without names; the overrides apply to
+//! every case, e.g. `--set tank.boundary=particles` or `--set physics.gradient=symmetric`;
+//! `torque` runs both boundaries itself, so give it no `tank.boundary`).
 
 use mps_wheel::gpu::Gpu;
 use mps_wheel::scenario::{Boundary, Coupling};
 use mps_wheel::studies::validation::static_torque::{static_torque, Blade};
-use mps_wheel::studies::validation::{dam_break, hydrostatic, precision, wheel};
+use mps_wheel::studies::validation::{dam_break, hydrostatic, precision, wheel, Overrides};
 
 fn main() -> anyhow::Result<()> {
     let gpu = Gpu::new()?;
@@ -33,17 +34,12 @@ fn main() -> anyhow::Result<()> {
     }
     for case in &cases {
         match case.as_str() {
-            "dam-break" => {
-                // 20 particles across: the shipped scenarios/dam-break.toml (l0 = 7.3 mm).
-                let d = dam_break::run(&gpu, 20, &overrides)?;
-                println!(
-                    "dam break, l0 = {} m: RMS relative error {:.4}",
-                    d.spacing, d.rms_relative_error
-                );
-                for (t, sim, exp) in &d.comparison {
-                    println!("  T = {t:.3}: Z = {sim:.3} (experiment {exp:.3})");
+            "dam-break" => print_dam_break(&gpu, 20, &overrides, true)?,
+            "dam-break-series" => {
+                // The resolutions issue 11 asks the error to fall over.
+                for columns in [10, 14, 20, 28] {
+                    print_dam_break(&gpu, columns, &overrides, false)?;
                 }
-                println!("  {:?}", d.cost);
             }
             "hydrostatic" => {
                 for damped in [0.0, 0.5] {
@@ -112,7 +108,7 @@ fn main() -> anyhow::Result<()> {
                 );
                 println!("  observed order {:?}", c.observed_order);
             }
-            "torque" => print_static_torques(&gpu)?,
+            "torque" => print_static_torques(&gpu, &overrides)?,
             "precision" => {
                 for d in precision::run(&gpu, 30, &overrides)? {
                     println!(
@@ -124,16 +120,47 @@ fn main() -> anyhow::Result<()> {
                 }
             }
             other => {
-                anyhow::bail!("unknown case {other}: dam-break, hydrostatic, wheel or precision")
+                anyhow::bail!(
+                    "unknown case {other}: dam-break, dam-break-series, hydrostatic, wheel, \
+                     torque or precision"
+                )
             }
         }
     }
     Ok(())
 }
 
+/// The dam break at `columns` particles across (20: the shipped scenarios/dam-break.toml,
+/// l0 = 7.3 mm): the front's error raw and with the gate correction, and, `in_full`, the
+/// front at each of the experiment's times.
+fn print_dam_break(
+    gpu: &Gpu,
+    columns: u32,
+    overrides: &Overrides,
+    in_full: bool,
+) -> anyhow::Result<()> {
+    let d = dam_break::run(gpu, columns, overrides)?;
+    println!(
+        "dam break, {columns} across, l0 = {:.5} m: RMS relative error {:.4} raw, {:.4} with the \
+         gate correction (T - {}); {:.1} s",
+        d.spacing,
+        d.rms_relative_error,
+        d.gate_corrected_error,
+        dam_break::GATE_DELAY,
+        d.cost.wall_seconds
+    );
+    if in_full {
+        for (t, sim, exp) in &d.comparison {
+            println!("  T = {t:.3}: Z = {sim:.3} (experiment {exp:.3})");
+        }
+        println!("  {:?}", d.cost);
+    }
+    Ok(())
+}
+
 /// The static torque over rho g V x arm (the pressure coupling) at three spacings, thick
 /// and thin blades, walls as fields and as particles: docs/WHEEL.md's table.
-fn print_static_torques(gpu: &Gpu) -> anyhow::Result<()> {
+fn print_static_torques(gpu: &Gpu, overrides: &Overrides) -> anyhow::Result<()> {
     println!("| spacing l0 | blade | walls | expected (N m) | measured (N m) | ratio |");
     println!("|---|---|---|---|---|---|");
     for thickness in [3, 1] {
@@ -145,7 +172,7 @@ fn print_static_torques(gpu: &Gpu) -> anyhow::Result<()> {
                     coupling: Coupling::ImpulsePressure,
                     boundary,
                 };
-                let t = static_torque(gpu, blade)?;
+                let t = static_torque(gpu, blade, overrides)?;
                 println!(
                     "| {spacing:.3} m | {thickness} thick | {boundary:?} | {:.4} | {:.4} | {:.3} |",
                     t.expected,

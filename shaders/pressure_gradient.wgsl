@@ -1,10 +1,15 @@
 // Step 6: pressure gradient (eq. 9) and the correction of velocity and position:
 // grad P_i = d / n0 sum_j (P_j - Pmin_i) r_ij / |r_ij|^2 w(r_ij), with Pmin_i the smallest
 // pressure among i and its neighbours; u' = -dt grad P / rho; u += u'; r += dt u'.
+// With SYMMETRIC (`physics.gradient = "symmetric"`), -P_i takes Pmin_i's place: the pair
+// term (P_i + P_j), equal and opposite on i and j, so momentum is kept.
 // Optionally, for interior particles (the moment matrix M_i = d / n0 sum_j w r_ij r_ij^T /
 // |r_ij|^2, the identity in a full lattice, with det M_i over INTERIOR_DETERMINANT): the
 // gradient corrected, M_i^-1 grad P_i (Khayyer & Gotoh), and the position shifted by
 // -SHIFTING l0^2 d / n0 sum_j r_ij / |r_ij|^2 w(r_ij) (Lind et al. 2012).
+// Optionally an artificial viscosity (Monaghan's, in the form of eq. 9): each approaching
+// fluid neighbour j adds Pi_ij = ARTIFICIAL_VISCOSITY c l0 max(0, -u_ij . r_ij) / |r_ij|^2
+// (a pressure over rho0) to the sum, uncorrected, so that the pair pushes apart.
 // The neighbours come from the list step 5 made (positions have not moved since), or from
 // the grid when the list overflowed. Walls that are fields join with their sites at the
 // water's pressure extrapolated to them (`wall_terms`, walls/field.rs). Written into the scratch buffer, since neighbours still
@@ -28,22 +33,31 @@ struct GradientSums {
     offset_weighted: vec3<f32>,
     weights: f32,
     moment: mat3x3<f32>,
+    // sum Pi_ij r_ij w / |r_ij|^2 / (alpha c l0), the artificial viscosity's.
+    closing: vec3<f32>,
 }
 
 // The corrected gradient and the shifting (`physics.gradient_correction`, `.shifting`).
 override CORRECTED: bool = false;
+override SYMMETRIC: bool = false;
 override SHIFTING: f32 = 0.0;
 override INTERIOR_DETERMINANT: f32 = 0.85;
+override ARTIFICIAL_VISCOSITY: f32 = 0.0;
 
 fn inverse3(m: mat3x3<f32>) -> mat3x3<f32> {
     let rows = mat3x3<f32>(cross(m[1], m[2]), cross(m[2], m[0]), cross(m[0], m[1]));
     return transpose(rows) * (1.0 / dot(m[0], rows[0]));
 }
 
-fn add_neighbour(sums: ptr<function, GradientSums>, x: vec3<f32>, pressure: f32) {
+// du: u_j - u_i of a fluid neighbour, zero for a wall or the wheel (the wheel would not
+// feel the artificial viscosity's reaction).
+fn add_neighbour(sums: ptr<function, GradientSums>, x: vec3<f32>, pressure: f32, du: vec3<f32>) {
     let r2 = dot(x, x);
     if r2 < scene.re_gradient * scene.re_gradient && r2 > 0.0 {
         let term = x * (gradient_weight(sqrt(r2)) / r2);
+        if ARTIFICIAL_VISCOSITY > 0.0 {
+            (*sums).closing += max(0.0, -dot(du, x)) / r2 * term;
+        }
         (*sums).weighted_pressure += pressure * term;
         (*sums).weighted += term;
         (*sums).smallest = min((*sums).smallest, pressure);
@@ -65,8 +79,9 @@ fn add_neighbour(sums: ptr<function, GradientSums>, x: vec3<f32>, pressure: f32)
 // to [0, 1], the part of the hydrostatic gradient the water there carries (none in a free
 // jet or at the free surface, all under a head of re), the sites take
 // P_j = P~_i + f_i rho0 g . x_j with P~_i = P-_i - f_i rho0 g . x-_i, the mean extrapolated
-// to r_i (in the manner of Adami et al. 2012): (P~_i - Pmin_i) V + f_i rho0 H.
-fn wall_terms(r: vec3<f32>, pressure: f32, sums: ptr<function, GradientSums>) -> vec3<f32> {
+// to r_i (in the manner of Adami et al. 2012): (P~_i - Pmin_i) V + f_i rho0 H (-P_i in
+// Pmin_i's place with SYMMETRIC, `floor`).
+fn wall_terms(r: vec3<f32>, pressure: f32, floor: f32, sums: ptr<function, GradientSums>) -> vec3<f32> {
     let own = scene.re_gradient * scene.inverse_spacing - 1.0;
     let weights = own + (*sums).weights;
     let mean = (own * pressure + (*sums).pressure_weighted) / weights;
@@ -74,7 +89,12 @@ fn wall_terms(r: vec3<f32>, pressure: f32, sums: ptr<function, GradientSums>) ->
     let head = clamp(mean / (length(weight) * scene.re_gradient), 0.0, 1.0);
     let base = mean - head * dot(weight, (*sums).offset_weighted) / weights;
     let walls = wall_sums(r, true);
-    return (base - (*sums).smallest) * walls.gradient + head * scene.density * walls.hydrostatic;
+    return (base - floor) * walls.gradient + head * scene.density * walls.hydrostatic;
+}
+
+// u_j - u_i for the artificial viscosity: zero unless j is fluid.
+fn relative_velocity(q: vec4<f32>, v: vec4<f32>, u: vec3<f32>) -> vec3<f32> {
+    return select(v.xyz - u, vec3<f32>(0.0), kind_of(q) != FLUID);
 }
 
 @compute @workgroup_size(PARTICLE_WORKGROUP)
@@ -90,7 +110,7 @@ fn correct(@builtin(global_invocation_id) gid: vec3<u32>) {
     if kind_of(p) != FLUID {
         return;
     }
-    var sums = GradientSums(vec3<f32>(0.0), vec3<f32>(0.0), u.w, 0.0, vec3<f32>(0.0), 0.0, mat3x3<f32>());
+    var sums = GradientSums(vec3<f32>(0.0), vec3<f32>(0.0), u.w, 0.0, vec3<f32>(0.0), 0.0, mat3x3<f32>(), vec3<f32>(0.0));
     let list = i * NEIGHBOUR_SLOTS;
     let listed = neighbours[list];
     if listed < NEIGHBOUR_SLOTS {
@@ -98,9 +118,11 @@ fn correct(@builtin(global_invocation_id) gid: vec3<u32>) {
             let j = neighbours[list + k];
             if (j & WALL_BIT) != 0u {
                 let w = j & ~WALL_BIT;
-                add_neighbour(&sums, wall_position[w].xyz - p.xyz, wall_state[w].y);
+                add_neighbour(&sums, wall_position[w].xyz - p.xyz, wall_state[w].y, vec3<f32>(0.0));
             } else {
-                add_neighbour(&sums, position[j].xyz - p.xyz, velocity[j].w);
+                let q = position[j];
+                let v = velocity[j];
+                add_neighbour(&sums, q.xyz - p.xyz, v.w, relative_velocity(q, v, u.xyz));
             }
         }
     } else {
@@ -109,20 +131,23 @@ fn correct(@builtin(global_invocation_id) gid: vec3<u32>) {
             for (var y = box.lo.y; y <= box.hi.y; y++) {
                 let moving = row_span(box, y, z, 0u);
                 for (var j = moving.x; j < moving.y; j++) {
-                    add_neighbour(&sums, position[j].xyz - p.xyz, velocity[j].w);
+                    let q = position[j];
+                    let v = velocity[j];
+                    add_neighbour(&sums, q.xyz - p.xyz, v.w, relative_velocity(q, v, u.xyz));
                 }
                 if WALL_PARTICLES {
                     let walls = row_span(box, y, z, 1u);
                     for (var j = walls.x; j < walls.y; j++) {
-                        add_neighbour(&sums, wall_position[j].xyz - p.xyz, wall_state[j].y);
+                        add_neighbour(&sums, wall_position[j].xyz - p.xyz, wall_state[j].y, vec3<f32>(0.0));
                     }
                 }
             }
         }
     }
-    var sum = sums.weighted_pressure - sums.smallest * sums.weighted;
+    let floor = select(sums.smallest, -u.w, SYMMETRIC);
+    var sum = sums.weighted_pressure - floor * sums.weighted;
     if !WALL_PARTICLES {
-        sum += wall_terms(p.xyz, u.w, &sums);
+        sum += wall_terms(p.xyz, u.w, floor, &sums);
     }
     var gradient = 3.0 / scene.n0_gradient * sum;
     let moment = sums.moment * (3.0 / scene.n0_gradient);
@@ -134,6 +159,11 @@ fn correct(@builtin(global_invocation_id) gid: vec3<u32>) {
     if SHIFTING > 0.0 && interior {
         let l0 = 1.0 / scene.inverse_spacing;
         shift = -SHIFTING * l0 * l0 * (3.0 / scene.n0_gradient) * sums.weighted;
+    }
+    if ARTIFICIAL_VISCOSITY > 0.0 {
+        let l0 = 1.0 / scene.inverse_spacing;
+        let alpha = ARTIFICIAL_VISCOSITY * scene.sound_speed * l0;
+        gradient += scene.density * alpha * (3.0 / scene.n0_gradient) * sums.closing;
     }
     let correction = -scene.dt / scene.density * gradient;
     scratch[i] = vec4<f32>(p.xyz + scene.dt * correction + shift, p.w);

@@ -1,7 +1,7 @@
 //! The method's constants and weight functions (seed eqs. 2-4, 8), shared by the GPU passes
 //! and the f64 reference so that both use the same numbers.
 
-use crate::scenario::{DensityWeight, Physics};
+use crate::scenario::{DensityWeight, GradientForm, Physics};
 use glam::DVec3;
 
 /// Space dimension d of eq. 9.
@@ -28,8 +28,10 @@ pub struct Constants {
     pub lambda0: f64,
     pub collision_distance: f64,
     pub restitution: f64,
+    pub gradient: GradientForm,
     pub gradient_correction: bool,
     pub shifting: f64,
+    pub artificial_viscosity: f64,
 }
 
 /// A particle whose moment matrix (d / n0 sum w r r^T / r^2 over its gradient neighbours,
@@ -70,8 +72,10 @@ impl Constants {
             lambda0: weighted_r2 / n0_density,
             collision_distance: physics.collision_distance * spacing,
             restitution: physics.restitution,
+            gradient: physics.gradient,
             gradient_correction: physics.gradient_correction,
             shifting: physics.shifting,
+            artificial_viscosity: physics.artificial_viscosity,
         }
     }
 
@@ -87,6 +91,23 @@ impl Constants {
     pub fn pressure(&self, number_density: f64) -> f64 {
         let c2 = self.sound_speed * self.sound_speed;
         (c2 * self.density / self.n0_density * (number_density - self.n0_density)).max(0.0)
+    }
+
+    /// (dn / n0) / eps for the lattice squeezed by 1 - eps along one axis: how much a
+    /// squeeze in height raises the number density (1 in the continuum limit).
+    pub fn squeeze_stiffness(&self) -> f64 {
+        let eps = 1e-6;
+        let reach = (self.re_density / self.spacing).ceil() as i64 + 1;
+        let mut squeezed = 0.0;
+        for i in -reach..=reach {
+            for j in -reach..=reach {
+                for k in -reach..=reach {
+                    let x = DVec3::new(i as f64, j as f64 * (1.0 - eps), k as f64);
+                    squeezed += self.density_weight(x.length() * self.spacing);
+                }
+            }
+        }
+        (squeezed - self.n0_density) / (self.n0_density * eps)
     }
 
     /// The largest radius any pass searches.

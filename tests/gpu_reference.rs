@@ -10,7 +10,7 @@ use glam::DVec3;
 use mps_wheel::gpu::Gpu;
 use mps_wheel::particle::Kind;
 use mps_wheel::reference::Reference;
-use mps_wheel::scenario::{Boundary, InitialState, Scenario};
+use mps_wheel::scenario::{Boundary, GradientForm, InitialState, Scenario};
 use mps_wheel::sim::{Frame, NoSink, Pass, Simulation, Snapshot, Stepper};
 
 const DT: f64 = 4e-4;
@@ -150,6 +150,46 @@ fn pressure_gradient_matches_the_reference() {
         assert!(
             dr < 1e-5 && du < 1e-5,
             "position {dr} l0, velocity {du} m/s"
+        );
+    }
+}
+
+/// The symmetric gradient and the artificial viscosity (`physics.gradient = "symmetric"`,
+/// `physics.artificial_viscosity`) in step 6: the same velocities and positions on both
+/// sides, with a turning wheel among the water, and both at work (the reference without
+/// each differs).
+#[test]
+fn symmetric_gradient_and_artificial_viscosity_match_the_reference() {
+    for boundary in BOUNDARIES {
+        let gpu = gpu();
+        let (initial, physics) = random_state(5, true, boundary);
+        let corrected = |form: GradientForm, alpha: f64| {
+            let mut physics = physics.clone();
+            physics.gradient = form;
+            physics.artificial_viscosity = alpha;
+            let mut reference = Reference::new(&initial, &physics);
+            reference.update_pressure();
+            reference.correct(DT);
+            (reference, physics)
+        };
+        let (reference, options) = corrected(GradientForm::Symmetric, 0.1);
+        let mut sim = Simulation::new(&gpu, &initial, &options).unwrap();
+        run_pass(&mut sim, &gpu, Pass::PressureGradient);
+        let (dr, du) = differences(&sim.snapshot(&gpu), &reference);
+        assert!(
+            dr < 1e-5 && du < 1e-5,
+            "{boundary:?}: position {dr} l0, velocity {du} m/s"
+        );
+        let changed = |other: &Reference| {
+            (reference.velocity.iter().zip(&other.velocity))
+                .filter(|(a, b)| (**a - **b).length() > 1e-3)
+                .count()
+        };
+        let minimum = changed(&corrected(GradientForm::Minimum, 0.1).0);
+        let inviscid = changed(&corrected(GradientForm::Symmetric, 0.0).0);
+        assert!(
+            minimum > 100 && inviscid > 100,
+            "{boundary:?}: {minimum} changed by the form, {inviscid} by the viscosity"
         );
     }
 }

@@ -2,7 +2,7 @@
 //! the fault has one) and a fix, never a panic. The binary-level checks (exit code, no
 //! backtrace) are in `cli.rs`.
 
-use mps_wheel::scenario::{load, ScenarioError};
+use mps_wheel::scenario::{load, GradientForm, Method, Physics, ScenarioError};
 use std::path::PathBuf;
 
 const GOOD: &str = r#"
@@ -195,6 +195,18 @@ fn broken() -> Vec<(&'static str, String, Option<usize>, &'static str)> {
             "physics.shifting",
         ),
         (
+            "syrupy-water",
+            format!("{GOOD}\n[physics]\nartificial_viscosity = 2.0\n"),
+            Some(19),
+            "physics.artificial_viscosity",
+        ),
+        (
+            "unknown-gradient",
+            format!("{GOOD}\n[physics]\ngradient = \"central\"\n"),
+            Some(19),
+            "unknown variant",
+        ),
+        (
             "spinning-camera",
             format!("{GOOD}\n[render.camera]\norbit_deg_per_s = nan\n"),
             Some(19),
@@ -299,6 +311,42 @@ fn overrides_reach_an_entry_of_an_array_of_tables_by_index() {
         e.to_string().contains("`particles.spacing` is a value"),
         "{e}"
     );
+}
+
+#[test]
+fn the_stabilized_method_sets_its_options_and_the_scenarios_own_win() {
+    let path = write("method", GOOD);
+    let load_with = |sets: &[(&str, &str)]| {
+        let sets: Vec<_> = sets
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect();
+        load(path.to_str().unwrap(), &sets).unwrap().0.physics
+    };
+    let seed = load_with(&[("physics.method", "seed")]);
+    assert_eq!(
+        seed,
+        Physics {
+            method: Method::Seed,
+            ..Physics::default()
+        }
+    );
+    let stabilized = load_with(&[("physics.method", "stabilized")]);
+    assert_eq!(stabilized.gradient, GradientForm::Symmetric);
+    assert_eq!(stabilized.artificial_viscosity, 0.2);
+    assert!(stabilized.hydrostatic_start);
+    let own = load_with(&[
+        ("physics.method", "stabilized"),
+        ("physics.artificial_viscosity", "0.05"),
+    ]);
+    assert_eq!(own.artificial_viscosity, 0.05);
+    assert_eq!(own.gradient, GradientForm::Symmetric);
+    let e = load(
+        path.to_str().unwrap(),
+        &[("physics.method".to_string(), "best".to_string())],
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("unknown variant"), "{e}");
 }
 
 #[test]

@@ -17,7 +17,7 @@ fn torque(thickness: u32, coupling: Coupling) -> Torque {
         coupling,
         boundary: Boundary::Fields,
     };
-    let torque = static_torque(&gpu(), blade).unwrap_or_else(|e| panic!("{e}"));
+    let torque = static_torque(&gpu(), blade, &[]).unwrap_or_else(|e| panic!("{e}"));
     println!("{blade:?}: {torque:?}, ratio {:.3}", torque.ratio());
     torque
 }

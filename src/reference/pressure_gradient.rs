@@ -3,6 +3,7 @@
 use super::Reference;
 use crate::particle::Kind;
 use crate::physics::{DIMENSION, INTERIOR_DETERMINANT};
+use crate::scenario::GradientForm;
 use glam::{DMat3, DVec3};
 
 /// Eq. 9 at one fluid particle, and what the options make of it.
@@ -11,6 +12,8 @@ pub(super) struct Gradient {
     pub pressure: DVec3,
     /// The shift of its position (zero without shifting, or outside the interior).
     pub shift: DVec3,
+    /// The artificial viscosity's share of grad P / rho0 (zero without it).
+    pub closing: DVec3,
 }
 
 impl Reference {
@@ -21,7 +24,7 @@ impl Reference {
         let density = self.constants.density;
         for (i, gradient) in gradients.into_iter().enumerate() {
             if self.kind[i] == Kind::Fluid {
-                let correction = -dt * gradient.pressure / density;
+                let correction = -dt * (gradient.pressure / density + gradient.closing);
                 self.velocity[i] += correction;
                 self.position[i] += dt * correction + gradient.shift;
             }
@@ -33,11 +36,16 @@ impl Reference {
     /// Where the walls are fields, their sites join the sum (not Pmin_i) at the water's
     /// pressure extrapolated to them, P_j = P~_i + f_i rho0 g . x_j, adding
     /// (P~_i - Pmin_i) V(r_i) + f_i rho0 H(r_i) (walls/field.rs, `water_pressure_around`).
+    /// With `gradient = "symmetric"`, -P_i takes Pmin_i's place: the pair term P_i + P_j.
     ///
     /// With `gradient_correction` or `shifting`, for interior i (det M_i over
     /// INTERIOR_DETERMINANT, M_i = d / n0_grad sum_j w_grad r r^T / r^2): grad P_i becomes
     /// M_i^-1 grad P_i, and the shift is -shifting l0^2 d / n0_grad sum_j (r_j - r_i) / r^2
     /// w_grad.
+    ///
+    /// With `artificial_viscosity` alpha, every fluid j (not a wall or the wheel, which would
+    /// not feel the reaction) that approaches i adds
+    /// Pi_ij = alpha c l0 max(0, -(u_j - u_i) . x) / r^2 to a sum of eq. 9's form, uncorrected.
     pub(super) fn pressure_gradient(&self) -> Vec<Gradient> {
         let c = &self.constants;
         let grid = self.grid();
@@ -48,14 +56,21 @@ impl Reference {
                     return Gradient {
                         pressure: DVec3::ZERO,
                         shift: DVec3::ZERO,
+                        closing: DVec3::ZERO,
                     };
                 }
+                // Pmin_i, or -P_i for the symmetric form.
                 let mut p_min = self.pressure[i];
-                grid.for_each_neighbour(&self.position, i, c.re_gradient, |j, _, _| {
-                    p_min = p_min.min(self.pressure[j]);
-                });
-                let (mut sum, mut concentration, mut moment) =
-                    (DVec3::ZERO, DVec3::ZERO, DMat3::ZERO);
+                match c.gradient {
+                    GradientForm::Minimum => {
+                        grid.for_each_neighbour(&self.position, i, c.re_gradient, |j, _, _| {
+                            p_min = p_min.min(self.pressure[j]);
+                        })
+                    }
+                    GradientForm::Symmetric => p_min = -p_min,
+                }
+                let (mut sum, mut concentration, mut moment, mut closing) =
+                    (DVec3::ZERO, DVec3::ZERO, DMat3::ZERO, DVec3::ZERO);
                 grid.for_each_neighbour(&self.position, i, c.re_gradient, |j, x, r| {
                     // w_grad(0) = 0: a coincident particle adds nothing (and no 0 / 0).
                     if r > 0.0 {
@@ -63,6 +78,10 @@ impl Reference {
                         sum += (self.pressure[j] - p_min) * term;
                         concentration += term;
                         moment += DMat3::from_cols(x * term.x, x * term.y, x * term.z);
+                        if self.kind[j] == Kind::Fluid {
+                            let approach = -(self.velocity[j] - self.velocity[i]).dot(x);
+                            closing += approach.max(0.0) / (r * r) * term;
+                        }
                     }
                 });
                 if let Some(walls) = &self.walls {
@@ -81,7 +100,13 @@ impl Reference {
                 } else {
                     DVec3::ZERO
                 };
-                Gradient { pressure, shift }
+                let alpha = c.artificial_viscosity * c.sound_speed * c.spacing;
+                let closing = alpha * coefficient * closing;
+                Gradient {
+                    pressure,
+                    shift,
+                    closing,
+                }
             })
             .collect()
     }

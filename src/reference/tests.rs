@@ -3,7 +3,7 @@
 use super::Reference;
 use crate::particle::Kind;
 use crate::scenario::{
-    Boundary, InitialState, Particles, Physics, Scenario, Tank, Time, WaterBlock,
+    Boundary, GradientForm, InitialState, Particles, Physics, Scenario, Tank, Time, WaterBlock,
 };
 use crate::wheel::WheelBody;
 use glam::DVec3;
@@ -419,6 +419,42 @@ fn walls_as_fields_give_a_linear_pressure_its_exact_gradient() {
 }
 
 #[test]
+fn a_hydrostatic_start_begins_at_the_hydrostatic_pressure() {
+    // 10 l0 of water in a tank 10 l0 square, physics.hydrostatic_start: eq. 8 at t = 0 gives
+    // rho g (top - y) wherever all neighbours within re_n are fluid (more than
+    // re_n from the walls and the surface); on the plain lattice it gives nothing there
+    // (n = n0). Next to the walls, whose lattice is not squeezed, it gives less.
+    let mut errors = Vec::new();
+    for squeezed in [false, true] {
+        let mut scenario = still_block(Boundary::Fields);
+        scenario.tank.size = [10.0 * L0, 14.0 * L0, 10.0 * L0];
+        scenario.water[0].max = [10.0 * L0, 10.0 * L0, 10.0 * L0];
+        scenario.physics.hydrostatic_start = squeezed;
+        let initial = InitialState::build(&scenario);
+        let mut r = Reference::new(&initial, &scenario.physics);
+        r.update_pressure();
+        let c = &r.constants;
+        let (top, weight) = (10.0 * L0, c.density * c.gravity.length());
+        let inside = |x: f64| x > c.re_density && x < 10.0 * L0 - c.re_density;
+        let deep: Vec<usize> = (0..r.len())
+            .filter(|&i| {
+                let p = r.position[i];
+                r.kind[i] == Kind::Fluid && inside(p.x) && inside(p.z) && inside(p.y)
+            })
+            .collect();
+        assert_eq!(deep.len(), 64);
+        let worst = deep
+            .iter()
+            .map(|&i| (r.pressure[i] - weight * (top - r.position[i].y)).abs())
+            .fold(0.0, f64::max);
+        errors.push(worst / (weight * top));
+    }
+    // The lattice is short by rho g (top - y) itself; the squeezed one by 0.15 % of
+    // rho g top (the squeeze varies across re_n, and eq. 8 is linear only to first order).
+    assert!(errors[0] > 0.6 && errors[1] < 0.003, "{errors:?}");
+}
+
+#[test]
 fn the_corrected_gradient_is_exact_for_a_linear_pressure_on_a_squeezed_lattice() {
     // The block and its wall particles squeezed to 0.93 l0 in y, P = rho0 g (h - y): eq. 9
     // alone gives M grad P (its weights assume the lattice), the corrected gradient
@@ -473,6 +509,70 @@ fn shifting_moves_a_displaced_particle_back_towards_its_site() {
         "{} l0",
         shift.x / L0
     );
+}
+
+#[test]
+fn artificial_viscosity_pushes_an_approaching_pair_apart_and_leaves_a_receding_one() {
+    // Two fluid particles 1.5 l0 apart on x at +-v: approaching, each gets
+    // alpha c l0 d / n0 (2 v 1.5 l0) / r^2 x / r^2 w(r) against its motion, equal and
+    // opposite (momentum kept); receding, nothing.
+    let physics = Physics {
+        artificial_viscosity: 0.1,
+        ..weightless()
+    };
+    let (r, v) = (1.5 * L0, 0.2);
+    for sign in [1.0, -1.0] {
+        let u = DVec3::new(sign * v, 0.0, 0.0);
+        let pair = scene(
+            &[
+                (DVec3::ZERO, u, Kind::Fluid),
+                (DVec3::new(r, 0.0, 0.0), -u, Kind::Fluid),
+            ],
+            None,
+            &physics,
+        );
+        let c = &pair.constants;
+        let gradients = pair.pressure_gradient();
+        let expected = if sign > 0.0 {
+            0.1 * c.sound_speed * L0 * 3.0 / c.n0_gradient * (2.0 * v * r) / (r * r) / r
+                * c.gradient_weight(r)
+        } else {
+            0.0
+        };
+        let closing = [gradients[0].closing, gradients[1].closing];
+        assert!((closing[0].x - expected).abs() < 1e-12, "{closing:?}");
+        assert_eq!(closing[0] + closing[1], DVec3::ZERO, "{closing:?}");
+        assert_eq!(closing[0].y, 0.0);
+    }
+}
+
+#[test]
+fn the_symmetric_gradient_keeps_momentum_and_the_minimum_form_does_not() {
+    // A loose cluster of fluid particles, no walls, random pressures: the symmetric form's
+    // pair terms cancel, so sum_i grad P_i = 0 to rounding; eq. 9 with Pmin's does not.
+    let mut random = Random::new(7);
+    let particles: Vec<_> = (0..60)
+        .map(|_| (random.vector() * 4.0 * L0, DVec3::ZERO, Kind::Fluid))
+        .collect();
+    let mut totals = Vec::new();
+    for gradient in [GradientForm::Minimum, GradientForm::Symmetric] {
+        let physics = Physics {
+            gradient,
+            ..weightless()
+        };
+        let mut r = scene(&particles, None, &physics);
+        for i in 0..r.len() {
+            r.pressure[i] = 1000.0 * random.next();
+        }
+        let gradients = r.pressure_gradient();
+        let total: DVec3 = gradients.iter().map(|g| g.pressure).sum();
+        let largest = gradients
+            .iter()
+            .map(|g| g.pressure.length())
+            .fold(0.0, f64::max);
+        totals.push(total.length() / largest);
+    }
+    assert!(totals[0] > 0.1 && totals[1] < 1e-12, "{totals:?}");
 }
 
 #[test]

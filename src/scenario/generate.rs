@@ -186,6 +186,9 @@ impl InitialState {
             .flat_map(|body| body.rest.iter().map(|&r| r + body.centre))
             .collect();
         state.add_water(s, n, &wheel_sites);
+        if s.physics.hydrostatic_start {
+            state.squeeze_to_hydrostatic(s);
+        }
         state.wheel = wheel.map(|body| state.add_wheel(body, &wheel_sites));
         state.inflow = s.inflow.as_ref().map(|spec| state.add_pool(spec));
         match s.tank.boundary {
@@ -240,6 +243,39 @@ impl InitialState {
                     }
                     self.push(p, DVec3::from(block.velocity), Kind::Fluid);
                 }
+            }
+        }
+    }
+
+    /// Fluid of the blocks that stand on the floor moved down so that each layer's spacing
+    /// in height is l0 (1 - eps(y)), eps = g (top - y) / (c^2 k) with k the lattice's
+    /// `squeeze_stiffness`: eq. 8 then gives rho g (top - y), the hydrostatic pressure.
+    /// The bottom layer stays at l0 / 2; integrating the spacing from there,
+    /// y' = y - a (top (y - y0) - (y^2 - y0^2) / 2), a = g / (c^2 k).
+    fn squeeze_to_hydrostatic(&mut self, s: &Scenario) {
+        let l0 = self.spacing;
+        let constants = Constants::new(&s.physics, l0);
+        let a = constants.gravity.length()
+            / (constants.sound_speed.powi(2) * constants.squeeze_stiffness());
+        let y0 = 0.5 * l0;
+        let block_of = |p: DVec3| {
+            s.water.iter().position(|b| {
+                b.min[1] <= y0 && (0..3).all(|k| p[k] >= b.min[k] && p[k] <= b.max[k])
+            })
+        };
+        let fluid: Vec<usize> = (0..self.position.len())
+            .filter(|&i| self.kind[i] == Kind::Fluid)
+            .collect();
+        let mut top = vec![f64::NEG_INFINITY; s.water.len()];
+        for &i in &fluid {
+            if let Some(b) = block_of(self.position[i]) {
+                top[b] = top[b].max(self.position[i].y + 0.5 * l0);
+            }
+        }
+        for &i in &fluid {
+            if let Some(b) = block_of(self.position[i]) {
+                let y = self.position[i].y;
+                self.position[i].y -= a * (top[b] * (y - y0) - 0.5 * (y * y - y0 * y0));
             }
         }
     }
@@ -326,7 +362,7 @@ fn plane_basis(axis: Axis) -> (DVec3, DVec3) {
 /// Rest offsets of the wheel's particles from its centre: one row of particles per blade
 /// (radially from the axle to the tip), `blade_width` along the axle and `blade_thickness`
 /// across; the rows meet at the axle, which is the axis of rotation (seed sec. 4).
-fn wheel_particles(spec: &super::WheelSpec, l0: f64) -> Vec<DVec3> {
+pub(super) fn wheel_particles(spec: &super::WheelSpec, l0: f64) -> Vec<DVec3> {
     let axis = unit(spec.axis());
     let (e1, e2) = plane_basis(spec.axis());
     let phase = match spec.shape {

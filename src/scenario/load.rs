@@ -171,6 +171,7 @@ pub fn parse(source: &Source) -> Result<Scenario, ScenarioError> {
             fix: "use a dotted key of the scenario file, e.g. --set particles.spacing=0.015".into(),
         })?;
     }
+    expand_method(&mut table);
     if let Some(key) = first_non_finite(&table, "") {
         return Err(key_error(
             source,
@@ -192,6 +193,26 @@ pub fn parse(source: &Source) -> Result<Scenario, ScenarioError> {
         })?;
     validate(&scenario).map_err(|(key, message, fix)| key_error(source, key, message, fix))?;
     Ok(scenario)
+}
+
+/// `physics.method = "stabilized"`: the preset's options where `[physics]` does not give
+/// them. Any other value is left for the deserializer to accept ("seed") or refuse.
+fn expand_method(table: &mut toml::Table) {
+    let Some(toml::Value::Table(physics)) = table.get_mut("physics") else {
+        return;
+    };
+    if physics.get("method").and_then(toml::Value::as_str) != Some("stabilized") {
+        return;
+    }
+    for (key, value) in super::STABILIZED {
+        if !physics.contains_key(key) {
+            let parsed = toml::from_str::<toml::Table>(&format!("v = {value}"))
+                .expect("the preset's values are TOML")
+                .remove("v")
+                .expect("parsed under v");
+            physics.insert(key.to_string(), parsed);
+        }
+    }
 }
 
 /// An error about a dotted key: from the last `--set` of the key or a table above it, else
@@ -530,14 +551,21 @@ fn check_wheel(w: &WheelSpec, l0: f64, tank_size: [f64; 3]) -> Result<(), Invali
         "give it in kg/m^3",
     )?;
     let axis = w.axis().index();
+    // A wheel that turns sweeps its whole circle; a fixed one occupies its particles' cubes.
+    let particles = w.fixed.then(|| super::generate::wheel_particles(w, l0));
     for a in 0..3 {
-        let half = if a == axis {
-            0.5 * w.blade_width as f64 * l0
-        } else {
-            w.radius + 0.5 * l0
+        let (below, above) = match &particles {
+            Some(rest) if a != axis => rest.iter().fold((0.0f64, 0.0f64), |(lo, hi), r| {
+                (lo.max(0.5 * l0 - r[a]), hi.max(r[a] + 0.5 * l0))
+            }),
+            _ if a == axis => (
+                0.5 * w.blade_width as f64 * l0,
+                0.5 * w.blade_width as f64 * l0,
+            ),
+            _ => (w.radius + 0.5 * l0, w.radius + 0.5 * l0),
         };
         check(
-            w.centre[a] - half >= -TOLERANCE && w.centre[a] + half <= tank_size[a] + TOLERANCE,
+            w.centre[a] - below >= -TOLERANCE && w.centre[a] + above <= tank_size[a] + TOLERANCE,
             "wheel.centre",
             format!(
                 "the wheel (centre {:?}, radius {}, width {} particles) reaches outside the tank [0, {:?}] along {}",
@@ -673,6 +701,15 @@ fn check_physics(p: &Physics) -> Result<(), Invalid> {
             p.shifting
         ),
         "use 0.01, or 0 for none",
+    )?;
+    check(
+        (0.0..=1.0).contains(&p.artificial_viscosity),
+        "physics.artificial_viscosity",
+        format!(
+            "artificial_viscosity must be 0 to 1 (Monaghan's alpha), got {}",
+            p.artificial_viscosity
+        ),
+        "use 0.02, or 0 for none",
     )
 }
 

@@ -222,6 +222,34 @@ pub enum DensityWeight {
     Standard,
 }
 
+/// A named set of the method's options (`physics.method`); an option the scenario or a
+/// `--set` gives itself wins over the preset.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum Method {
+    /// The seed's scheme: every option below at its default (off).
+    Seed,
+    /// Issue 11's stabilized scheme so far: `STABILIZED` (docs/ACCURACY.md).
+    Stabilized,
+}
+
+/// The options `method = "stabilized"` sets, as (key in `[physics]`, TOML value).
+pub const STABILIZED: [(&str, &str); 3] = [
+    ("gradient", "\"symmetric\""),
+    ("artificial_viscosity", "0.2"),
+    ("hydrostatic_start", "true"),
+];
+
+/// The pressure gradient's form (eq. 9).
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum GradientForm {
+    /// sum (P_j - Pmin_i) r / r^2 w, the seed's eq. 9.
+    Minimum,
+    /// sum (P_i + P_j) r / r^2 w: each pair's terms equal and opposite, momentum kept.
+    Symmetric,
+}
+
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct Physics {
@@ -243,12 +271,24 @@ pub struct Physics {
     pub collision_distance: f64,
     /// Restitution coefficient of that collision.
     pub restitution: f64,
+    /// A preset of the options below (the scenario's own values win).
+    pub method: Method,
+    /// The form of eq. 9's sum (docs/METHOD.md step 6).
+    pub gradient: GradientForm,
     /// Eq. 9 multiplied by the inverse of the neighbours' moment matrix (Khayyer & Gotoh's
     /// corrected gradient) for interior particles (docs/METHOD.md); off: the seed's.
     pub gradient_correction: bool,
     /// Particle shifting after eq. 9: interior particles move by -shifting l0^2 times the
     /// gradient of their neighbours' concentration, each step (Lind et al. 2012); 0: none.
     pub shifting: f64,
+    /// Water blocks that stand on the tank's floor start squeezed in height to the number
+    /// density of their hydrostatic pressure (eq. 8), so that they start at rest in
+    /// equilibrium instead of falling into it (docs/METHOD.md, the initial state).
+    pub hydrostatic_start: bool,
+    /// Artificial viscosity alpha (Monaghan's, in MPS form): approaching pairs of fluid
+    /// particles push apart by alpha c l0 times their closing speed over r (docs/METHOD.md
+    /// step 6); 0: none.
+    pub artificial_viscosity: f64,
 }
 
 impl Default for Physics {
@@ -263,8 +303,12 @@ impl Default for Physics {
             density_weight: DensityWeight::Smooth,
             collision_distance: 0.9,
             restitution: 0.2,
+            method: Method::Seed,
+            gradient: GradientForm::Minimum,
             gradient_correction: false,
             shifting: 0.0,
+            hydrostatic_start: false,
+            artificial_viscosity: 0.0,
         }
     }
 }

@@ -2,13 +2,15 @@
 
 use super::kernel::{Context, Kernel, Shader};
 use crate::physics::{Constants, INTERIOR_DETERMINANT};
+use crate::scenario::GradientForm;
 
 pub struct PressureGradient {
     kernel: Kernel,
 }
 
 impl PressureGradient {
-    /// With the corrected gradient and the shifting that `constants` ask for.
+    /// With the gradient's form, its correction, the shifting and the artificial viscosity
+    /// that `constants` ask for.
     pub fn new(context: &Context, constants: &Constants) -> PressureGradient {
         let wgsl = include_str!("../../shaders/pressure_gradient.wgsl");
         let shader = Shader::new(context, "pressure_gradient", wgsl);
@@ -17,7 +19,12 @@ impl PressureGradient {
                 "CORRECTED",
                 f64::from(u8::from(constants.gradient_correction)),
             ),
+            (
+                "SYMMETRIC",
+                f64::from(u8::from(constants.gradient == GradientForm::Symmetric)),
+            ),
             ("SHIFTING", constants.shifting),
+            ("ARTIFICIAL_VISCOSITY", constants.artificial_viscosity),
             ("INTERIOR_DETERMINANT", INTERIOR_DETERMINANT),
         ];
         PressureGradient {

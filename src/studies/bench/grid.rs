@@ -64,8 +64,9 @@ pub const DEFAULTS: Variant = Variant {
 };
 
 /// One setting changed at a time from the defaults (METHOD.md: re 2.1/3.1 l0, smooth
-/// weight, c = 12 m/s, Courant numbers 0.2 flow and 0.5 acoustic), and one cheap combination.
-pub const VARIANTS: [Variant; 9] = [
+/// weight, c = 12 m/s, Courant numbers 0.2 flow and 0.5 acoustic), one cheap combination,
+/// and issue 11's ingredients alone and as `physics.method = "stabilized"`.
+pub const VARIANTS: [Variant; 13] = [
     DEFAULTS,
     Variant {
         name: "re_density 2.1",
@@ -101,6 +102,22 @@ pub const VARIANTS: [Variant; 9] = [
             ("physics.re_density", "2.1"),
             ("time.courant_acoustic", "1.0"),
         ],
+    },
+    Variant {
+        name: "symmetric gradient",
+        overrides: &[("physics.gradient", "symmetric")],
+    },
+    Variant {
+        name: "artificial viscosity 0.2",
+        overrides: &[("physics.artificial_viscosity", "0.2")],
+    },
+    Variant {
+        name: "hydrostatic start",
+        overrides: &[("physics.hydrostatic_start", "true")],
+    },
+    Variant {
+        name: "stabilized",
+        overrides: &[("physics.method", "stabilized")],
     },
 ];
 

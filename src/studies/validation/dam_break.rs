@@ -24,6 +24,10 @@ pub const EXPERIMENT: [(f64, f64); 9] = [
     (3.096, 3.624),
 ];
 
+/// The experiment's gate took time to lift: converged solvers are compared with it after
+/// delaying the simulation by this much in T (the Lethe and OpenFOAM dam-break examples).
+pub const GATE_DELAY: f64 = 0.175;
+
 /// Frames are this far apart (s); the front is interpolated linearly between them.
 pub const FRAME_INTERVAL: f64 = 0.005;
 
@@ -39,6 +43,8 @@ pub struct DamBreak {
     pub comparison: Vec<(f64, f64, f64)>,
     /// sqrt(mean(((Z_sim - Z_exp) / Z_exp)^2)) over `comparison`.
     pub rms_relative_error: f64,
+    /// The same with Z_sim taken at T - GATE_DELAY (the gate correction).
+    pub gate_corrected_error: f64,
     pub cost: Cost,
 }
 
@@ -64,23 +70,33 @@ pub fn run(gpu: &Gpu, columns: u32, overrides: &Overrides) -> anyhow::Result<Dam
         run.frame(gpu)?;
         front.push(front_at(&run));
     }
-    let comparison: Vec<(f64, f64, f64)> = EXPERIMENT
-        .iter()
-        .filter(|&&(t, _)| t > 0.0)
-        .map(|&(t, z)| (t, interpolate(&front, t / time_scale), z))
-        .collect();
+    let compare = |delay: f64| -> Vec<(f64, f64, f64)> {
+        EXPERIMENT
+            .iter()
+            .filter(|&&(t, _)| t > 0.0)
+            .map(|&(t, z)| (t, interpolate(&front, (t - delay) / time_scale), z))
+            .collect()
+    };
+    let comparison = compare(0.0);
+    let gate_corrected_error = rms_relative(&compare(GATE_DELAY));
+    Ok(DamBreak {
+        spacing,
+        rms_relative_error: rms_relative(&comparison),
+        gate_corrected_error,
+        front,
+        comparison,
+        cost: run.cost(),
+    })
+}
+
+/// sqrt(mean(((Z_sim - Z_exp) / Z_exp)^2)) over (T, Z_sim, Z_exp).
+fn rms_relative(comparison: &[(f64, f64, f64)]) -> f64 {
     let mean_square = comparison
         .iter()
         .map(|&(_, sim, exp)| ((sim - exp) / exp).powi(2))
         .sum::<f64>()
         / comparison.len() as f64;
-    Ok(DamBreak {
-        spacing,
-        front,
-        comparison,
-        rms_relative_error: mean_square.sqrt(),
-        cost: run.cost(),
-    })
+    mean_square.sqrt()
 }
 
 /// The overrides of `dam-break.toml` that this case runs with.

@@ -3,11 +3,12 @@
 //! the blade, so the torque on the axle should be rho g V times the lever arm of the water's
 //! centre of mass.
 
+use super::Overrides;
 use crate::gpu::Gpu;
 use crate::particle::Kind;
-use crate::scenario::{Boundary, Coupling, InitialState, Scenario};
+use crate::scenario::{parse, Boundary, Coupling, InitialState, Scenario, Source};
 use crate::sim::{NoSink, Stepper};
-use anyhow::{bail, Context};
+use anyhow::{anyhow, bail, Context};
 
 /// The blade under test and how the wheel and the walls are modelled.
 #[derive(Debug, Clone, Copy)]
@@ -32,9 +33,10 @@ impl Torque {
     }
 }
 
-/// Settles 0.4 s, then averages the torque over 0.16 s.
-pub fn static_torque(gpu: &Gpu, blade: Blade) -> anyhow::Result<Torque> {
-    let scenario = resting_water(blade)?;
+/// Settles 0.4 s, then averages the torque over 0.16 s; `overrides` on top of the case's
+/// own (e.g. the method's options).
+pub fn static_torque(gpu: &Gpu, blade: Blade, overrides: &Overrides) -> anyhow::Result<Torque> {
+    let scenario = resting_water(blade, overrides)?;
     let l0 = blade.spacing;
     let mut initial = InitialState::build(&scenario);
     initial.wheel.as_mut().context("no wheel")?.coupling = blade.coupling;
@@ -71,7 +73,7 @@ pub fn static_torque(gpu: &Gpu, blade: Blade) -> anyhow::Result<Torque> {
 /// right wall and across the whole depth: one spacing of gap to every wall, too narrow for
 /// water to pass. The blade's centre lies on the fluid lattice, so that the water above sits
 /// one spacing from its top; the water is 5 cm deep.
-fn resting_water(blade: Blade) -> anyhow::Result<Scenario> {
+fn resting_water(blade: Blade, overrides: &Overrides) -> anyhow::Result<Scenario> {
     let l0 = blade.spacing;
     let (width, depth) = (0.16, 0.04);
     let centre_y = ((0.08 / l0).round() + 0.5) * l0;
@@ -94,5 +96,10 @@ fn resting_water(blade: Blade) -> anyhow::Result<Scenario> {
         (depth / l0).round() as u32,
         blade.thickness,
     );
-    Ok(toml::from_str(&text)?)
+    let source = Source {
+        path: "static-torque".into(),
+        text,
+        overrides: overrides.to_vec(),
+    };
+    parse(&source).map_err(|e| anyhow!("{e}"))
 }

@@ -75,12 +75,13 @@ fn dam_break(
     overrides: &Overrides,
 ) -> anyhow::Result<(Cost, f64, String)> {
     let d = dam_break::run(gpu, columns(point), overrides)?;
-    let detail = d
+    let fronts = d
         .comparison
         .iter()
         .map(|(t, sim, exp)| format!("Z({t})={sim:.3}/{exp:.3}"))
         .collect::<Vec<_>>()
         .join(" ");
+    let detail = format!("gate_corrected={:.4} {fronts}", d.gate_corrected_error);
     Ok((d.cost, d.rms_relative_error, detail))
 }
 
