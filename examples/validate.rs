@@ -1,6 +1,6 @@
 //! Prints every measurement of the validation cases at the shipped resolutions, for
 //! docs/ACCURACY.md and docs/WHEEL.md: `cargo run --release --example validate --
-//! [dam-break] [dam-break-series] [hydrostatic] [wheel] [precision] [torque]
+//! [dam-break] [dam-break-series] [hydrostatic] [hydrostatic-long] [wheel] [precision] [torque]
 //! [--set KEY=VALUE]...` (every case but the series without names; the overrides apply to
 //! every case, e.g. `--set tank.boundary=particles` or `--set physics.gradient=symmetric`;
 //! `torque` runs both boundaries itself, so give it no `tank.boundary`).
@@ -47,38 +47,16 @@ fn main() -> anyhow::Result<()> {
                         damped,
                         ..Default::default()
                     };
-                    let h = hydrostatic::run(&gpu, 0.02, window, &overrides)?;
-                    println!(
-                        "hydrostatic, l0 = {} m, damped for the first {damped} s: h = {:.4} m, \
-                         slope {:.4} rho g, offset {:.1} Pa, fit residual {:.1} Pa, bottom {:.1} Pa \
-                         ({:+.4} of rho g h), profile error {:.4}, surface roughness {:.3} l0, \
-                         mean |u| {:.4} m/s, max |u| {:.4} m/s",
-                        h.spacing,
-                        h.depth,
-                        h.slope / h.weight_gradient,
-                        h.offset,
-                        h.fit_residual,
-                        h.bottom_pressure,
-                        h.bottom_pressure_error,
-                        h.profile_error,
-                        h.surface_roughness / h.spacing,
-                        h.mean_speed,
-                        h.max_speed
-                    );
-                    for (y, p, _) in &h.bins {
-                        println!(
-                            "  y = {y:.4} m: P = {p:.1} Pa (rho g (h - y) = {:.1})",
-                            h.weight_gradient * (h.depth - y)
-                        );
-                    }
-                    let history: Vec<String> = h
-                        .speed_history
-                        .iter()
-                        .step_by(6)
-                        .map(|(t, u)| format!("{t:.2}:{u:.4}"))
-                        .collect();
-                    println!("  mean |u| (t s: m/s) {}", history.join(" "));
+                    print_hydrostatic(&gpu, window, &overrides)?;
                 }
+            }
+            // Whether the still tank's motion keeps decaying: averaged over 3 to 3.5 s.
+            "hydrostatic-long" => {
+                let window = hydrostatic::Window {
+                    settle: 3.0,
+                    ..Default::default()
+                };
+                print_hydrostatic(&gpu, window, &overrides)?;
             }
             "wheel" => {
                 let c = wheel::convergence(
@@ -121,12 +99,54 @@ fn main() -> anyhow::Result<()> {
             }
             other => {
                 anyhow::bail!(
-                    "unknown case {other}: dam-break, dam-break-series, hydrostatic, wheel, \
-                     torque or precision"
+                    "unknown case {other}: dam-break, dam-break-series, hydrostatic, \
+                     hydrostatic-long, wheel, torque or precision"
                 )
             }
         }
     }
+    Ok(())
+}
+
+/// The still tank's measurements, its pressure profile and its mean |u| every 0.1 s.
+fn print_hydrostatic(
+    gpu: &Gpu,
+    window: hydrostatic::Window,
+    overrides: &Overrides,
+) -> anyhow::Result<()> {
+    let h = hydrostatic::run(gpu, 0.02, window, overrides)?;
+    println!(
+        "hydrostatic, l0 = {} m, damped for the first {} s, averaged from {} s: h = {:.4} m, \
+         slope {:.4} rho g, offset {:.1} Pa, fit residual {:.1} Pa, bottom {:.1} Pa \
+         ({:+.4} of rho g h), profile error {:.4}, surface roughness {:.3} l0, \
+         mean |u| {:.4} m/s, max |u| {:.4} m/s",
+        h.spacing,
+        window.damped,
+        window.settle,
+        h.depth,
+        h.slope / h.weight_gradient,
+        h.offset,
+        h.fit_residual,
+        h.bottom_pressure,
+        h.bottom_pressure_error,
+        h.profile_error,
+        h.surface_roughness / h.spacing,
+        h.mean_speed,
+        h.max_speed
+    );
+    for (y, p, _) in &h.bins {
+        println!(
+            "  y = {y:.4} m: P = {p:.1} Pa (rho g (h - y) = {:.1})",
+            h.weight_gradient * (h.depth - y)
+        );
+    }
+    let history: Vec<String> = h
+        .speed_history
+        .iter()
+        .step_by(6)
+        .map(|(t, u)| format!("{t:.2}:{u:.4}"))
+        .collect();
+    println!("  mean |u| (t s: m/s) {}", history.join(" "));
     Ok(())
 }
 
