@@ -10,7 +10,7 @@ use glam::DVec3;
 use mps_wheel::gpu::Gpu;
 use mps_wheel::particle::Kind;
 use mps_wheel::reference::Reference;
-use mps_wheel::scenario::{Boundary, GradientForm, InitialState, Scenario};
+use mps_wheel::scenario::{Boundary, GradientForm, InitialState, Physics, Scenario};
 use mps_wheel::sim::{Frame, NoSink, Pass, Simulation, Snapshot, Stepper};
 
 const DT: f64 = 4e-4;
@@ -154,6 +154,39 @@ fn pressure_gradient_matches_the_reference() {
     }
 }
 
+/// Steps 5 and 6 of the reference from `initial` (pressure, then the gradient's correction).
+fn corrected_reference(initial: &InitialState, physics: &Physics) -> Reference {
+    let mut reference = Reference::new(initial, physics);
+    reference.update_pressure();
+    reference.correct(DT);
+    reference
+}
+
+/// The GPU's step 6 from `initial` with `physics` agrees with `reference` to f32 rounding.
+fn assert_gradient_pass_matches(
+    boundary: Boundary,
+    initial: &InitialState,
+    physics: &Physics,
+    reference: &Reference,
+) {
+    let gpu = gpu();
+    let mut sim = Simulation::new(&gpu, initial, physics).unwrap();
+    run_pass(&mut sim, &gpu, Pass::PressureGradient);
+    let (dr, du) = differences(&sim.snapshot(&gpu), reference);
+    assert!(
+        dr < 1e-5 && du < 1e-5,
+        "{boundary:?}: position {dr} l0, velocity {du} m/s"
+    );
+}
+
+/// How many of the vectors differ by more than `by`.
+fn moved(a: &[DVec3], b: &[DVec3], by: f64) -> usize {
+    a.iter()
+        .zip(b)
+        .filter(|(a, b)| (**a - **b).length() > by)
+        .count()
+}
+
 /// The symmetric gradient and the artificial viscosity (`physics.gradient = "symmetric"`,
 /// `physics.artificial_viscosity`) in step 6: the same velocities and positions on both
 /// sides, with a turning wheel among the water, and both at work (the reference without
@@ -161,32 +194,21 @@ fn pressure_gradient_matches_the_reference() {
 #[test]
 fn symmetric_gradient_and_artificial_viscosity_match_the_reference() {
     for boundary in BOUNDARIES {
-        let gpu = gpu();
         let (initial, physics) = random_state(5, true, boundary);
-        let corrected = |form: GradientForm, alpha: f64| {
-            let mut physics = physics.clone();
-            physics.gradient = form;
-            physics.artificial_viscosity = alpha;
-            let mut reference = Reference::new(&initial, &physics);
-            reference.update_pressure();
-            reference.correct(DT);
-            (reference, physics)
+        let with = |gradient: GradientForm, artificial_viscosity: f64| Physics {
+            gradient,
+            artificial_viscosity,
+            ..physics.clone()
         };
-        let (reference, options) = corrected(GradientForm::Symmetric, 0.1);
-        let mut sim = Simulation::new(&gpu, &initial, &options).unwrap();
-        run_pass(&mut sim, &gpu, Pass::PressureGradient);
-        let (dr, du) = differences(&sim.snapshot(&gpu), &reference);
-        assert!(
-            dr < 1e-5 && du < 1e-5,
-            "{boundary:?}: position {dr} l0, velocity {du} m/s"
-        );
-        let changed = |other: &Reference| {
-            (reference.velocity.iter().zip(&other.velocity))
-                .filter(|(a, b)| (**a - **b).length() > 1e-3)
-                .count()
+        let options = with(GradientForm::Symmetric, 0.1);
+        let reference = corrected_reference(&initial, &options);
+        assert_gradient_pass_matches(boundary, &initial, &options, &reference);
+        let changed = |other: Physics| {
+            let other = corrected_reference(&initial, &other);
+            moved(&reference.velocity, &other.velocity, 1e-3)
         };
-        let minimum = changed(&corrected(GradientForm::Minimum, 0.1).0);
-        let inviscid = changed(&corrected(GradientForm::Symmetric, 0.0).0);
+        let minimum = changed(with(GradientForm::Minimum, 0.1));
+        let inviscid = changed(with(GradientForm::Symmetric, 0.0));
         assert!(
             minimum > 100 && inviscid > 100,
             "{boundary:?}: {minimum} changed by the form, {inviscid} by the viscosity"
@@ -200,38 +222,20 @@ fn symmetric_gradient_and_artificial_viscosity_match_the_reference() {
 #[test]
 fn corrected_and_shifted_gradient_matches_the_reference() {
     for boundary in BOUNDARIES {
-        let gpu = gpu();
         let (initial, physics) = random_state(4, false, boundary);
-        let corrected = |correction: bool, shifting: f64| {
-            let mut physics = physics.clone();
-            physics.gradient_correction = correction;
-            physics.shifting = shifting;
-            let mut reference = Reference::new(&initial, &physics);
-            reference.update_pressure();
-            reference.correct(DT);
-            reference
+        let with = |gradient_correction: bool, shifting: f64| Physics {
+            gradient_correction,
+            shifting,
+            ..physics.clone()
         };
-        let reference = corrected(true, 0.02);
-        let (plain, unshifted) = (corrected(false, 0.0), corrected(true, 0.0));
-        let mut options = physics.clone();
-        options.gradient_correction = true;
-        options.shifting = 0.02;
-        let mut sim = Simulation::new(&gpu, &initial, &options).unwrap();
-        run_pass(&mut sim, &gpu, Pass::PressureGradient);
-        let (dr, du) = differences(&sim.snapshot(&gpu), &reference);
-        assert!(
-            dr < 1e-5 && du < 1e-5,
-            "{boundary:?}: position {dr} l0, velocity {du} m/s"
-        );
+        let options = with(true, 0.02);
+        let reference = corrected_reference(&initial, &options);
+        assert_gradient_pass_matches(boundary, &initial, &options, &reference);
+        let plain = corrected_reference(&initial, &with(false, 0.0));
+        let unshifted = corrected_reference(&initial, &with(true, 0.0));
         let l0 = reference.constants.spacing;
-        let apart = |a: &[DVec3], b: &[DVec3], by: f64| {
-            a.iter()
-                .zip(b)
-                .filter(|(a, b)| (**a - **b).length() > by)
-                .count()
-        };
-        let corrected_ones = apart(&reference.velocity, &plain.velocity, 1e-4);
-        let shifted = apart(&reference.position, &unshifted.position, 1e-4 * l0);
+        let corrected_ones = moved(&reference.velocity, &plain.velocity, 1e-4);
+        let shifted = moved(&reference.position, &unshifted.position, 1e-4 * l0);
         assert!(
             corrected_ones > 0 && shifted > 0,
             "{boundary:?}: {corrected_ones} corrected, {shifted} shifted"
