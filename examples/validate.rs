@@ -66,17 +66,11 @@ fn main() -> anyhow::Result<()> {
                     &overrides,
                 )?;
                 for r in &c.runs {
-                    let omega: Vec<String> = r
-                        .omega
-                        .iter()
-                        .step_by(5)
-                        .map(|(t, w)| format!("{t:.2}:{w:.2}"))
-                        .collect();
                     println!(
                         "wheel, l0 = {:.5} m: RMS omega {:.3} rad/s; omega (t s: rad/s) {}",
                         r.spacing,
                         wheel::rms_omega(r),
-                        omega.join(" ")
+                        sampled(&r.omega, 5, 2)
                     );
                     println!("  {:?}", r.cost);
                 }
@@ -140,14 +134,18 @@ fn print_hydrostatic(
             h.weight_gradient * (h.depth - y)
         );
     }
-    let history: Vec<String> = h
-        .speed_history
-        .iter()
-        .step_by(6)
-        .map(|(t, u)| format!("{t:.2}:{u:.4}"))
-        .collect();
-    println!("  mean |u| (t s: m/s) {}", history.join(" "));
+    println!("  mean |u| (t s: m/s) {}", sampled(&h.speed_history, 6, 4));
     Ok(())
+}
+
+/// Every `every`-th (t, value) of a series as "t:value", values to `digits` decimals.
+fn sampled(series: &[(f64, f64)], every: usize, digits: usize) -> String {
+    let points: Vec<String> = series
+        .iter()
+        .step_by(every)
+        .map(|(t, v)| format!("{t:.2}:{v:.digits$}"))
+        .collect();
+    points.join(" ")
 }
 
 /// The dam break at `columns` particles across (20: the shipped scenarios/dam-break.toml,
