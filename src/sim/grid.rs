@@ -6,9 +6,11 @@ use super::buffers::Buffers;
 use super::kernel::{Context, Kernel, Shader};
 use super::sizes::{REDUCTION_WORKGROUP, SCAN_BLOCK};
 
-/// Tables of up to this many scan blocks (4096 cells) are scanned by one workgroup
-/// (`scan_whole`, a run of at most 16 cells per lane): one dispatch instead of three.
-const WHOLE_SCAN_BLOCKS: u32 = 8;
+/// Tables of up to this many scan blocks (16 384 cells) are scanned by one workgroup
+/// (`scan_whole`, a run of at most 64 cells per lane): one dispatch instead of three. On
+/// lavapipe that halves the grid's time in `cross` and the 8000-particle dam break
+/// (docs/PERFORMANCE.md); the serial runs cost less than the two dispatches they save.
+const WHOLE_SCAN_BLOCKS: u32 = 32;
 
 pub struct NeighbourGrid {
     count_cells: Kernel,
