@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{gpu, random_scene, random_state, BOUNDARIES};
+use common::{gpu, random_scene, random_scene_in, random_state, BOUNDARIES};
 use glam::DVec3;
 use mps_wheel::gpu::Gpu;
 use mps_wheel::particle::Kind;
@@ -50,34 +50,58 @@ fn number_density_and_pressure_match_the_reference() {
     for boundary in BOUNDARIES {
         let gpu = gpu();
         let (initial, physics) = random_state(1, false, boundary);
-        let sim = Simulation::new(&gpu, &initial, &physics).unwrap();
-        let mut reference = Reference::new(&initial, &physics);
-        reference.update_pressure();
-        let s = sim.snapshot(&gpu);
-        let c = &reference.constants;
-        // n is a sum of ~100 weights of size ~1: f32 gives ~1e-5; P = c^2 rho0 / n0 (n - n0).
-        let pressure_tolerance = c.sound_speed.powi(2) * c.density / c.n0_density * 1e-4;
-        let mut compared = 0;
-        for i in 0..reference.position.len() {
-            if reference.kind[i] != Kind::Wall {
-                assert!(
-                    (s.number_density[i] as f64 - reference.number_density[i]).abs() < 1e-4,
-                    "n of {i}: {} vs {}",
-                    s.number_density[i],
-                    reference.number_density[i]
-                );
-            }
-            assert!(
-                (s.pressure[i] as f64 - reference.pressure[i]).abs() < pressure_tolerance,
-                "P of {i} ({:?}): {} vs {}",
-                reference.kind[i],
-                s.pressure[i],
-                reference.pressure[i]
-            );
-            compared += (reference.pressure[i] > 0.0) as usize;
-        }
+        let compared = assert_pressure_matches(&gpu, &initial, &physics);
         assert!(compared > 100, "only {compared} particles under pressure");
     }
+}
+
+/// The grid's prefix sum has two paths: one workgroup for tables of up to 16 384 cells
+/// (`sim/grid.rs`, the test above: about 2 000 cells), three dispatches beyond. The same
+/// water in a tank of some 70 000 cells takes the second.
+#[test]
+fn number_density_matches_the_reference_in_a_tank_of_many_cells() {
+    let gpu = gpu();
+    let (initial, scenario) = random_scene_in([1.2, 0.5, 0.4], 1, false, Boundary::Fields);
+    let sim = Simulation::new(&gpu, &initial, &scenario.physics).unwrap();
+    assert!(
+        sim.grid.cell_count() > 16_384,
+        "{} cells",
+        sim.grid.cell_count()
+    );
+    let compared = assert_pressure_matches(&gpu, &initial, &scenario.physics);
+    assert!(compared > 100, "only {compared} particles under pressure");
+}
+
+/// Number density and pressure at time zero on the GPU against the reference's; how many
+/// particles are under pressure.
+fn assert_pressure_matches(gpu: &Gpu, initial: &InitialState, physics: &Physics) -> usize {
+    let sim = Simulation::new(gpu, initial, physics).unwrap();
+    let mut reference = Reference::new(initial, physics);
+    reference.update_pressure();
+    let s = sim.snapshot(gpu);
+    let c = &reference.constants;
+    // n is a sum of ~100 weights of size ~1: f32 gives ~1e-5; P = c^2 rho0 / n0 (n - n0).
+    let pressure_tolerance = c.sound_speed.powi(2) * c.density / c.n0_density * 1e-4;
+    let mut compared = 0;
+    for i in 0..reference.position.len() {
+        if reference.kind[i] != Kind::Wall {
+            assert!(
+                (s.number_density[i] as f64 - reference.number_density[i]).abs() < 1e-4,
+                "n of {i}: {} vs {}",
+                s.number_density[i],
+                reference.number_density[i]
+            );
+        }
+        assert!(
+            (s.pressure[i] as f64 - reference.pressure[i]).abs() < pressure_tolerance,
+            "P of {i} ({:?}): {} vs {}",
+            reference.kind[i],
+            s.pressure[i],
+            reference.pressure[i]
+        );
+        compared += (reference.pressure[i] > 0.0) as usize;
+    }
+    compared
 }
 
 #[test]

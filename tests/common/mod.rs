@@ -68,13 +68,23 @@ pub fn random_state(seed: u64, with_wheel: bool, boundary: Boundary) -> (Initial
 
 /// The same with its scenario, for a run through the stepper.
 pub fn random_scene(seed: u64, with_wheel: bool, boundary: Boundary) -> (InitialState, Scenario) {
+    random_scene_in([0.24, 0.2, 0.12], seed, with_wheel, boundary)
+}
+
+/// The same water (a block 0.24 x 0.1 x 0.12 m in the corner) in a tank of `size` (m).
+pub fn random_scene_in(
+    size: [f64; 3],
+    seed: u64,
+    with_wheel: bool,
+    boundary: Boundary,
+) -> (InitialState, Scenario) {
     let wheel = if with_wheel {
         "[wheel]\nshape = \"cross\"\ncentre = [0.12, 0.1, 0.06]\nradius = 0.07\nblade_width = 10\nblade_thickness = 3\ndensity = 700.0\nomega = 2.0\ncoupling = \"impulse\"\n"
     } else {
         ""
     };
     let mut s = scenario(&format!(
-        "[particles]\nspacing = 0.01\n[tank]\nsize = [0.24, 0.2, 0.12]\n\
+        "[particles]\nspacing = 0.01\n[tank]\nsize = {size:?}\n\
          [[water]]\nmin = [0.0, 0.0, 0.0]\nmax = [0.24, 0.1, 0.12]\n{wheel}"
     ));
     s.tank.boundary = boundary;
