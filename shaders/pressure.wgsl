@@ -5,18 +5,31 @@
 // The walls add their share: wall particles, which the fluid particles mark while summing
 // so that only those get a pressure (`wall_pressure.wgsl`), or the walls' field n_w.
 // While summing, each fluid particle also lists its neighbours within the gradient's radius
-// for step 6 (`neighbours`: a count, then the indices; walls flagged by WALL_BIT).
+// for step 6 (`neighbours`: a count, then the indices; walls flagged by WALL_BIT), and
+// under the pressure coupling adds itself to the list of each wheel particle within that
+// radius (`near_fluid`), so that the wheel's pressure need not search.
 
 @group(1) @binding(0) var<storage, read> position: array<vec4<f32>>;
 @group(1) @binding(1) var<storage, read_write> velocity: array<vec4<f32>>;
 @group(1) @binding(2) var<storage, read_write> number_density: array<f32>;
-@group(1) @binding(3) var<storage, read_write> wall_near_fluid: array<atomic<u32>>;
+// Wall marks, then per moving particle a count and WHEEL_SLOTS indices (buffers.rs).
+@group(1) @binding(3) var<storage, read_write> near_fluid: array<atomic<u32>>;
 @group(1) @binding(4) var<storage, read_write> neighbours: array<u32>;
 @group(1) @binding(5) var<storage, read> wall_position: array<vec4<f32>>;
 
 // The wheel's own number density is summed only when its pressure comes from it (the
-// seed's impulse coupling); the pressure coupling extrapolates it from the water.
+// seed's impulse coupling); the pressure coupling extrapolates it from the water listed here.
 override WHEEL_DENSITY: bool = true;
+
+// Fluid particle i is within re_gradient of wheel particle j: i joins j's list. The order
+// of the atomics varies; the wheel's pressure sorts its list.
+fn list_at_wheel(j: u32, i: u32) {
+    let slot = atomicAdd(&near_fluid[scene.wall_count + j], 1u);
+    if slot < WHEEL_SLOTS {
+        let lists = scene.wall_count + scene.dynamic_count;
+        atomicStore(&near_fluid[lists + j * WHEEL_SLOTS + slot], i);
+    }
+}
 
 
 @compute @workgroup_size(PARTICLE_WORKGROUP)
@@ -41,7 +54,8 @@ fn moving_pressure(@builtin(global_invocation_id) gid: vec3<u32>) {
         for (var y = box.lo.y; y <= box.hi.y; y++) {
             let moving = row_span(box, y, z, 0u);
             for (var j = moving.x; j < moving.y; j++) {
-                let x = position[j].xyz - p.xyz;
+                let q = position[j];
+                let x = q.xyz - p.xyz;
                 let r2 = dot(x, x);
                 if r2 < reach2 && r2 > 0.0 {
                     n += density_weight(sqrt(r2));
@@ -49,6 +63,9 @@ fn moving_pressure(@builtin(global_invocation_id) gid: vec3<u32>) {
                         listed++;
                         if listed < NEIGHBOUR_SLOTS {
                             neighbours[list + listed] = j;
+                        }
+                        if !WHEEL_DENSITY && kind_of(q) == WHEEL {
+                            list_at_wheel(j, i);
                         }
                     }
                 }
@@ -63,7 +80,7 @@ fn moving_pressure(@builtin(global_invocation_id) gid: vec3<u32>) {
                 if r2 < reach2 && r2 > 0.0 {
                     n += density_weight(sqrt(r2));
                     if fluid {
-                        atomicStore(&wall_near_fluid[j], 1u);
+                        atomicStore(&near_fluid[j], 1u);
                         if r2 < gradient2 {
                             listed++;
                             if listed < NEIGHBOUR_SLOTS {

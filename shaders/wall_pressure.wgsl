@@ -5,7 +5,8 @@
 
 @group(1) @binding(0) var<storage, read> position: array<vec4<f32>>;
 @group(1) @binding(1) var<storage, read_write> wall_state: array<vec2<f32>>;
-@group(1) @binding(2) var<storage, read_write> wall_near_fluid: array<atomic<u32>>;
+// Wall marks first (buffers.rs `near_fluid`).
+@group(1) @binding(2) var<storage, read_write> near_fluid: array<atomic<u32>>;
 @group(1) @binding(3) var<storage, read> wall_position: array<vec4<f32>>;
 
 // Sum of w over the moving particles near r (a particle at r itself has r = 0 and weighs
@@ -36,11 +37,11 @@ fn wall_pressures(@builtin(global_invocation_id) gid: vec3<u32>) {
     if i >= scene.wall_count {
         return;
     }
-    if atomicLoad(&wall_near_fluid[i]) == 0u {
+    if atomicLoad(&near_fluid[i]) == 0u {
         wall_state[i].y = 0.0;
         return;
     }
-    atomicStore(&wall_near_fluid[i], 0u);
+    atomicStore(&near_fluid[i], 0u);
     let n = wall_state[i].x + moving_density(wall_position[i].xyz);
     wall_state[i].y = pressure_of(n);
 }

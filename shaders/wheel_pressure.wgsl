@@ -5,13 +5,68 @@
 // P_i = sum_j (P_j + rho g . (r_i - r_j)) w / sum_j w, which is also the pressure the
 // water then feels from the wheel in step 6. Over a flat surface under still water this is
 // the weight of the column above it (docs/WHEEL.md). Its torque about the axle turns the
-// wheel in the next step. Runs after step 5, before step 6.
+// wheel in the next step. Runs after step 5, before step 6. The fluid j within re are those
+// step 5 listed for the particle (sorted here into the order of a search, so the sums are
+// the same to the bit), or found by a search when there were more than WHEEL_SLOTS.
 
 @group(1) @binding(0) var<storage, read> position: array<vec4<f32>>;
 @group(1) @binding(1) var<storage, read_write> velocity: array<vec4<f32>>;
 // Collision torques [0, count), pressure torques [count, 2 count).
 @group(1) @binding(2) var<storage, read_write> wheel_torque: array<f32>;
 @group(1) @binding(3) var<storage, read> id: array<u32>;
+// Wall marks, then per moving particle a count and WHEEL_SLOTS indices (buffers.rs).
+@group(1) @binding(4) var<storage, read_write> near_fluid: array<atomic<u32>>;
+
+// sum x w / r^2, sum P_j x w / r^2, sum (P_j + rho g . x) w, sum w; x = r_i - r_j.
+struct WheelSums {
+    weighted: vec3<f32>,
+    weighted_pressure: vec3<f32>,
+    extrapolated: f32,
+    weights: f32,
+}
+
+fn add_fluid(sums: ptr<function, WheelSums>, r: vec3<f32>, j: u32) {
+    let q = position[j];
+    let x = r - q.xyz;
+    let r2 = dot(x, x);
+    if kind_of(q) == FLUID && r2 < scene.re_gradient * scene.re_gradient && r2 > 0.0 {
+        let w = gradient_weight(sqrt(r2));
+        (*sums).weighted += x * (w / r2);
+        (*sums).weighted_pressure += velocity[j].w * x * (w / r2);
+        (*sums).extrapolated += (velocity[j].w + scene.density * dot(scene.gravity, x)) * w;
+        (*sums).weights += w;
+    }
+}
+
+// The fluid of particle i's list in increasing index, the order of a search's rows.
+fn add_listed(sums: ptr<function, WheelSums>, r: vec3<f32>, i: u32, count: u32) {
+    let lists = scene.wall_count + scene.dynamic_count + i * WHEEL_SLOTS;
+    var listed: array<u32, WHEEL_SLOTS>;
+    for (var k = 0u; k < count; k++) {
+        let j = atomicLoad(&near_fluid[lists + k]);
+        var slot = k;
+        while slot > 0u && listed[slot - 1u] > j {
+            listed[slot] = listed[slot - 1u];
+            slot--;
+        }
+        listed[slot] = j;
+    }
+    for (var k = 0u; k < count; k++) {
+        add_fluid(sums, r, listed[k]);
+    }
+}
+
+fn add_searched(sums: ptr<function, WheelSums>, r: vec3<f32>) {
+    let box = search_box(r, scene.re_gradient);
+    for (var z = box.lo.z; z <= box.hi.z; z++) {
+        for (var y = box.lo.y; y <= box.hi.y; y++) {
+            let moving = row_span(box, y, z, 0u);
+            for (var j = moving.x; j < moving.y; j++) {
+                add_fluid(sums, r, j);
+            }
+        }
+    }
+}
 
 @compute @workgroup_size(PARTICLE_WORKGROUP)
 fn wheel_pressure(@builtin(global_invocation_id) gid: vec3<u32>) {
@@ -23,33 +78,16 @@ fn wheel_pressure(@builtin(global_invocation_id) gid: vec3<u32>) {
     if kind_of(p) != WHEEL {
         return;
     }
-    let box = search_box(p.xyz, scene.re_gradient);
-    let reach2 = scene.re_gradient * scene.re_gradient;
-    // sum x w / r^2, sum P_j x w / r^2, sum (P_j + rho g . x) w, sum w; x = r_i - r_j.
-    var weighted = vec3<f32>(0.0);
-    var weighted_pressure = vec3<f32>(0.0);
-    var extrapolated = 0.0;
-    var weights = 0.0;
-    for (var z = box.lo.z; z <= box.hi.z; z++) {
-        for (var y = box.lo.y; y <= box.hi.y; y++) {
-            let moving = row_span(box, y, z, 0u);
-            for (var j = moving.x; j < moving.y; j++) {
-                let q = position[j];
-                let x = p.xyz - q.xyz;
-                let r2 = dot(x, x);
-                if kind_of(q) == FLUID && r2 < reach2 && r2 > 0.0 {
-                    let w = gradient_weight(sqrt(r2));
-                    weighted += x * (w / r2);
-                    weighted_pressure += velocity[j].w * x * (w / r2);
-                    extrapolated += (velocity[j].w + scene.density * dot(scene.gravity, x)) * w;
-                    weights += w;
-                }
-            }
-        }
+    let count = atomicLoad(&near_fluid[scene.wall_count + i]);
+    var sums = WheelSums(vec3<f32>(0.0), vec3<f32>(0.0), 0.0, 0.0);
+    if count <= WHEEL_SLOTS {
+        add_listed(&sums, p.xyz, i, count);
+    } else {
+        add_searched(&sums, p.xyz);
     }
-    let pressure = select(0.0, max(extrapolated / weights, 0.0), weights > 0.0);
+    let pressure = select(0.0, max(sums.extrapolated / sums.weights, 0.0), sums.weights > 0.0);
     velocity[i].w = pressure;
-    let impulse = (pressure * weighted + weighted_pressure) * scene.dt * scene.fluid_mass / scene.density * 3.0 / scene.n0_gradient;
+    let impulse = (pressure * sums.weighted + sums.weighted_pressure) * scene.dt * scene.fluid_mass / scene.density * 3.0 / scene.n0_gradient;
     let arm = p.xyz - scene.wheel_centre;
     wheel_torque[scene.wheel_count + id[i] - scene.wheel_first] = dot(cross(arm, impulse), scene.wheel_axis);
 }

@@ -3,9 +3,9 @@
 //! step; walls never move, so they are sorted once here, on the CPU.
 
 use super::scene::{tail_cells, Grid, Scene};
-use super::sizes::{EMISSION_SLOTS, NEIGHBOUR_SLOTS, SCAN_BLOCK};
+use super::sizes::{EMISSION_SLOTS, NEIGHBOUR_SLOTS, SCAN_BLOCK, WHEEL_SLOTS};
 use crate::particle::Kind;
-use crate::scenario::InitialState;
+use crate::scenario::{Coupling, InitialState};
 use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
 use wgpu::BufferUsages as U;
@@ -139,8 +139,12 @@ pub struct Buffers {
     pub wall_velocity: wgpu::Buffer,
     /// Per wall particle: (number density due to the other walls, pressure).
     pub wall_state: wgpu::Buffer,
-    /// Set by fluid particles within re of a wall particle, cleared by the wall's pressure.
-    pub wall_near_fluid: wgpu::Buffer,
+    /// What the fluid finds near others in step 5, for the passes that follow: per wall
+    /// particle a mark (within re, for its pressure; its pass clears it), then, under the
+    /// pressure coupling, per moving particle a count (cleared before step 5) and then
+    /// `WHEEL_SLOTS` indices each of the fluid within re_gradient of it (for a wheel
+    /// particle's pressure), in the order the atomics gave.
+    pub near_fluid: wgpu::Buffer,
     /// Without wall particles: the walls' sums per sample of the wall field, two vec4 each
     /// (V in 1/m and n_w; H and 0).
     pub wall_field: wgpu::Buffer,
@@ -209,7 +213,7 @@ impl Buffers {
         wall_position,
         wall_velocity,
         wall_state,
-        wall_near_fluid,
+        near_fluid,
         wall_field,
         neighbours,
         wheel_rest,
@@ -234,6 +238,8 @@ impl Buffers {
         let walls = WallTable::new(initial, grid, moving_table);
         let w = walls.position.len() as u64;
         let block_count = moving_table.div_ceil(SCAN_BLOCK);
+        let coupled = initial.wheel.as_ref().map(|w| w.coupling);
+        let wheel_lists = u64::from(coupled == Some(Coupling::ImpulsePressure));
         let init =
             |label: &str, bytes: &[u8], extra: U| storage(device, label, &padded(bytes), extra);
         let zero = |label: &str, bytes: u64| zeroed(device, label, bytes, U::empty());
@@ -266,7 +272,10 @@ impl Buffers {
             wall_position: vertices("wall position", &walls.position),
             wall_velocity: zeroed(device, "wall velocity", 16 * w, U::VERTEX),
             wall_state: zero("wall state", 8 * w),
-            wall_near_fluid: zero("wall near fluid", 4 * w),
+            near_fluid: zero(
+                "near fluid",
+                4 * (w + wheel_lists * n * (1 + WHEEL_SLOTS as u64)),
+            ),
             wall_field: init(
                 "wall field",
                 bytemuck::cast_slice(&wall_field_samples(initial)),
@@ -288,6 +297,12 @@ impl Buffers {
             moving_table,
             wall_ids: walls.ids,
         }
+    }
+
+    /// Empty the wheel particles' lists of fluid (`near_fluid`), before step 5 fills them.
+    pub fn clear_wheel_lists(&self, encoder: &mut wgpu::CommandEncoder) {
+        let walls = 4 * self.wall_count as u64;
+        encoder.clear_buffer(&self.near_fluid, walls, Some(4 * self.dynamic_count as u64));
     }
 
     /// Take the positions and velocities a pass wrote into the scratch buffer.

@@ -273,6 +273,9 @@ impl Simulation {
         if self.buffers.dynamic_count == 0 {
             return;
         }
+        if which == Pass::Pressure && self.wheel_pressure.is_some() {
+            self.buffers.clear_wheel_lists(encoder);
+        }
         {
             let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
                 label: Some("step"),

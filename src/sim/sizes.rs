@@ -9,6 +9,10 @@ pub const REDUCTION_WORKGROUP: u32 = 256;
 pub const SCAN_BLOCK: u32 = 2 * REDUCTION_WORKGROUP;
 /// Slots per fluid particle in the neighbour list of steps 5-6: a count, then indices.
 pub const NEIGHBOUR_SLOTS: u32 = 48;
+/// Fluid neighbours within re_gradient that step 5 lists for each wheel particle under the
+/// pressure coupling (after a count): its water lies on one side, about 16 of them; a wheel
+/// particle with more searches the grid itself.
+pub const WHEEL_SLOTS: u32 = 24;
 /// Emissions of the inflow that one submission may hold (scenario validation keeps the
 /// layers per frame well below it).
 pub const EMISSION_SLOTS: u32 = 256;
