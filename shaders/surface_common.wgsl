@@ -62,6 +62,31 @@ fn vs_fullscreen(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f
     return vec4<f32>(corner * 2.0 - 1.0, 0.0, 1.0);
 }
 
+// The tiles with water (`surface_tiles.wgsl`): how many, then each (y << 16) | x, of
+// TILE x TILE pixels (`TILE` comes from `render::passes`).
+struct WetTiles {
+    count: u32,
+    tiles: array<u32>,
+}
+
+@group(0) @binding(1) var<storage, read> wet_tiles: WetTiles;
+
+// Two triangles over the wet tile `instance` (vertices 0..6); nothing past the count.
+@vertex
+fn vs_fluid_tile(
+    @builtin(vertex_index) index: u32,
+    @builtin(instance_index) instance: u32,
+) -> @builtin(position) vec4<f32> {
+    if instance >= wet_tiles.count {
+        return vec4<f32>(2.0, 2.0, 2.0, 1.0);
+    }
+    let tile = wet_tiles.tiles[instance];
+    // Corners (0,0) (1,0) (0,1), (0,1) (1,0) (1,1).
+    let corner = vec2<u32>((0x32u >> index) & 1u, (0x2cu >> index) & 1u);
+    let pixel = min(vec2<f32>((vec2<u32>(tile & 0xffffu, tile >> 16u) + corner) * TILE), frame.size);
+    return vec4<f32>(pixel.x / frame.size.x * 2.0 - 1.0, 1.0 - pixel.y / frame.size.y * 2.0, 0.0, 1.0);
+}
+
 // Eye-frame position of the point at depth z (m, along the view) behind a pixel position.
 fn eye_position(at: vec2<f32>, z: f32) -> vec3<f32> {
     let ndc = vec2<f32>(at.x / frame.size.x * 2.0 - 1.0, 1.0 - at.y / frame.size.y * 2.0);

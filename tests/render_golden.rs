@@ -375,6 +375,30 @@ fn surface_stages_of_the_splash() {
     }
 }
 
+/// Smoothing and shading only the tiles near the water (the default) gives the image that
+/// passes over the whole screen give, to the bit: the splash, with drops alone in the air
+/// whose tiles have no wet neighbour beyond them, in each stage that reads the smoothing.
+#[test]
+fn surface_near_the_water_only_is_the_whole_screens_image() {
+    let mut scene = splash_scene();
+    for (x, y) in [(0.02, 0.17), (0.21, 0.15), (0.26, 0.03)] {
+        scene.push(particle(Vec3::new(x, y, 0.04), Vec3::ZERO, Kind::Fluid));
+    }
+    for stage in [Stage::Final, Stage::SmoothedDepth, Stage::Normals] {
+        let [near, whole] = [true, false].map(|near_water_only| {
+            let mut render = surface_settings(stage);
+            render.surface.near_water_only = near_water_only;
+            draw_frame(&view_of(&render, [30.0, 20.0, 15.0]), &scene, None)
+        });
+        let differing = near
+            .pixels()
+            .zip(whole.pixels())
+            .filter(|(a, b)| a != b)
+            .count();
+        assert_eq!(differing, 0, "{stage:?}: {differing} pixels differ");
+    }
+}
+
 /// A still, flat pool seen from straight above: its smoothed surface's normal (the normals
 /// stage writes the world normal n as (n + 1) / 2) is up over every interior pixel.
 #[test]

@@ -128,6 +128,7 @@ impl View {
                 refraction: s.refraction as f32,
                 white_water_speed: s.white_water_speed as f32,
                 stage: s.stage,
+                near_water_only: s.near_water_only,
             },
             particle_radius,
             colour_by: render.colour_by,
@@ -197,6 +198,8 @@ pub struct SurfaceLook {
     /// 0: no white water.
     pub white_water_speed: f32,
     pub stage: Stage,
+    /// Smooth and shade only near the water.
+    pub near_water_only: bool,
 }
 
 /// Particles to draw: the first `count` entries of a position and a velocity buffer, or

@@ -205,19 +205,8 @@ impl Overlay {
 
     /// Draw over `image` (the frame as finished, single-sampled).
     pub fn encode(&self, encoder: &mut wgpu::CommandEncoder, image: &wgpu::TextureView) {
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("overlay"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: image,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Load,
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            ..Default::default()
-        });
+        let colour = passes::attachment(image, wgpu::LoadOp::Load);
+        let mut pass = passes::begin(encoder, "overlay", colour, None);
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, &self.bind_group, &[]);
         // Instance 0 is the panel, then one per cell.

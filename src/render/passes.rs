@@ -7,9 +7,19 @@ const COMMON: &str = include_str!("../../shaders/surface_common.wgsl");
 /// The sphere impostor's quad, which the sprites and the surface's fluid passes share.
 const IMPOSTOR: &str = include_str!("../../shaders/impostor.wgsl");
 
-/// A surface pass's shader: `impostor.wgsl`, `surface_common.wgsl`, then its own source.
+/// The side in pixels of the tiles the surface style lists where there is water
+/// (`surface_tiles.wgsl`), as `TILE` in the surface shaders.
+pub const TILE: u32 = 16;
+
+/// `TILE` in WGSL, before a surface shader's source.
+pub fn with_tile(source: &str) -> String {
+    format!("const TILE: u32 = {TILE}u;\n{source}")
+}
+
+/// A surface pass's shader: `impostor.wgsl`, `TILE`, `surface_common.wgsl`, then its own
+/// source.
 pub fn shader(device: &wgpu::Device, label: &str, source: &str) -> wgpu::ShaderModule {
-    with_impostor(device, label, &format!("{COMMON}\n{source}"))
+    with_impostor(device, label, &with_tile(&format!("{COMMON}\n{source}")))
 }
 
 /// A shader of `source` after `impostor.wgsl`.
@@ -59,20 +69,46 @@ pub fn pipeline(device: &wgpu::Device, d: Drawing) -> wgpu::RenderPipeline {
     })
 }
 
-/// A full-screen triangle through `fragment` into a target of `format`.
+/// Where a screen pass draws: the whole target, or only the tiles with water listed on the
+/// device (`surface_tiles.wgsl`; an instance for each of the image's `tiles`, those not
+/// listed drawn as nothing), outside which the target keeps what its load left.
+#[derive(Debug, Clone)]
+pub enum Cover {
+    Screen,
+    FluidTiles { listed: wgpu::Buffer, tiles: u32 },
+}
+
+impl Cover {
+    fn vertex(&self) -> &'static str {
+        match self {
+            Cover::Screen => "vs_fullscreen",
+            Cover::FluidTiles { .. } => "vs_fluid_tile",
+        }
+    }
+
+    fn draw(&self, pass: &mut wgpu::RenderPass) {
+        match self {
+            Cover::Screen => pass.draw(0..3, 0..1),
+            Cover::FluidTiles { tiles, .. } => pass.draw(0..6, 0..*tiles),
+        }
+    }
+}
+
+/// A screen pass through `fragment` into a target of `format`, over `cover`.
 pub fn full_screen(
     device: &wgpu::Device,
     label: &str,
     module: &wgpu::ShaderModule,
     fragment: &str,
     format: wgpu::TextureFormat,
+    cover: &Cover,
 ) -> wgpu::RenderPipeline {
     pipeline(
         device,
         Drawing {
             label,
             module,
-            vertex: "vs_fullscreen",
+            vertex: cover.vertex(),
             fragment,
             buffers: &[],
             topology: wgpu::PrimitiveTopology::TriangleList,
@@ -80,6 +116,25 @@ pub fn full_screen(
             depth: None,
         },
     )
+}
+
+/// Group 0 of a screen pass's `pipeline`: the uniforms, and the listed tiles where it
+/// covers only those.
+pub fn screen_group(
+    device: &wgpu::Device,
+    pipeline: &wgpu::RenderPipeline,
+    uniforms: &wgpu::Buffer,
+    cover: &Cover,
+) -> wgpu::BindGroup {
+    match cover {
+        Cover::Screen => uniforms_group(device, pipeline, uniforms),
+        Cover::FluidTiles { listed, .. } => bind_group(
+            device,
+            pipeline,
+            0,
+            &[uniforms.as_entire_binding(), listed.as_entire_binding()],
+        ),
+    }
 }
 
 /// Group `group` of `pipeline` bound to `resources`, at bindings 0, 1, ...
@@ -113,20 +168,28 @@ pub fn uniforms_group(
     bind_group(device, pipeline, 0, &[uniforms.as_entire_binding()])
 }
 
-/// A colour attachment cleared to `clear` and kept.
-pub fn cleared(
+/// A colour attachment loaded as `load` says and kept.
+pub fn attachment(
     view: &wgpu::TextureView,
-    clear: wgpu::Color,
+    load: wgpu::LoadOp<wgpu::Color>,
 ) -> wgpu::RenderPassColorAttachment<'_> {
     wgpu::RenderPassColorAttachment {
         view,
         depth_slice: None,
         resolve_target: None,
         ops: wgpu::Operations {
-            load: wgpu::LoadOp::Clear(clear),
+            load,
             store: wgpu::StoreOp::Store,
         },
     }
+}
+
+/// A colour attachment cleared to `clear` and kept.
+pub fn cleared(
+    view: &wgpu::TextureView,
+    clear: wgpu::Color,
+) -> wgpu::RenderPassColorAttachment<'_> {
+    attachment(view, wgpu::LoadOp::Clear(clear))
 }
 
 /// A pass into one colour attachment, optionally with a depth attachment.
@@ -146,22 +209,19 @@ pub fn begin<'e>(
     })
 }
 
-/// A full-screen pass: `pipeline` with its two groups into `target`.
+/// A screen pass: `pipeline` (made for `cover`) with its two groups into `target`, loaded
+/// as `load` says.
 pub fn run_full_screen(
     encoder: &mut wgpu::CommandEncoder,
     label: &str,
-    target: &wgpu::TextureView,
+    (target, load): (&wgpu::TextureView, wgpu::LoadOp<wgpu::Color>),
     pipeline: &wgpu::RenderPipeline,
     groups: [&wgpu::BindGroup; 2],
+    cover: &Cover,
 ) {
-    let mut pass = begin(
-        encoder,
-        label,
-        cleared(target, wgpu::Color::TRANSPARENT),
-        None,
-    );
+    let mut pass = begin(encoder, label, attachment(target, load), None);
     pass.set_pipeline(pipeline);
     pass.set_bind_group(0, groups[0], &[]);
     pass.set_bind_group(1, groups[1], &[]);
-    pass.draw(0..3, 0..1);
+    cover.draw(&mut pass);
 }

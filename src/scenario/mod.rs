@@ -429,6 +429,9 @@ pub struct Surface {
     /// Speed (m/s) from which the water turns white (spray); 0 for none.
     pub white_water_speed: f64,
     pub stage: Stage,
+    /// Smooth and shade only the tiles of the image near the water (the same image, made
+    /// faster); false does it over the whole screen.
+    pub near_water_only: bool,
 }
 
 impl Default for Surface {
@@ -441,6 +444,7 @@ impl Default for Surface {
             refraction: 0.6,
             white_water_speed: 2.5,
             stage: Stage::Final,
+            near_water_only: true,
         }
     }
 }

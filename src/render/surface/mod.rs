@@ -1,14 +1,17 @@
 //! The surface style: a screen-space fluid surface over the solids (`docs/RENDERING.md`).
 //! Six passes, each with its shader `shaders/surface_*.wgsl` (after `surface_common.wgsl`):
 //! the solids, the fluid's depth, its smoothing, its thickness, the thickness's blur, and
-//! the shading into the image.
+//! the shading into the image; the smoothing and the shading draw only over the tiles of
+//! the image near the fluid, found from its depth.
 
 mod fluid;
+mod fluid_tiles;
 mod scene;
 mod separable;
 mod shade;
 mod targets;
 
+use super::passes::Cover;
 use super::{camera, linear, ParticleBuffers, View};
 use crate::scenario::Stage;
 use bytemuck::{Pod, Zeroable};
@@ -113,6 +116,8 @@ pub struct FluidSurface {
     targets: SurfaceTargets,
     scene: scene::Scene,
     fluid: fluid::Fluid,
+    /// Where the smoothing and the shading draw only near the water.
+    fluid_tiles: Option<fluid_tiles::FluidTiles>,
     smoothing: separable::Separable,
     blur: separable::Separable,
     shade: shade::Shade,
@@ -127,6 +132,16 @@ impl FluidSurface {
         });
         let targets = SurfaceTargets::new(device, view.width, view.height);
         let t = &targets;
+        let fluid_tiles = view
+            .surface
+            .near_water_only
+            .then(|| fluid_tiles::FluidTiles::new(device, &t.depth, [view.width, view.height]));
+        let smoothed = fluid_tiles.as_ref().map_or(Cover::Screen, |f| f.cover());
+        // A stage shows the screen, water or not.
+        let shaded = match view.surface.stage {
+            Stage::Final => smoothed.clone(),
+            _ => Cover::Screen,
+        };
         FluidSurface {
             scene: scene::Scene::new(device, view, &uniforms),
             fluid: fluid::Fluid::new(device, &uniforms),
@@ -135,14 +150,17 @@ impl FluidSurface {
                 &uniforms,
                 separable::Filter::NarrowRange,
                 [&t.depth, &t.depth_across, &t.smoothed],
+                smoothed,
             ),
             blur: separable::Separable::new(
                 device,
                 &uniforms,
                 separable::Filter::Thickness,
                 [&t.thickness, &t.thickness_across, &t.thickness],
+                Cover::Screen,
             ),
-            shade: shade::Shade::new(device, &uniforms, t),
+            shade: shade::Shade::new(device, &uniforms, t, shaded),
+            fluid_tiles,
             targets,
             uniforms,
         }
@@ -165,6 +183,9 @@ impl FluidSurface {
         let t = &self.targets;
         self.scene.encode(encoder, t, dynamic, walls);
         self.fluid.encode_depth(encoder, t, dynamic);
+        if let Some(tiles) = &self.fluid_tiles {
+            tiles.encode(encoder);
+        }
         self.smoothing.encode(encoder);
         self.fluid.encode_thickness(encoder, t, dynamic);
         self.blur.encode(encoder);

@@ -3,7 +3,7 @@
 //! and the thickness's blur (`shaders/surface_blur.wgsl`).
 
 use super::targets::{FLUID_DEPTH_FORMAT, THICKNESS_FORMAT};
-use crate::render::passes;
+use crate::render::passes::{self, Cover};
 
 #[derive(Debug, Clone, Copy)]
 pub enum Filter {
@@ -45,22 +45,26 @@ struct Direction {
 pub struct Separable {
     label: &'static str,
     directions: [Direction; 2],
+    cover: Cover,
 }
 
 impl Separable {
-    /// `textures`: the input, the horizontal pass's result, the output.
+    /// `textures`: the input, the horizontal pass's result, the output; the filter is
+    /// drawn over `cover` and leaves zero elsewhere.
     pub fn new(
         device: &wgpu::Device,
         uniforms: &wgpu::Buffer,
         filter: Filter,
         textures: [&wgpu::TextureView; 3],
+        cover: Cover,
     ) -> Separable {
         let label = filter.label();
         let module = passes::shader(device, label, filter.source());
         let direction = |entry, input: &wgpu::TextureView, output: &wgpu::TextureView| {
-            let pipeline = passes::full_screen(device, label, &module, entry, filter.format());
+            let pipeline =
+                passes::full_screen(device, label, &module, entry, filter.format(), &cover);
             Direction {
-                uniforms: passes::uniforms_group(device, &pipeline, uniforms),
+                uniforms: passes::screen_group(device, &pipeline, uniforms, &cover),
                 input: passes::bind_group(
                     device,
                     &pipeline,
@@ -77,6 +81,7 @@ impl Separable {
                 direction("fs_horizontal", textures[0], textures[1]),
                 direction("fs_vertical", textures[1], textures[2]),
             ],
+            cover,
         }
     }
 
@@ -85,9 +90,10 @@ impl Separable {
             passes::run_full_screen(
                 encoder,
                 self.label,
-                &d.output,
+                (&d.output, wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT)),
                 &d.pipeline,
                 [&d.uniforms, &d.input],
+                &self.cover,
             );
         }
     }

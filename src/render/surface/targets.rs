@@ -10,7 +10,8 @@ pub const THICKNESS_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Flo
 pub const THICKNESS_SCALE: u32 = 4;
 
 pub struct SurfaceTargets {
-    /// The solids over the background, and their depth.
+    /// The solids over the background (copied into the image where there is no water),
+    /// and their depth.
     pub scene: wgpu::TextureView,
     pub scene_depth: wgpu::TextureView,
     /// The fluid's depth, after the horizontal filter, and smoothed.
@@ -56,10 +57,15 @@ impl SurfaceTargets {
             "surface image",
             full,
             COLOUR_FORMAT,
-            drawn | wgpu::TextureUsages::COPY_SRC,
+            drawn | wgpu::TextureUsages::COPY_SRC | wgpu::TextureUsages::COPY_DST,
         );
         SurfaceTargets {
-            scene: view(texture("surface scene", full, COLOUR_FORMAT, read)),
+            scene: view(texture(
+                "surface scene",
+                full,
+                COLOUR_FORMAT,
+                read | wgpu::TextureUsages::COPY_SRC,
+            )),
             scene_depth: view(texture("surface scene depth", full, DEPTH_FORMAT, drawn)),
             depth: view(texture("fluid depth", full, FLUID_DEPTH_FORMAT, read)),
             depth_across: view(texture(

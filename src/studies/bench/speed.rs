@@ -49,6 +49,8 @@ pub struct SpeedRecord {
     /// Median wall time (ms) of a frame with its steps, drawn and read back, in the
     /// particles and the surface style, where asked for.
     pub frame_ms: Option<[f64; 2]>,
+    /// The same for the drawing and readback alone, the state held still.
+    pub draw_ms: Option<[f64; 2]>,
 }
 
 /// Draws every frame in one style and reads its image back, as `render` does.
@@ -66,38 +68,51 @@ impl FrameSink for Drawn {
     }
 }
 
-/// Median ms per drawn frame of each style, the styles taking turns over `repeats` runs of
-/// `frames` frames (so both see the same stretch of the flow).
+/// Median ms per frame of each style, the styles taking turns over `repeats` runs of
+/// `frames` frames (so both see the same stretch of the flow): with the frame's steps, and
+/// then the drawing alone (the state held still, drawn `frames` times).
 fn frame_times(
     gpu: &Gpu,
     stepper: &mut Stepper,
     scenario: &Scenario,
     initial: &InitialState,
     options: &SpeedOptions,
-) -> anyhow::Result<[f64; 2]> {
+) -> anyhow::Result<[[f64; 2]; 2]> {
     let mut sinks = [Style::Particles, Style::Surface].map(|style| {
         let mut styled = scenario.clone();
         styled.render.style = style;
         let view = View::of_scene(&styled, initial.spacing, initial.tank_size);
         Drawn(FrameRenderer::new(&gpu.device, &view))
     });
-    let mut times = [Vec::new(), Vec::new()];
+    let mut times = [[Vec::new(), Vec::new()], [Vec::new(), Vec::new()]];
+    let frames = options.frames.max(1);
     // One frame of each first: pipelines compiled.
     for round in 0..=options.repeats.max(1) {
-        let frames = if round == 0 { 1 } else { options.frames.max(1) };
-        for (sink, times) in sinks.iter_mut().zip(&mut times) {
+        for (sink, [stepped, still]) in sinks.iter_mut().zip(&mut times) {
             let started = Instant::now();
-            let until = stepper.next_frame() + frames;
+            let until = stepper.next_frame() + if round == 0 { 1 } else { frames };
             stepper.run(gpu, until, sink)?;
+            let drawn = Instant::now();
+            for _ in 0..frames {
+                stepper.show(gpu, sink)?;
+            }
             if round > 0 {
-                times.push(started.elapsed().as_secs_f64() * 1e3 / frames as f64);
+                let ms =
+                    |from: Instant, to: Instant| (to - from).as_secs_f64() * 1e3 / frames as f64;
+                stepped.push(ms(started, drawn));
+                still.push(ms(drawn, Instant::now()));
             }
         }
     }
-    Ok(times.map(|mut t| {
+    let median = |mut t: Vec<f64>| {
         t.sort_by(f64::total_cmp);
         t[t.len() / 2]
-    }))
+    };
+    let [[particles, particles_still], [surface, surface_still]] = times;
+    Ok([
+        [median(particles), median(surface)],
+        [median(particles_still), median(surface_still)],
+    ])
 }
 
 /// The default cases: every shipped scenario, and the dam break at about 30k fluid
@@ -229,15 +244,9 @@ pub fn measure(gpu: &Gpu, case: &str, options: &SpeedOptions) -> anyhow::Result<
     }
     runs.sort_by(|a, b| a.0.total_cmp(&b.0));
     let (seconds, steps, fluid_steps) = runs[runs.len() / 2];
-    let frame_ms = match options.drawn {
-        true => Some(frame_times(
-            gpu,
-            &mut stepper,
-            &scenario,
-            &initial,
-            options,
-        )?),
-        false => None,
+    let [frame_ms, draw_ms] = match options.drawn {
+        true => frame_times(gpu, &mut stepper, &scenario, &initial, options)?.map(Some),
+        false => [None, None],
     };
     let sim = &mut stepper.sim;
     let (passes, timing) = profile(gpu, sim, 20);
@@ -261,19 +270,23 @@ pub fn measure(gpu: &Gpu, case: &str, options: &SpeedOptions) -> anyhow::Result<
             .collect(),
         timing,
         frame_ms,
+        draw_ms,
     })
 }
 
 fn table_row(r: &SpeedRecord) -> String {
     let total: f64 = r.passes.iter().map(|(_, ms)| ms).sum();
-    let drawn = r.frame_ms.map_or("-".into(), |[particles, surface]| {
-        format!(
-            "{particles:.0} / {surface:.0} ({:.2}x)",
-            surface / particles
-        )
-    });
+    let styles = |ms: Option<[f64; 2]>| {
+        ms.map_or("-".into(), |[particles, surface]| {
+            format!(
+                "{particles:.0} / {surface:.0} ({:.2}x)",
+                surface / particles
+            )
+        })
+    };
+    let (drawn, still) = (styles(r.frame_ms), styles(r.draw_ms));
     let mut row = format!(
-        "| {} | {} | {} | {} | {} | {:.3e} | {:.3e} | {drawn} |",
+        "| {} | {} | {} | {} | {} | {:.3e} | {:.3e} | {drawn} | {still} |",
         r.case,
         r.fluid,
         r.wheel,
@@ -291,7 +304,7 @@ fn table_row(r: &SpeedRecord) -> String {
 /// A Markdown table of the records, for docs/PERFORMANCE.md.
 pub fn to_markdown(records: &[SpeedRecord]) -> String {
     let mut text = String::from(
-        "| case | fluid | wheel | walls | steps | fluid-particle-steps/s | all-particle-steps/s | ms per drawn frame, particles / surface | ms per step by pass |\n|---|---|---|---|---|---|---|---|---|\n",
+        "| case | fluid | wheel | walls | steps | fluid-particle-steps/s | all-particle-steps/s | ms per drawn frame, particles / surface | ms drawing alone, particles / surface | ms per step by pass |\n|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for r in records {
         text.push_str(&table_row(r));
@@ -302,7 +315,8 @@ pub fn to_markdown(records: &[SpeedRecord]) -> String {
 
 /// `speed.csv`'s columns.
 const HEADER: &str = "case,device,fluid,wheel,walls,steps,seconds,fluid_steps_per_s,\
-    particle_steps_per_s,timing,pass_ms,frame_ms_particles,frame_ms_surface";
+    particle_steps_per_s,timing,pass_ms,frame_ms_particles,frame_ms_surface,\
+    draw_ms_particles,draw_ms_surface";
 
 /// A record as a row of `speed.csv`; text fields quoted where they need it (a case's
 /// overrides hold commas and quotes).
@@ -326,5 +340,7 @@ fn csv_row(r: &SpeedRecord) -> Vec<String> {
         passes.join(";"),
         r.frame_ms.map_or(String::new(), |t| number(t[0])),
         r.frame_ms.map_or(String::new(), |t| number(t[1])),
+        r.draw_ms.map_or(String::new(), |t| number(t[0])),
+        r.draw_ms.map_or(String::new(), |t| number(t[1])),
     ]
 }
