@@ -1,14 +1,17 @@
 // Step 3: collision. Pairs closer than the collision distance that approach each other
 // exchange momentum along the line of centres with restitution e; every du is computed from
-// the old velocities and applied at once (into the scratch buffer). A wheel particle keeps
-// the angular impulse about the axle of what the fluid gave it, for step 4 (eq. 12).
+// the old velocities and applied at once (into the scratch buffer). The wheel's particles
+// do not search: each fluid particle keeps the angular impulse about the axle that its
+// collisions with them gave the wheel (the reaction of its du, -m_f du of each pair), for
+// step 4 (eq. 12).
 
 @group(1) @binding(0) var<storage, read> position: array<vec4<f32>>;
 @group(1) @binding(1) var<storage, read> velocity: array<vec4<f32>>;
 @group(1) @binding(2) var<storage, read_write> scratch: array<vec4<f32>>;
+// With a wheel: per particle in this step's order, the angular impulse its collisions gave
+// the wheel (0 but for fluid); then the wheel's pressure torques (wheel_pressure.wgsl).
 @group(1) @binding(3) var<storage, read_write> wheel_torque: array<f32>;
-@group(1) @binding(4) var<storage, read> id: array<u32>;
-@group(1) @binding(5) var<storage, read> wall_position: array<vec4<f32>>;
+@group(1) @binding(4) var<storage, read> wall_position: array<vec4<f32>>;
 
 fn collision_impulse(ri: vec3<f32>, ui: vec3<f32>, mi: f32, rj: vec3<f32>, uj: vec3<f32>, mj: f32) -> vec3<f32> {
     let x = rj - ri;
@@ -46,13 +49,6 @@ fn wall_collisions(r: vec3<f32>, u: vec3<f32>) -> vec3<f32> {
     return du;
 }
 
-fn mass_of(kind: u32) -> f32 {
-    if kind == WHEEL {
-        return scene.wheel_mass;
-    }
-    return scene.fluid_mass;
-}
-
 @compute @workgroup_size(PARTICLE_WORKGROUP)
 fn collide(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
@@ -61,14 +57,18 @@ fn collide(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
     let p = position[i];
     let u = velocity[i];
-    let kind = kind_of(p);
-    scratch[i] = p;
-    scratch[scene.dynamic_count + i] = u;
-    if kind != FLUID && kind != WHEEL {
+    let has_wheel = scene.wheel_count > 0u;
+    if kind_of(p) != FLUID {
+        scratch[i] = p;
+        scratch[scene.dynamic_count + i] = u;
+        if has_wheel {
+            wheel_torque[i] = 0.0;
+        }
         return;
     }
-    let mi = mass_of(kind);
+    let mi = scene.fluid_mass;
     var du = vec3<f32>(0.0);
+    var torque = 0.0;
     let box = search_box(p.xyz, scene.collision_distance);
     let reach2 = scene.collision_distance * scene.collision_distance;
     for (var z = box.lo.z; z <= box.hi.z; z++) {
@@ -77,32 +77,29 @@ fn collide(@builtin(global_invocation_id) gid: vec3<u32>) {
             for (var j = moving.x; j < moving.y; j++) {
                 let q = position[j];
                 let x = q.xyz - p.xyz;
-                if dot(x, x) >= reach2 {
+                if dot(x, x) >= reach2 || j == i {
                     continue; // most candidates: no velocity read for them
                 }
-                let other = kind_of(q);
-                // Fluid meets everything; a wheel particle meets fluid only.
-                let meets = other == FLUID || (kind == FLUID && other == WHEEL);
-                if j != i && meets {
-                    du += collision_impulse(p.xyz, u.xyz, mi, q.xyz, velocity[j].xyz, mass_of(other));
-                }
+                let wheel = kind_of(q) == WHEEL;
+                let pair = collision_impulse(p.xyz, u.xyz, mi, q.xyz, velocity[j].xyz, select(mi, scene.wheel_mass, wheel));
+                du += pair;
+                // The wheel particle's angular impulse, -m_f du of the pair.
+                torque -= select(0.0, dot(cross(q.xyz - scene.wheel_centre, mi * pair), scene.wheel_axis), wheel);
             }
-            if kind == FLUID && WALL_PARTICLES {
+            if WALL_PARTICLES {
                 let walls = row_span(box, y, z, 1u);
                 for (var j = walls.x; j < walls.y; j++) {
-                    du += collision_impulse(p.xyz, u.xyz, mi, wall_position[j].xyz, vec3<f32>(0.0), scene.fluid_mass);
+                    du += collision_impulse(p.xyz, u.xyz, mi, wall_position[j].xyz, vec3<f32>(0.0), mi);
                 }
             }
         }
     }
-    if kind == FLUID && !WALL_PARTICLES {
+    if !WALL_PARTICLES {
         du += wall_collisions(p.xyz, u.xyz);
     }
-    if kind == FLUID {
-        scratch[i] = vec4<f32>(p.xyz + scene.dt * du, p.w);
-        scratch[scene.dynamic_count + i] = vec4<f32>(u.xyz + du, u.w);
-    } else {
-        let arm = p.xyz - scene.wheel_centre;
-        wheel_torque[id[i] - scene.wheel_first] = dot(cross(arm, mi * du), scene.wheel_axis);
+    scratch[i] = vec4<f32>(p.xyz + scene.dt * du, p.w);
+    scratch[scene.dynamic_count + i] = vec4<f32>(u.xyz + du, u.w);
+    if has_wheel {
+        wheel_torque[i] = torque;
     }
 }

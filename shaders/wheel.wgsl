@@ -1,12 +1,13 @@
 // Step 4: the wheel as a rigid body on a fixed axle (seed eqs. 10-12). `turn` sums the
 // angular impulses of the collision step (and, with pressure coupling, those of the water's
-// pressure in the previous step) in a fixed order (runs of particles, then the runs), applies bearing friction and the load,
-// and advances omega and the angle; `place` puts every wheel particle at its rotated rest
-// position with the rigid velocity.
+// pressure in the previous step) in a fixed order (runs of particles, then the runs),
+// applies bearing friction and the load, and advances omega and the angle; `place` puts
+// every wheel particle at its rotated rest position with the rigid velocity.
 
 const PI: f32 = 3.14159265358979;
 
-// Per wheel particle: collision torques [0, count), then pressure torques [count, 2 count).
+// The collision torques of the active particles in this step's order [0, active), then the
+// pressure torques of the wheel's particles [dynamic_count, dynamic_count + wheel_count).
 @group(1) @binding(0) var<storage, read> wheel_torque: array<f32>;
 @group(1) @binding(1) var<storage, read_write> wheel_state: WheelState;
 @group(1) @binding(2) var<storage, read_write> position: array<vec4<f32>>;
@@ -20,10 +21,15 @@ var<workgroup> partial: array<vec2<f32>, REDUCTION_WORKGROUP>;
 fn turn(@builtin(local_invocation_id) lid: vec3<u32>) {
     // Each lane sums a run of consecutive particles, then the first lane the runs in order:
     // one barrier, a fixed order.
-    let run = (scene.wheel_count + REDUCTION_WORKGROUP - 1u) / REDUCTION_WORKGROUP;
+    let moving = cell_start[scene.cell_count];
     var sum = vec2<f32>(0.0);
-    for (var k = lid.x * run; k < min((lid.x + 1u) * run, scene.wheel_count); k++) {
-        sum += vec2<f32>(wheel_torque[k], wheel_torque[scene.wheel_count + k]);
+    let run = (moving + REDUCTION_WORKGROUP - 1u) / REDUCTION_WORKGROUP;
+    for (var k = lid.x * run; k < min((lid.x + 1u) * run, moving); k++) {
+        sum.x += wheel_torque[k];
+    }
+    let wheel_run = (scene.wheel_count + REDUCTION_WORKGROUP - 1u) / REDUCTION_WORKGROUP;
+    for (var k = lid.x * wheel_run; k < min((lid.x + 1u) * wheel_run, scene.wheel_count); k++) {
+        sum.y += wheel_torque[scene.dynamic_count + k];
     }
     partial[lid.x] = sum;
     workgroupBarrier();

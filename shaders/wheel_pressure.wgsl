@@ -11,7 +11,8 @@
 
 @group(1) @binding(0) var<storage, read> position: array<vec4<f32>>;
 @group(1) @binding(1) var<storage, read_write> velocity: array<vec4<f32>>;
-// Collision torques [0, count), pressure torques [count, 2 count).
+// Collision torques [0, dynamic_count) (collision.wgsl), then pressure torques, one per
+// wheel particle.
 @group(1) @binding(2) var<storage, read_write> wheel_torque: array<f32>;
 @group(1) @binding(3) var<storage, read> id: array<u32>;
 // Wall marks, then per moving particle a count and WHEEL_SLOTS indices (buffers.rs).
@@ -89,5 +90,5 @@ fn wheel_pressure(@builtin(global_invocation_id) gid: vec3<u32>) {
     velocity[i].w = pressure;
     let impulse = (pressure * sums.weighted + sums.weighted_pressure) * scene.dt * scene.fluid_mass / scene.density * 3.0 / scene.n0_gradient;
     let arm = p.xyz - scene.wheel_centre;
-    wheel_torque[scene.wheel_count + id[i] - scene.wheel_first] = dot(cross(arm, impulse), scene.wheel_axis);
+    wheel_torque[scene.dynamic_count + id[i] - scene.wheel_first] = dot(cross(arm, impulse), scene.wheel_axis);
 }

@@ -283,8 +283,15 @@ impl Buffers {
             ),
             neighbours: zero("neighbours", 4 * NEIGHBOUR_SLOTS as u64 * n),
             wheel_rest: init("wheel rest", bytemuck::cast_slice(&moving.rest), U::empty()),
-            // Collision torques, then pressure torques, one per wheel particle.
-            wheel_torque: zero("wheel torque", 8 * moving.rest.len() as u64),
+            // With a wheel: collision torques, one per moving particle in the step's order,
+            // then pressure torques, one per wheel particle.
+            wheel_torque: zero(
+                "wheel torque",
+                match moving.rest.len() as u64 {
+                    0 => 0,
+                    wheel => 4 * (n + wheel),
+                },
+            ),
             wheel_state: init("wheel state", bytemuck::bytes_of(&moving.wheel), U::empty()),
             flow: zero("flow", 16),
             emission_schedule: zero("emission schedule", 16 * EMISSION_SLOTS as u64),
