@@ -135,7 +135,38 @@ fn print_hydrostatic(
         );
     }
     println!("  mean |u| (t s: m/s) {}", sampled(&h.speed_history, 6, 4));
+    let (first, last) = (
+        h.height_history[0],
+        h.height_history[h.height_history.len() - 1],
+    );
+    // Frame 10: the water has fallen into its first equilibrium.
+    let (settled, end) = (
+        h.density_history[9],
+        h.density_history[h.density_history.len() - 1],
+    );
+    println!(
+        "  volume: mean height of the fluid {:.2} mm at the start, {:.2} mm at {:.2} s ({:+.2} %); \
+         mean n/n0 {:.4} at {:.2} s, {:.4} at {:.2} s",
+        1e3 * first.1,
+        1e3 * last.1,
+        last.0,
+        100.0 * (last.1 / first.1 - 1.0),
+        settled.1,
+        settled.0,
+        end.1,
+        end.0
+    );
+    println!(
+        "  mean height (t s: mm) {}",
+        sampled(&scaled(&h.height_history, 1e3), 30, 2)
+    );
+    println!("  mean n/n0 (t s) {}", sampled(&h.density_history, 30, 4));
     Ok(())
+}
+
+/// A series with its values times `factor`.
+fn scaled(series: &[(f64, f64)], factor: f64) -> Vec<(f64, f64)> {
+    series.iter().map(|&(t, v)| (t, v * factor)).collect()
 }
 
 /// Every `every`-th (t, value) of a series as "t:value", values to `digits` decimals.

@@ -55,6 +55,10 @@ pub struct Hydrostatic {
     pub max_speed: f64,
     /// (t, mean |u|) at every frame from the start: whether the tank keeps moving.
     pub speed_history: Vec<(f64, f64)>,
+    /// (t, mean height of the fluid particles (m)) from the initial state on, and (t, mean
+    /// n/n0) at every frame: whether the water keeps its volume.
+    pub height_history: Vec<(f64, f64)>,
+    pub density_history: Vec<(f64, f64)>,
     pub cost: Cost,
 }
 
@@ -80,6 +84,8 @@ pub fn run(
     let columns = [tank.x, tank.z].map(|s| (s / spacing).round() as usize);
 
     let mut speed_history = Vec::new();
+    let mut height_history = vec![(0.0, mean_height(&run.snapshot(gpu)))];
+    let mut density_history = Vec::new();
     let mut layers: Vec<(f64, f64, usize)> = Vec::new();
     let (mut roughness, mut mean_speed, mut max_speed, mut samples) = (0.0, 0.0, 0.0, 0);
     let end = window.settle + window.average;
@@ -91,7 +97,10 @@ pub fn run(
         }
         let snapshot = run.snapshot(gpu);
         let (mean, max) = speeds(&snapshot);
-        speed_history.push((run.simulation().time, mean));
+        let time = run.simulation().time;
+        speed_history.push((time, mean));
+        height_history.push((time, mean_height(&snapshot)));
+        density_history.push((time, mean_density_ratio(&snapshot, constants.n0_density)));
         if run.simulation().time < window.settle - half_frame {
             continue;
         }
@@ -129,6 +138,8 @@ pub fn run(
         mean_speed: mean_speed / samples,
         max_speed: max_speed / samples,
         speed_history,
+        height_history,
+        density_history,
         cost: run.cost(),
     })
 }
@@ -143,6 +154,21 @@ fn speeds(snapshot: &Snapshot) -> (f64, f64) {
         count += 1;
     }
     (sum / count.max(1) as f64, max)
+}
+
+/// The fluid particles' mean height (m).
+fn mean_height(snapshot: &Snapshot) -> f64 {
+    let (sum, count) = fluid(snapshot, &snapshot.position)
+        .fold((0.0, 0), |(sum, n), (p, _)| (sum + p[1] as f64, n + 1));
+    sum / count.max(1) as f64
+}
+
+/// The fluid particles' mean n/n0.
+fn mean_density_ratio(snapshot: &Snapshot, n0: f64) -> f64 {
+    let (sum, count) = fluid(snapshot, &snapshot.position).fold((0.0, 0), |(sum, n), (_, i)| {
+        (sum + snapshot.number_density[i] as f64 / n0, n + 1)
+    });
+    sum / count.max(1) as f64
 }
 
 /// Add every fluid particle's (y, P, 1) to the layer of height l0 it lies in.
