@@ -198,7 +198,7 @@ pub struct SurfaceLook {
     /// 0: no white water.
     pub white_water_speed: f32,
     pub stage: Stage,
-    /// Smooth and shade only near the water.
+    /// Smooth and shade only the tiles that hold water.
     pub near_water_only: bool,
 }
 

@@ -144,6 +144,16 @@ pub fn bind_group(
     group: u32,
     resources: &[wgpu::BindingResource],
 ) -> wgpu::BindGroup {
+    bind_group_of(device, &pipeline.get_bind_group_layout(group), resources)
+}
+
+/// A group of `layout` (a render or compute pipeline's) bound to `resources`, at bindings
+/// 0, 1, ...
+pub fn bind_group_of(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    resources: &[wgpu::BindingResource],
+) -> wgpu::BindGroup {
     let entries: Vec<wgpu::BindGroupEntry> = resources
         .iter()
         .enumerate()
@@ -154,7 +164,7 @@ pub fn bind_group(
         .collect();
     device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: None,
-        layout: &pipeline.get_bind_group_layout(group),
+        layout,
         entries: &entries,
     })
 }

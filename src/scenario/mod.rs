@@ -429,7 +429,7 @@ pub struct Surface {
     /// Speed (m/s) from which the water turns white (spray); 0 for none.
     pub white_water_speed: f64,
     pub stage: Stage,
-    /// Smooth and shade only the tiles of the image near the water (the same image, made
+    /// Smooth and shade only the tiles of the image that hold water (the same image, made
     /// faster); false does it over the whole screen.
     pub near_water_only: bool,
 }

@@ -1,7 +1,7 @@
 //! After pass 2: the tiles of the image that hold water in the fluid's depth
 //! (`shaders/surface_tiles.wgsl`), so that the smoothing and the shading draw only there.
 
-use crate::render::passes::{with_tile, Cover, TILE};
+use crate::render::passes::{bind_group_of, with_tile, Cover, TILE};
 
 pub struct FluidTiles {
     /// `WetTiles` in `surface_common.wgsl`: how many, then which.
@@ -35,20 +35,14 @@ impl FluidTiles {
             compilation_options: Default::default(),
             cache: None,
         });
-        let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("wet tiles"),
-            layout: &pipeline.get_bind_group_layout(0),
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: wgpu::BindingResource::TextureView(depth),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: listed.as_entire_binding(),
-                },
+        let group = bind_group_of(
+            device,
+            &pipeline.get_bind_group_layout(0),
+            &[
+                wgpu::BindingResource::TextureView(depth),
+                listed.as_entire_binding(),
             ],
-        });
+        );
         FluidTiles {
             listed,
             pipeline,

@@ -2,7 +2,7 @@
 //! Six passes, each with its shader `shaders/surface_*.wgsl` (after `surface_common.wgsl`):
 //! the solids, the fluid's depth, its smoothing, its thickness, the thickness's blur, and
 //! the shading into the image; the smoothing and the shading draw only over the tiles of
-//! the image near the fluid, found from its depth.
+//! the image that hold water, found from its depth.
 
 mod fluid;
 mod fluid_tiles;
@@ -116,7 +116,7 @@ pub struct FluidSurface {
     targets: SurfaceTargets,
     scene: scene::Scene,
     fluid: fluid::Fluid,
-    /// Where the smoothing and the shading draw only near the water.
+    /// The tiles with water, to which the smoothing and the shading keep.
     fluid_tiles: Option<fluid_tiles::FluidTiles>,
     smoothing: separable::Separable,
     blur: separable::Separable,

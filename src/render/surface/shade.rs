@@ -8,12 +8,12 @@ pub struct Shade {
     pipeline: wgpu::RenderPipeline,
     uniforms: wgpu::BindGroup,
     inputs: wgpu::BindGroup,
-    /// Over the tiles near the fluid, the rest of the image is the scene, copied.
+    /// Over the tiles with water only, the rest of the image is the scene, copied.
     cover: Cover,
 }
 
 impl Shade {
-    /// Shading over `cover`: the tiles near the fluid for the final image, the screen for
+    /// Shading over `cover`: the tiles with water for the final image, the screen for
     /// a stage (which is drawn where there is no water too).
     pub fn new(
         device: &wgpu::Device,
