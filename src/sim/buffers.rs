@@ -116,8 +116,6 @@ pub struct Buffers {
     /// Cell starts: the moving particles' cells, tail cells and end (`moving_table`
     /// entries), then the walls' [0, cell_count].
     pub cell_start: wgpu::Buffer,
-    /// Workgroups covering the active particles, for indirect dispatch (`active.wgsl`).
-    pub active_dispatch: wgpu::Buffer,
     /// The draw of the active particles, for indirect drawing.
     pub active_draw: wgpu::Buffer,
     pub cell_counts: wgpu::Buffer,
@@ -198,7 +196,6 @@ impl Buffers {
         scene,
         scan_params,
         cell_start,
-        active_dispatch,
         active_draw,
         cell_counts,
         block_sums,
@@ -257,7 +254,6 @@ impl Buffers {
                 bytemuck::cast_slice(&walls.cell_start),
                 U::empty(),
             ),
-            active_dispatch: indirect(device, [1, 1, 1, 0]),
             active_draw: indirect(device, [4, n as u32, 0, 0]),
             cell_counts: zero("cell counts", 4 * moving_table as u64),
             block_sums: zero("block sums", 4 * block_count as u64),

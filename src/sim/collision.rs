@@ -19,7 +19,7 @@ impl Collision {
     }
 
     /// The collided state goes to the scratch buffer; the caller copies it back.
-    pub fn record(&self, pass: &mut wgpu::ComputePass) {
-        self.kernel.dispatch_active(pass);
+    pub fn record(&self, pass: &mut wgpu::ComputePass, active: u32) {
+        self.kernel.dispatch(pass, active);
     }
 }

@@ -1,6 +1,7 @@
 //! The neighbour grid of the moving particles, rebuilt every step by a stable counting sort:
 //! count per cell, prefix sum, scatter, sort inside each cell, gather into cell order.
-//! Shaders `cell_count`, `prefix_sum`, `cell_scatter`, `cell_sort`, `reorder`.
+//! Shaders `cell_count`, `prefix_sum`, `cell_scatter`, `cell_sort`, `reorder`, and `active`
+//! for the draw.
 
 use super::buffers::Buffers;
 use super::kernel::{Context, Kernel, Shader};
@@ -65,7 +66,7 @@ impl NeighbourGrid {
             scatter: scatter.kernel(context, "scatter", &[]),
             sort_cells: sort.kernel(context, "sort_cells", &[]),
             reorder: reorder.kernel(context, "reorder", &[]),
-            active: active.kernel(context, "active_workgroups", &[]),
+            active: active.kernel(context, "active_draw_count", &[]),
             particles: b.dynamic_count,
             tail_cells: b.moving_table - b.cell_count - 1,
         }
@@ -89,6 +90,10 @@ impl NeighbourGrid {
         self.scatter.dispatch(pass, self.particles);
         self.sort_cells.dispatch(pass, cells);
         self.reorder.dispatch(pass, self.particles);
+    }
+
+    /// The draw of the active particles, which the last sort put first: once a frame.
+    pub fn record_drawn(&self, pass: &mut wgpu::ComputePass) {
         self.active.dispatch_groups(pass, 1);
     }
 

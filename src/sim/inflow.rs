@@ -35,17 +35,17 @@ impl Inflow {
 
     /// At the start of a step at `time`: emit the layer that is due, if one is, at the
     /// distance it has travelled since it was due. One layer at most: dt keeps the inflow
-    /// under l0 per step.
+    /// under l0 per step. How many particles it may have activated: the layer, or none.
     pub fn record(
         &mut self,
         queue: &wgpu::Queue,
         encoder: &mut wgpu::CommandEncoder,
         b: &Buffers,
         time: f64,
-    ) {
+    ) -> u32 {
         let due = self.body.start + self.layers as f64 * self.body.period;
         if time < due {
-            return;
+            return 0;
         }
         let offset = (self.body.velocity.length() * (time - due)) as f32;
         let slot = 16 * (self.layers % EMISSION_SLOTS as u64);
@@ -58,5 +58,6 @@ impl Inflow {
         let mut pass = encoder.begin_compute_pass(&Default::default());
         self.kernel.dispatch(&mut pass, self.body.layer);
         self.layers += 1;
+        self.body.layer
     }
 }

@@ -273,7 +273,6 @@ impl Shader {
             shared: self.shared.then(|| shared.group.clone()),
             bind_group,
             workgroup_size: workgroup[0],
-            active: b.active_dispatch.clone(),
         }
     }
 }
@@ -284,21 +283,12 @@ pub struct Kernel {
     shared: Option<wgpu::BindGroup>,
     bind_group: wgpu::BindGroup,
     workgroup_size: u32,
-    /// `Buffers::active_dispatch`, for `dispatch_active`.
-    active: wgpu::Buffer,
 }
 
 impl Kernel {
     /// Enough workgroups for one thread per item of `count` (at least one workgroup).
     pub fn dispatch(&self, pass: &mut wgpu::ComputePass, count: u32) {
         self.dispatch_groups(pass, count.div_ceil(self.workgroup_size).max(1));
-    }
-
-    /// One thread per active particle: the workgroup count `active.wgsl` wrote into
-    /// `active_dispatch` after the grid's sort.
-    pub fn dispatch_active(&self, pass: &mut wgpu::ComputePass) {
-        self.bind(pass);
-        pass.dispatch_workgroups_indirect(&self.active, 0);
     }
 
     fn bind(&self, pass: &mut wgpu::ComputePass) {

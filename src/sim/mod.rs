@@ -156,6 +156,10 @@ pub struct Simulation {
     dt: f64,
     /// The wheel's largest distance from its axle (0 without a wheel).
     wheel_reach: f64,
+    /// At least the active particles of the steps recorded next (`bound_active`). The sort
+    /// puts them first, and the passes after it dispatch this many threads: a dispatch sized
+    /// on the device (indirect) costs lavapipe a validating dispatch more each time.
+    active_bound: u32,
 }
 
 impl Simulation {
@@ -208,6 +212,7 @@ impl Simulation {
             steps: 0,
             dt: 0.0,
             wheel_reach: wheel.map_or(0.0, |w| w.reach()),
+            active_bound: moving as u32 - initial.pool() as u32,
         };
         // The viscosity pass of the first step searches the grid of the initial positions.
         let mut encoder = device.create_command_encoder(&Default::default());
@@ -250,6 +255,12 @@ impl Simulation {
         queue.write_buffer(&self.buffers.scan_params, 0, bytemuck::bytes_of(&params));
     }
 
+    /// Bound the particles the next steps process by those active after the last frame
+    /// (`stats`); each layer the inflow emits adds its own. Written with the next steps.
+    pub fn bound_active(&mut self, stats: &FrameStats) {
+        self.active_bound = self.buffers.dynamic_count - stats.inactive;
+    }
+
     /// The time step of the steps recorded next (written before their submission). Frames
     /// take theirs from `Stepper`; tests of single passes set one directly.
     pub fn set_dt(&mut self, queue: &wgpu::Queue, dt: f64) {
@@ -273,6 +284,7 @@ impl Simulation {
         if self.buffers.dynamic_count == 0 {
             return;
         }
+        let active = self.active_bound;
         if which == Pass::Pressure && self.wheel_pressure.is_some() {
             self.buffers.clear_wheel_lists(encoder);
         }
@@ -291,19 +303,19 @@ impl Simulation {
                 Pass::Grid => self
                     .neighbour_grid
                     .record(&mut pass, self.grid.cell_count()),
-                Pass::Collision => self.collision.record(&mut pass),
+                Pass::Collision => self.collision.record(&mut pass, active),
                 Pass::Wheel => {
                     if let Some(w) = &self.wheel {
-                        w.record(&mut pass)
+                        w.record(&mut pass, active)
                     }
                 }
-                Pass::Pressure => self.pressure.record(&mut pass),
+                Pass::Pressure => self.pressure.record(&mut pass, active),
                 Pass::WheelPressure => {
                     if let Some(w) = &self.wheel_pressure {
-                        w.record(&mut pass)
+                        w.record(&mut pass, active)
                     }
                 }
-                Pass::PressureGradient => self.pressure_gradient.record(&mut pass),
+                Pass::PressureGradient => self.pressure_gradient.record(&mut pass, active),
             }
         }
         match which {
@@ -316,7 +328,8 @@ impl Simulation {
     /// Record one whole step of length `dt` as set by `set_dt`, the inflow's emission first.
     pub fn encode_step(&mut self, queue: &wgpu::Queue, encoder: &mut wgpu::CommandEncoder) {
         if let Some(inflow) = &mut self.inflow {
-            inflow.record(queue, encoder, &self.buffers, self.time);
+            let emitted = inflow.record(queue, encoder, &self.buffers, self.time);
+            self.active_bound = (self.active_bound + emitted).min(self.buffers.dynamic_count);
         }
         for pass in Pass::STEP {
             if self.has(pass) {
@@ -341,6 +354,7 @@ impl Simulation {
     pub fn encode_frame_stats(&self, encoder: &mut wgpu::CommandEncoder) {
         {
             let mut pass = encoder.begin_compute_pass(&Default::default());
+            self.neighbour_grid.record_drawn(&mut pass);
             self.frame_stats.record(&mut pass);
         }
         let b = &self.buffers;

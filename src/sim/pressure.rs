@@ -44,8 +44,8 @@ impl Pressure {
         }
     }
 
-    pub fn record(&self, pass: &mut wgpu::ComputePass) {
-        self.moving.dispatch_active(pass);
+    pub fn record(&self, pass: &mut wgpu::ComputePass, active: u32) {
+        self.moving.dispatch(pass, active);
         if let Some((pressures, _)) = &self.walls {
             pressures.dispatch(pass, self.wall_count);
         }

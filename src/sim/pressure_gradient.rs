@@ -33,7 +33,7 @@ impl PressureGradient {
     }
 
     /// The corrected state goes to the scratch buffer; the caller copies it back.
-    pub fn record(&self, pass: &mut wgpu::ComputePass) {
-        self.kernel.dispatch_active(pass);
+    pub fn record(&self, pass: &mut wgpu::ComputePass, active: u32) {
+        self.kernel.dispatch(pass, active);
     }
 }

@@ -209,6 +209,7 @@ impl Stepper {
             let interval = self.time.frame_interval;
             let travel = (plan.speed + self.sim.constants.gravity.length() * interval) * interval;
             self.sim.fit_grid(&gpu.queue, &self.stats, travel);
+            self.sim.bound_active(&self.stats);
             self.sim.set_dt(&gpu.queue, plan.dt);
             if self.sim.has(Pass::Viscosity) {
                 // The viscosity of the first step searches the frame's grid.
@@ -222,6 +223,10 @@ impl Stepper {
         sink.record(&self.sim, &mut encoder);
         gpu.queue.submit([encoder.finish()]);
         let stats = self.sim.read_frame_stats(&gpu.device);
+        debug_assert!(
+            self.sim.buffers.dynamic_count - stats.inactive <= self.sim.active_bound,
+            "the steps dispatched fewer threads than there are active particles"
+        );
         let frame = Frame {
             index: self.next,
             time: self.sim.time,

@@ -17,9 +17,9 @@ impl Wheel {
         }
     }
 
-    pub fn record(&self, pass: &mut wgpu::ComputePass) {
+    pub fn record(&self, pass: &mut wgpu::ComputePass, active: u32) {
         // One workgroup sums the torques in a fixed order.
         self.turn.dispatch_groups(pass, 1);
-        self.place.dispatch_active(pass);
+        self.place.dispatch(pass, active);
     }
 }

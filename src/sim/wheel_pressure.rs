@@ -18,7 +18,7 @@ impl WheelPressure {
     }
 
     /// After the pressure (step 5), before the pressure gradient (step 6).
-    pub fn record(&self, pass: &mut wgpu::ComputePass) {
-        self.kernel.dispatch_active(pass);
+    pub fn record(&self, pass: &mut wgpu::ComputePass, active: u32) {
+        self.kernel.dispatch(pass, active);
     }
 }

@@ -133,10 +133,12 @@ fn parse_case(case: &str) -> (String, Vec<(String, String)>) {
     (name.to_string(), overrides)
 }
 
-/// Milliseconds per step of each pass, over `steps` steps recorded pass by pass.
+/// Milliseconds per step of each pass, over `steps` steps recorded pass by pass. A software
+/// adapter (lavapipe) is timed in batches: its timestamps around a pass of direct dispatches
+/// miss most of their work (docs/PERFORMANCE.md, stop 19).
 fn profile(gpu: &Gpu, sim: &mut Simulation, steps: u32) -> (Vec<(Pass, f64)>, &'static str) {
     let passes = Pass::STEP;
-    if gpu.timestamps {
+    if gpu.timestamps && gpu.info.device_type != wgpu::DeviceType::Cpu {
         let count = 2 * passes.len() as u32 * steps;
         let queries = gpu.device.create_query_set(&wgpu::QuerySetDescriptor {
             label: Some("pass timestamps"),
