@@ -1,4 +1,4 @@
-// Neighbour grid, part 3: each moving particle takes a slot in its cell. The order inside a
+// Neighbour grid, part 3: each particle counted in part 1 takes a slot in its cell. The order inside a
 // cell depends on atomic timing here; cell_sort makes it deterministic.
 
 @group(1) @binding(0) var<storage, read> particle_cell: array<u32>;
@@ -8,7 +8,7 @@
 @compute @workgroup_size(PARTICLE_WORKGROUP)
 fn scatter(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
-    if i >= scene.dynamic_count {
+    if i >= sorted_count() {
         return;
     }
     let cell = particle_cell[i];

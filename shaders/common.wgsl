@@ -68,12 +68,15 @@ struct Scene {
 }
 
 // Fluid particles the inflow has emitted, the drain has taken and that left the domain
-// with a finite position, since the start (`inflow.wgsl`, `predict.wgsl`).
+// with a finite position, since the start (`inflow.wgsl`, `predict.wgsl`); and the slots
+// [0, sorted) that the next sort covers: the active particles, which the last sort put
+// first (`cell_sort.wgsl`), and the layer emitted since (`inflow.wgsl`). Every slot from
+// `sorted` on holds an inactive particle, and costs the steps nothing.
 struct Flow {
     emitted: atomic<u32>,
     drained: atomic<u32>,
     escaped: atomic<u32>,
-    _pad: u32,
+    sorted: u32,
 }
 
 // The rigid wheel's state (`wheel.wgsl` advances it, `frame_stats.wgsl` reports it).
@@ -108,6 +111,11 @@ override WALL_PARTICLES: bool = true;
 // Without wall particles, the walls' sums on a grid of 1 / WALL_FIELD_SAMPLES l0: per
 // sample (V in 1/m, n_w), (H, 0) (walls/field.rs).
 @group(0) @binding(2) var<storage, read> wall_field: array<vec4<f32>>;
+
+// How many particles the last scan of the cell counts covered: the slots the sort permutes.
+fn sorted_count() -> u32 {
+    return cell_start[scene.cell_count + scene.tail_cells];
+}
 
 fn kind_of(p: vec4<f32>) -> u32 {
     return u32(p.w);

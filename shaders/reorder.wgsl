@@ -1,5 +1,6 @@
 // Neighbour grid, part 5: gather the particle arrays into cell order (into the scratch
-// buffer: positions then velocities; the stepper copies them back).
+// buffer: positions then velocities; the stepper copies back as many as it dispatched).
+// Slots past the sorted ones keep their particle.
 
 @group(1) @binding(0) var<storage, read> sorted_index: array<u32>;
 @group(1) @binding(1) var<storage, read> position: array<vec4<f32>>;
@@ -14,7 +15,7 @@ fn reorder(@builtin(global_invocation_id) gid: vec3<u32>) {
     if k >= scene.dynamic_count {
         return;
     }
-    let source = sorted_index[k];
+    let source = select(k, sorted_index[k], k < sorted_count());
     scratch[k] = position[source];
     scratch[scene.dynamic_count + k] = velocity[source];
     id_sorted[k] = id[source];

@@ -289,7 +289,12 @@ impl Buffers {
                 },
             ),
             wheel_state: init("wheel state", bytemuck::bytes_of(&moving.wheel), U::empty()),
-            flow: zero("flow", 16),
+            // The first sort covers every slot.
+            flow: init(
+                "flow",
+                bytemuck::cast_slice(&[0, 0, 0, n as u32]),
+                U::empty(),
+            ),
             emission_schedule: zero("emission schedule", 16 * EMISSION_SLOTS as u64),
             emission: zero("emission", 16),
             stats: zero("frame stats", std::mem::size_of::<FrameStats>() as u64),
@@ -308,11 +313,12 @@ impl Buffers {
         encoder.clear_buffer(&self.near_fluid, walls, Some(4 * self.dynamic_count as u64));
     }
 
-    /// Take the positions and velocities a pass wrote into the scratch buffer.
-    pub fn copy_scratch_back(&self, encoder: &mut wgpu::CommandEncoder) {
-        let bytes = 16 * self.dynamic_count as u64;
+    /// Take the positions and velocities of the first `count` particles, which a pass wrote
+    /// into the scratch buffer.
+    pub fn copy_scratch_back(&self, encoder: &mut wgpu::CommandEncoder, count: u32) {
+        let (bytes, half) = (16 * count as u64, 16 * self.dynamic_count as u64);
         encoder.copy_buffer_to_buffer(&self.scratch, 0, &self.position, 0, bytes);
-        encoder.copy_buffer_to_buffer(&self.scratch, bytes, &self.velocity, 0, bytes);
+        encoder.copy_buffer_to_buffer(&self.scratch, half, &self.velocity, 0, bytes);
     }
 }
 

@@ -6,7 +6,7 @@ use super::buffers::{read_buffer, Buffers, FrameStats};
 use crate::gpu::Gpu;
 use std::path::Path;
 
-const MAGIC: &[u8; 8] = b"MPSCKPT4";
+const MAGIC: &[u8; 8] = b"MPSCKPT5";
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Checkpoint {

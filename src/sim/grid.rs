@@ -1,7 +1,8 @@
 //! The neighbour grid of the moving particles, rebuilt every step by a stable counting sort:
 //! count per cell, prefix sum, scatter, sort inside each cell, gather into cell order.
-//! Shaders `cell_count`, `prefix_sum`, `cell_scatter`, `cell_sort`, `reorder`, and `active`
-//! for the draw.
+//! Shaders `cell_count`, `prefix_sum`, `cell_scatter`, `cell_sort`, `reorder`. Only the slots
+//! that may hold active particles are sorted (`Flow::sorted`); the inactive ones after them
+//! stay where they are.
 
 use super::buffers::Buffers;
 use super::kernel::{Context, Kernel, Shader};
@@ -22,8 +23,6 @@ pub struct NeighbourGrid {
     scatter: Kernel,
     sort_cells: Kernel,
     reorder: Kernel,
-    active: Kernel,
-    particles: u32,
     /// Tail cells of inactive particles, after the real ones.
     tail_cells: u32,
 }
@@ -55,7 +54,6 @@ impl NeighbourGrid {
             "reorder",
             include_str!("../../shaders/reorder.wgsl"),
         );
-        let active = Shader::new(context, "active", include_str!("../../shaders/active.wgsl"));
         let b = context.buffers;
         NeighbourGrid {
             count_cells: count.kernel(context, "count_cells", &[]),
@@ -66,18 +64,17 @@ impl NeighbourGrid {
             scatter: scatter.kernel(context, "scatter", &[]),
             sort_cells: sort.kernel(context, "sort_cells", &[]),
             reorder: reorder.kernel(context, "reorder", &[]),
-            active: active.kernel(context, "active_draw_count", &[]),
-            particles: b.dynamic_count,
             tail_cells: b.moving_table - b.cell_count - 1,
         }
     }
 
     /// Everything up to the gather into the scratch buffer, over `cells` real cells (the
-    /// frame's grid); `finish` copies it back.
-    pub fn record(&self, pass: &mut wgpu::ComputePass, cells: u32) {
+    /// frame's grid) and at least the first `active` slots (`Flow::sorted` of them are
+    /// sorted); `finish` copies them back.
+    pub fn record(&self, pass: &mut wgpu::ComputePass, cells: u32, active: u32) {
         let cells = cells + self.tail_cells;
         let blocks = (cells + 1).div_ceil(SCAN_BLOCK);
-        self.count_cells.dispatch(pass, self.particles);
+        self.count_cells.dispatch(pass, active);
         if blocks <= WHOLE_SCAN_BLOCKS {
             self.scan_whole.dispatch_groups(pass, 1);
         } else {
@@ -87,19 +84,14 @@ impl NeighbourGrid {
             self.add_block_offsets
                 .dispatch_groups(pass, blocks * (SCAN_BLOCK / REDUCTION_WORKGROUP));
         }
-        self.scatter.dispatch(pass, self.particles);
+        self.scatter.dispatch(pass, active);
         self.sort_cells.dispatch(pass, cells);
-        self.reorder.dispatch(pass, self.particles);
+        self.reorder.dispatch(pass, active);
     }
 
-    /// The draw of the active particles, which the last sort put first: once a frame.
-    pub fn record_drawn(&self, pass: &mut wgpu::ComputePass) {
-        self.active.dispatch_groups(pass, 1);
-    }
-
-    /// Take the gathered arrays as the particle arrays.
-    pub fn finish(&self, encoder: &mut wgpu::CommandEncoder, b: &Buffers) {
-        b.copy_scratch_back(encoder);
-        encoder.copy_buffer_to_buffer(&b.id_sorted, 0, &b.id, 0, 4 * self.particles as u64);
+    /// Take the first `active` slots of the gathered arrays as the particle arrays.
+    pub fn finish(&self, encoder: &mut wgpu::CommandEncoder, b: &Buffers, active: u32) {
+        b.copy_scratch_back(encoder, active);
+        encoder.copy_buffer_to_buffer(&b.id_sorted, 0, &b.id, 0, 4 * active as u64);
     }
 }

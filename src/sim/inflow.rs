@@ -56,7 +56,7 @@ impl Inflow {
         );
         encoder.copy_buffer_to_buffer(&b.emission_schedule, slot, &b.emission, 0, 16);
         let mut pass = encoder.begin_compute_pass(&Default::default());
-        self.kernel.dispatch(&mut pass, self.body.layer);
+        self.kernel.dispatch_groups(&mut pass, 1);
         self.layers += 1;
         self.body.layer
     }

@@ -311,13 +311,12 @@ mod tests {
     use super::*;
 
     /// Every compute shader of the simulation, as the passes build them.
-    const SHADERS: [(&str, &str, bool); 16] = [
+    const SHADERS: [(&str, &str, bool); 15] = [
         (
             "cell_count",
             include_str!("../../shaders/cell_count.wgsl"),
             true,
         ),
-        ("active", include_str!("../../shaders/active.wgsl"), true),
         (
             "prefix_sum",
             include_str!("../../shaders/prefix_sum.wgsl"),

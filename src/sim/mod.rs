@@ -157,8 +157,9 @@ pub struct Simulation {
     /// The wheel's largest distance from its axle (0 without a wheel).
     wheel_reach: f64,
     /// At least the active particles of the steps recorded next (`bound_active`). The sort
-    /// puts them first, and the passes after it dispatch this many threads: a dispatch sized
-    /// on the device (indirect) costs lavapipe a validating dispatch more each time.
+    /// keeps them first, and every pass of a step dispatches this many threads, so inactive
+    /// ones cost nothing; a dispatch sized on the device (indirect) would cost lavapipe a
+    /// validating dispatch more each time.
     active_bound: u32,
 }
 
@@ -212,7 +213,7 @@ impl Simulation {
             steps: 0,
             dt: 0.0,
             wheel_reach: wheel.map_or(0.0, |w| w.reach()),
-            active_bound: moving as u32 - initial.pool() as u32,
+            active_bound: moving as u32,
         };
         // The viscosity pass of the first step searches the grid of the initial positions.
         let mut encoder = device.create_command_encoder(&Default::default());
@@ -299,10 +300,10 @@ impl Simulation {
                         v.record(&mut pass)
                     }
                 }
-                Pass::Predict => self.predict.record(&mut pass),
+                Pass::Predict => self.predict.record(&mut pass, active),
                 Pass::Grid => self
                     .neighbour_grid
-                    .record(&mut pass, self.grid.cell_count()),
+                    .record(&mut pass, self.grid.cell_count(), active),
                 Pass::Collision => self.collision.record(&mut pass, active),
                 Pass::Wheel => {
                     if let Some(w) = &self.wheel {
@@ -319,8 +320,10 @@ impl Simulation {
             }
         }
         match which {
-            Pass::Grid => self.neighbour_grid.finish(encoder, &self.buffers),
-            Pass::Collision | Pass::PressureGradient => self.buffers.copy_scratch_back(encoder),
+            Pass::Grid => self.neighbour_grid.finish(encoder, &self.buffers, active),
+            Pass::Collision | Pass::PressureGradient => {
+                self.buffers.copy_scratch_back(encoder, active)
+            }
             _ => {}
         }
     }
@@ -354,7 +357,6 @@ impl Simulation {
     pub fn encode_frame_stats(&self, encoder: &mut wgpu::CommandEncoder) {
         {
             let mut pass = encoder.begin_compute_pass(&Default::default());
-            self.neighbour_grid.record_drawn(&mut pass);
             self.frame_stats.record(&mut pass);
         }
         let b = &self.buffers;

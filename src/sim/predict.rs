@@ -4,7 +4,6 @@ use super::kernel::{Context, Kernel, Shader};
 
 pub struct Predict {
     kernel: Kernel,
-    count: u32,
 }
 
 impl Predict {
@@ -17,11 +16,10 @@ impl Predict {
         let viscosity = [("VISCOSITY", viscosity as u8 as f64)];
         Predict {
             kernel: shader.kernel(context, "predict", &viscosity),
-            count: context.buffers.dynamic_count,
         }
     }
 
-    pub fn record(&self, pass: &mut wgpu::ComputePass) {
-        self.kernel.dispatch(pass, self.count);
+    pub fn record(&self, pass: &mut wgpu::ComputePass, active: u32) {
+        self.kernel.dispatch(pass, active);
     }
 }
