@@ -237,6 +237,12 @@ impl Buffers {
         let block_count = moving_table.div_ceil(SCAN_BLOCK);
         let coupled = initial.wheel.as_ref().map(|w| w.coupling);
         let wheel_lists = u64::from(coupled == Some(Coupling::ImpulsePressure));
+        // With a wheel: collision torques, one per moving particle in the step's order, then
+        // pressure torques, one per wheel particle.
+        let wheel = moving.rest.len() as u64;
+        let torques = if wheel == 0 { 0 } else { 4 * (n + wheel) };
+        // The flow's totals, and the first sort covers every slot.
+        let first_sort = [0, 0, 0, n as u32];
         let init =
             |label: &str, bytes: &[u8], extra: U| storage(device, label, &padded(bytes), extra);
         let zero = |label: &str, bytes: u64| zeroed(device, label, bytes, U::empty());
@@ -279,22 +285,9 @@ impl Buffers {
             ),
             neighbours: zero("neighbours", 4 * NEIGHBOUR_SLOTS as u64 * n),
             wheel_rest: init("wheel rest", bytemuck::cast_slice(&moving.rest), U::empty()),
-            // With a wheel: collision torques, one per moving particle in the step's order,
-            // then pressure torques, one per wheel particle.
-            wheel_torque: zero(
-                "wheel torque",
-                match moving.rest.len() as u64 {
-                    0 => 0,
-                    wheel => 4 * (n + wheel),
-                },
-            ),
+            wheel_torque: zero("wheel torque", torques),
             wheel_state: init("wheel state", bytemuck::bytes_of(&moving.wheel), U::empty()),
-            // The first sort covers every slot.
-            flow: init(
-                "flow",
-                bytemuck::cast_slice(&[0, 0, 0, n as u32]),
-                U::empty(),
-            ),
+            flow: init("flow", bytemuck::cast_slice(&first_sort), U::empty()),
             emission_schedule: zero("emission schedule", 16 * EMISSION_SLOTS as u64),
             emission: zero("emission", 16),
             stats: zero("frame stats", std::mem::size_of::<FrameStats>() as u64),
