@@ -118,6 +118,12 @@ impl Pass {
         Pass::WheelPressure,
         Pass::PressureGradient,
     ];
+
+    /// Whether the pass's results are copied back from the scratch buffer after it, so that
+    /// the next pass must wait for the copy.
+    pub fn copies_back(self) -> bool {
+        matches!(self, Pass::Grid | Pass::Collision | Pass::PressureGradient)
+    }
 }
 
 /// The particles' state read back, in the initial state's order.
@@ -272,7 +278,7 @@ impl Simulation {
 
     /// Record one pass (with the copies that complete it).
     pub fn encode_pass(&self, encoder: &mut wgpu::CommandEncoder, which: Pass) {
-        self.encode_pass_timed(encoder, which, None);
+        self.encode_passes(encoder, &[which], None);
     }
 
     /// The same, with timestamps written at the pass's beginning and end (profiling).
@@ -282,11 +288,21 @@ impl Simulation {
         which: Pass,
         timestamp_writes: Option<wgpu::ComputePassTimestampWrites>,
     ) {
-        if self.buffers.dynamic_count == 0 {
+        self.encode_passes(encoder, &[which], timestamp_writes);
+    }
+
+    /// Record `passes` in one compute pass, then the copies that complete the last of them;
+    /// only the last may have copies (`Pass::copies_back`).
+    fn encode_passes(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        passes: &[Pass],
+        timestamp_writes: Option<wgpu::ComputePassTimestampWrites>,
+    ) {
+        if self.buffers.dynamic_count == 0 || passes.is_empty() {
             return;
         }
-        let active = self.active_bound;
-        if which == Pass::Pressure && self.wheel_pressure.is_some() {
+        if passes.contains(&Pass::Pressure) && self.wheel_pressure.is_some() {
             self.buffers.clear_wheel_lists(encoder);
         }
         {
@@ -294,32 +310,12 @@ impl Simulation {
                 label: Some("step"),
                 timestamp_writes,
             });
-            match which {
-                Pass::Viscosity => {
-                    if let Some(v) = &self.viscosity {
-                        v.record(&mut pass)
-                    }
-                }
-                Pass::Predict => self.predict.record(&mut pass, active),
-                Pass::Grid => self
-                    .neighbour_grid
-                    .record(&mut pass, self.grid.cell_count(), active),
-                Pass::Collision => self.collision.record(&mut pass, active),
-                Pass::Wheel => {
-                    if let Some(w) = &self.wheel {
-                        w.record(&mut pass, active)
-                    }
-                }
-                Pass::Pressure => self.pressure.record(&mut pass, active),
-                Pass::WheelPressure => {
-                    if let Some(w) = &self.wheel_pressure {
-                        w.record(&mut pass, active)
-                    }
-                }
-                Pass::PressureGradient => self.pressure_gradient.record(&mut pass, active),
+            for &which in passes {
+                self.record(&mut pass, which);
             }
         }
-        match which {
+        let active = self.active_bound;
+        match passes[passes.len() - 1] {
             Pass::Grid => self.neighbour_grid.finish(encoder, &self.buffers, active),
             Pass::Collision | Pass::PressureGradient => {
                 self.buffers.copy_scratch_back(encoder, active)
@@ -328,17 +324,53 @@ impl Simulation {
         }
     }
 
+    fn record(&self, pass: &mut wgpu::ComputePass, which: Pass) {
+        let active = self.active_bound;
+        match which {
+            Pass::Viscosity => {
+                if let Some(v) = &self.viscosity {
+                    v.record(pass)
+                }
+            }
+            Pass::Predict => self.predict.record(pass, active),
+            Pass::Grid => self
+                .neighbour_grid
+                .record(pass, self.grid.cell_count(), active),
+            Pass::Collision => self.collision.record(pass, active),
+            Pass::Wheel => {
+                if let Some(w) = &self.wheel {
+                    w.record(pass, active)
+                }
+            }
+            Pass::Pressure => self.pressure.record(pass, active),
+            Pass::WheelPressure => {
+                if let Some(w) = &self.wheel_pressure {
+                    w.record(pass, active)
+                }
+            }
+            Pass::PressureGradient => self.pressure_gradient.record(pass, active),
+        }
+    }
+
     /// Record one whole step of length `dt` as set by `set_dt`, the inflow's emission first.
+    /// Its passes go into as few compute passes as their copies allow: three (each costs
+    /// lavapipe about 15 us more than a dispatch within one, docs/PERFORMANCE.md).
     pub fn encode_step(&mut self, queue: &wgpu::Queue, encoder: &mut wgpu::CommandEncoder) {
         if let Some(inflow) = &mut self.inflow {
             let emitted = inflow.record(queue, encoder, &self.buffers, self.time);
             self.active_bound = (self.active_bound + emitted).min(self.buffers.dynamic_count);
         }
+        let mut group = Vec::with_capacity(Pass::STEP.len());
         for pass in Pass::STEP {
             if self.has(pass) {
-                self.encode_pass(encoder, pass);
+                group.push(pass);
+            }
+            if pass.copies_back() {
+                self.encode_passes(encoder, &group, None);
+                group.clear();
             }
         }
+        self.encode_passes(encoder, &group, None);
         self.time += self.dt;
         self.steps += 1;
     }
