@@ -8,7 +8,7 @@ use common::{gpu, scenario};
 use mps_wheel::particle::Kind;
 use mps_wheel::run::{run, RunOptions};
 use mps_wheel::scenario::InitialState;
-use mps_wheel::sim::{NoSink, Stepper};
+use mps_wheel::sim::{EachFrame, Frame, NoSink, Stepper};
 
 const FEED: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
@@ -88,6 +88,42 @@ fn the_drain_returns_water_to_the_pool_and_every_particle_is_counted() {
     assert_eq!(stats.escaped, 0);
     assert_eq!(stats.fluid, stats.emitted - stats.drained);
     assert_eq!(stats.inactive, pool - stats.fluid);
+}
+
+/// The frame statistics of 20 frames of the jet with `pool` particles held, `inactive`
+/// (which counts the pool) left out.
+fn jet_frames(pool: u32) -> Vec<mps_wheel::sim::FrameStats> {
+    let gpu = gpu();
+    let mut s = jet(0.01);
+    s.inflow.as_mut().unwrap().pool = Some(pool);
+    let initial = InitialState::build(&s);
+    let mut stepper = Stepper::new(&gpu, &s, &initial).unwrap();
+    let mut frames = Vec::new();
+    let mut sink = EachFrame(|_: &_, _: &_, frame: &Frame| {
+        frames.push(mps_wheel::sim::FrameStats {
+            inactive: 0,
+            ..frame.stats
+        });
+        Ok(std::ops::ControlFlow::Continue(()))
+    });
+    stepper.run(&gpu, 20, &mut sink).unwrap();
+    frames
+}
+
+#[test]
+fn the_pools_size_changes_nothing_of_the_run() {
+    // The steps sort and visit only the slots up to the active particles and the layer
+    // just emitted (Flow::sorted), so the particles held beyond them take no part: a run
+    // with a pool of 2000 is the run with 700 (enough for the jet's ~440 in flight).
+    let (small, large) = (jet_frames(700), jet_frames(2000));
+    assert!(small.last().unwrap().drained > 0, "nothing drained");
+    for (k, (a, b)) in small.iter().zip(&large).enumerate() {
+        assert_eq!(
+            bytemuck::bytes_of(a),
+            bytemuck::bytes_of(b),
+            "frame {k}: {a:?} against {b:?}"
+        );
+    }
 }
 
 fn feed_options(out: &std::path::Path, frames: u32) -> RunOptions {
