@@ -1,5 +1,5 @@
-// Neighbour grid, part 3: each particle counted in part 1 takes a slot in its cell. The order inside a
-// cell depends on atomic timing here; cell_sort makes it deterministic.
+// Neighbour grid, part 3: each particle counted in part 1 takes a slot in its cell. The order
+// inside a cell depends on atomic timing here; cell_sort makes it deterministic.
 
 @group(1) @binding(0) var<storage, read> particle_cell: array<u32>;
 @group(1) @binding(1) var<storage, read_write> cell_counts: array<atomic<u32>>;

@@ -329,7 +329,7 @@ impl Simulation {
         match which {
             Pass::Viscosity => {
                 if let Some(v) = &self.viscosity {
-                    v.record(pass)
+                    v.record(pass, active)
                 }
             }
             Pass::Predict => self.predict.record(pass, active),

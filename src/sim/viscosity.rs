@@ -4,7 +4,6 @@ use super::kernel::{Context, Kernel, Shader};
 
 pub struct Viscosity {
     kernel: Kernel,
-    count: u32,
 }
 
 impl Viscosity {
@@ -13,11 +12,10 @@ impl Viscosity {
         let shader = Shader::new(context, "viscosity", wgsl);
         Viscosity {
             kernel: shader.kernel(context, "viscosity", &[]),
-            count: context.buffers.dynamic_count,
         }
     }
 
-    pub fn record(&self, pass: &mut wgpu::ComputePass) {
-        self.kernel.dispatch(pass, self.count);
+    pub fn record(&self, pass: &mut wgpu::ComputePass, active: u32) {
+        self.kernel.dispatch(pass, active);
     }
 }
