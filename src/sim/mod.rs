@@ -360,17 +360,10 @@ impl Simulation {
             let emitted = inflow.record(queue, encoder, &self.buffers, self.time);
             self.active_bound = (self.active_bound + emitted).min(self.buffers.dynamic_count);
         }
-        let mut group = Vec::with_capacity(Pass::STEP.len());
-        for pass in Pass::STEP {
-            if self.has(pass) {
-                group.push(pass);
-            }
-            if pass.copies_back() {
-                self.encode_passes(encoder, &group, None);
-                group.clear();
-            }
+        // A pass the scene lacks records nothing (`record`).
+        for group in Pass::STEP.split_inclusive(|pass| pass.copies_back()) {
+            self.encode_passes(encoder, group, None);
         }
-        self.encode_passes(encoder, &group, None);
         self.time += self.dt;
         self.steps += 1;
     }
