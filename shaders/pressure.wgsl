@@ -7,12 +7,13 @@
 // While summing, each fluid particle also lists its neighbours within the gradient's radius
 // for step 6 (`neighbours`: a count, then the indices; walls flagged by WALL_BIT), and
 // under the pressure coupling adds itself to the list of each wheel particle within that
-// radius (`near_fluid`), so that the wheel's pressure need not search.
+// radius (counted in `near_fluid`, listed in the wheel particle's slots of `neighbours`),
+// so that the wheel's pressure need not search.
 
 @group(1) @binding(0) var<storage, read> position: array<vec4<f32>>;
 @group(1) @binding(1) var<storage, read_write> velocity: array<vec4<f32>>;
 @group(1) @binding(2) var<storage, read_write> number_density: array<f32>;
-// Wall marks, then per moving particle a count and WHEEL_SLOTS indices (buffers.rs).
+// Wall marks, then per moving particle the count of its list of fluid (buffers.rs).
 @group(1) @binding(3) var<storage, read_write> near_fluid: array<atomic<u32>>;
 @group(1) @binding(4) var<storage, read_write> neighbours: array<u32>;
 @group(1) @binding(5) var<storage, read> wall_position: array<vec4<f32>>;
@@ -21,13 +22,14 @@
 // seed's impulse coupling); the pressure coupling extrapolates it from the water listed here.
 override WHEEL_DENSITY: bool = true;
 
-// Fluid particle i is within re_gradient of wheel particle j: i joins j's list. The order
-// of the atomics varies; the wheel's pressure sorts its list.
+// Fluid particle i is within re_gradient of wheel particle j: i joins j's list, which lies
+// in j's own slots of `neighbours` (a wheel particle lists none of its own here), after the
+// count the atomic keeps. The order of the atomics varies; the wheel's pressure sorts its
+// list.
 fn list_at_wheel(j: u32, i: u32) {
     let slot = atomicAdd(&near_fluid[scene.wall_count + j], 1u);
     if slot < WHEEL_SLOTS {
-        let lists = scene.wall_count + scene.dynamic_count;
-        atomicStore(&near_fluid[lists + j * WHEEL_SLOTS + slot], i);
+        neighbours[j * NEIGHBOUR_SLOTS + slot] = i;
     }
 }
 

@@ -15,8 +15,10 @@
 // wheel particle.
 @group(1) @binding(2) var<storage, read_write> wheel_torque: array<f32>;
 @group(1) @binding(3) var<storage, read> id: array<u32>;
-// Wall marks, then per moving particle a count and WHEEL_SLOTS indices (buffers.rs).
+// Wall marks, then per moving particle the count of its list (buffers.rs).
 @group(1) @binding(4) var<storage, read_write> near_fluid: array<atomic<u32>>;
+// The wheel particle's list of fluid: the first WHEEL_SLOTS of its slots (pressure.wgsl).
+@group(1) @binding(5) var<storage, read> neighbours: array<u32>;
 
 // sum x w / r^2, sum P_j x w / r^2, sum (P_j + rho g . x) w, sum w; x = r_i - r_j.
 struct WheelSums {
@@ -41,10 +43,10 @@ fn add_fluid(sums: ptr<function, WheelSums>, r: vec3<f32>, j: u32) {
 
 // The fluid of particle i's list in increasing index, the order of a search's rows.
 fn add_listed(sums: ptr<function, WheelSums>, r: vec3<f32>, i: u32, count: u32) {
-    let lists = scene.wall_count + scene.dynamic_count + i * WHEEL_SLOTS;
+    let list = i * NEIGHBOUR_SLOTS;
     var listed: array<u32, WHEEL_SLOTS>;
     for (var k = 0u; k < count; k++) {
-        let j = atomicLoad(&near_fluid[lists + k]);
+        let j = neighbours[list + k];
         var slot = k;
         while slot > 0u && listed[slot - 1u] > j {
             listed[slot] = listed[slot - 1u];

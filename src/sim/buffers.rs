@@ -3,7 +3,7 @@
 //! step; walls never move, so they are sorted once here, on the CPU.
 
 use super::scene::{tail_cells, Grid, Scene};
-use super::sizes::{EMISSION_SLOTS, NEIGHBOUR_SLOTS, SCAN_BLOCK, WHEEL_SLOTS};
+use super::sizes::{EMISSION_SLOTS, NEIGHBOUR_SLOTS, SCAN_BLOCK};
 use crate::particle::Kind;
 use crate::scenario::{Coupling, InitialState};
 use bytemuck::{Pod, Zeroable};
@@ -139,9 +139,9 @@ pub struct Buffers {
     pub wall_state: wgpu::Buffer,
     /// What the fluid finds near others in step 5, for the passes that follow: per wall
     /// particle a mark (within re, for its pressure; its pass clears it), then, under the
-    /// pressure coupling, per moving particle a count (cleared before step 5) and then
-    /// `WHEEL_SLOTS` indices each of the fluid within re_gradient of it (for a wheel
-    /// particle's pressure), in the order the atomics gave.
+    /// pressure coupling, per moving particle a count (cleared before step 5) of the fluid
+    /// within re_gradient of it, which step 5 lists in the wheel particle's own slots of
+    /// `neighbours` (for its pressure), in the order the atomics gave.
     pub near_fluid: wgpu::Buffer,
     /// Without wall particles: the walls' sums per sample of the wall field, two vec4 each
     /// (V in 1/m and n_w; H and 0).
@@ -276,7 +276,7 @@ impl Buffers {
             wall_state: zero("wall state", 8 * w),
             near_fluid: zero(
                 "near fluid",
-                4 * (w + wheel_lists * n * (1 + WHEEL_SLOTS as u64)),
+                4 * (w + wheel_lists * n),
             ),
             wall_field: init(
                 "wall field",

@@ -12,7 +12,9 @@ pub const NEIGHBOUR_SLOTS: u32 = 48;
 /// Fluid neighbours within re_gradient that step 5 lists for each wheel particle under the
 /// pressure coupling (after a count): its water lies on one side, about 16 of them; a wheel
 /// particle with more searches the grid itself.
+/// They lie in the wheel particle's own `NEIGHBOUR_SLOTS` (pressure.wgsl).
 pub const WHEEL_SLOTS: u32 = 24;
+const _: () = assert!(WHEEL_SLOTS <= NEIGHBOUR_SLOTS);
 /// Emissions of the inflow that one submission may hold (scenario validation keeps the
 /// layers per frame well below it).
 pub const EMISSION_SLOTS: u32 = 256;
