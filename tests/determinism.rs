@@ -46,3 +46,24 @@ fn two_runs_give_identical_frames_and_logs() {
     assert!(last[1].abs() > 1e-3, "the wheel did not turn: {wheel}");
     std::fs::remove_dir_all(&base).ok();
 }
+
+/// A frame that waits for the CPU while the device steps the next one (`FrameSink::can_wait`:
+/// every frame of `render` that is not checkpointed) is the frame it would be without
+/// waiting: a run checkpointed after every frame, so that no frame waits, gives the same
+/// files.
+#[test]
+fn frames_drawn_while_the_next_one_steps_are_the_same() {
+    let base = std::env::temp_dir().join(format!("mps-wheel-waiting-{}", std::process::id()));
+    let (waiting, in_turn) = (base.join("waiting"), base.join("in-turn"));
+    render_tiny(&waiting);
+    let mut options = tiny_options(&in_turn, 4);
+    options.checkpoint_every = Some(1);
+    run(&options).unwrap_or_else(|e| panic!("{e:#}"));
+    let (a, b) = (files(&waiting), files(&in_turn));
+    assert_eq!(a.len(), 4 + 2);
+    for (x, y) in a.iter().zip(&b) {
+        let (bx, by) = (std::fs::read(x).unwrap(), std::fs::read(y).unwrap());
+        assert!(bx == by, "{} and {} differ", x.display(), y.display());
+    }
+    std::fs::remove_dir_all(&base).ok();
+}

@@ -121,7 +121,7 @@ fn draw_frame(view: &View, dynamic: &[Particle], walls: Option<&[Particle]>) -> 
         walls.as_ref().map(Uploaded::buffers),
     );
     queue.submit([encoder.finish()]);
-    renderer.read_image(device)
+    renderer.read_image(device, None)
 }
 
 fn settings() -> Render {
@@ -474,7 +474,7 @@ fn overlay_panel(frame: u32, time: f64, omega: f32, power: f32) -> image::RgbaIm
     let mut encoder = device.create_command_encoder(&Default::default());
     renderer.encode(&mut encoder, block.buffers(), None);
     queue.submit([encoder.finish()]);
-    let image = renderer.read_image(device);
+    let image = renderer.read_image(device, None);
     image::imageops::crop_imm(&image, 0, 0, 240, 90).to_image()
 }
 

@@ -360,10 +360,16 @@ impl FrameRenderer {
         self.readback.copy_from(encoder, self.drawing.image());
     }
 
-    /// After the submission holding `encode` completed: map, copy out RGBA8 rows (unpadded),
-    /// unmap. The bytes are sRGB.
-    pub fn read_image(&self, device: &wgpu::Device) -> image::RgbaImage {
-        self.readback.read(device)
+    /// The oldest frame encoded and not yet read, once `submission` (the one holding its
+    /// `encode`; all work submitted when `None`) completed: map, copy out RGBA8 rows
+    /// (unpadded), unmap. The bytes are sRGB. Two frames may be encoded before the first
+    /// is read.
+    pub fn read_image(
+        &self,
+        device: &wgpu::Device,
+        submission: Option<wgpu::SubmissionIndex>,
+    ) -> image::RgbaImage {
+        self.readback.read(device, submission)
     }
 }
 

@@ -1,5 +1,6 @@
 //! Copying the resolved image into a mappable buffer and out into an `RgbaImage`.
 
+use std::cell::Cell;
 use std::sync::mpsc;
 
 const BYTES_PER_PIXEL: u32 = 4;
@@ -9,32 +10,49 @@ fn padded_row_bytes(width: u32) -> u32 {
     (width * BYTES_PER_PIXEL).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
 }
 
+/// Two mappable buffers taken in turn, so that the next frame's image can be copied into
+/// one while the last frame's is still to be read from the other (`Stepper::run` submits
+/// the next frame before it hands the last to its sink).
 pub struct Readback {
-    buffer: wgpu::Buffer,
+    buffers: [wgpu::Buffer; 2],
     width: u32,
     height: u32,
+    /// Images copied and images read so far: the next copy goes to `copied % 2`, the next
+    /// read comes from `read % 2`.
+    copied: Cell<usize>,
+    read: Cell<usize>,
 }
 
 impl Readback {
     pub fn new(device: &wgpu::Device, width: u32, height: u32) -> Readback {
-        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("frame readback"),
-            size: u64::from(padded_row_bytes(width)) * u64::from(height),
-            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
+        let buffer = || {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("frame readback"),
+                size: u64::from(padded_row_bytes(width)) * u64::from(height),
+                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            })
+        };
         Readback {
-            buffer,
+            buffers: [buffer(), buffer()],
             width,
             height,
+            copied: Cell::new(0),
+            read: Cell::new(0),
         }
     }
 
+    /// Panics if two images copied are still unread (a caller's bug).
     pub fn copy_from(&self, encoder: &mut wgpu::CommandEncoder, image: &wgpu::Texture) {
+        let copied = self.copied.get();
+        assert!(
+            copied - self.read.get() < self.buffers.len(),
+            "both readback buffers hold an image not yet read"
+        );
         encoder.copy_texture_to_buffer(
             image.as_image_copy(),
             wgpu::TexelCopyBufferInfo {
-                buffer: &self.buffer,
+                buffer: &self.buffers[copied % 2],
                 layout: wgpu::TexelCopyBufferLayout {
                     offset: 0,
                     bytes_per_row: Some(padded_row_bytes(self.width)),
@@ -43,31 +61,44 @@ impl Readback {
             },
             image.size(),
         );
+        self.copied.set(copied + 1);
     }
 
-    /// Waits for the copy, then returns its rows without their padding.
-    pub fn read(&self, device: &wgpu::Device) -> image::RgbaImage {
+    /// The oldest image copied and not yet read: waits for `submission` (the one holding
+    /// its copy; all work submitted when `None`), then returns its rows without their
+    /// padding.
+    pub fn read(
+        &self,
+        device: &wgpu::Device,
+        submission: Option<wgpu::SubmissionIndex>,
+    ) -> image::RgbaImage {
+        let read = self.read.get();
+        assert!(read < self.copied.get(), "no image was copied to read back");
+        let buffer = &self.buffers[read % 2];
         let (sender, receiver) = mpsc::channel();
-        self.buffer
-            .map_async(wgpu::MapMode::Read, .., move |result| {
-                // The receiver waits below, so the send cannot fail.
-                let _ = sender.send(result);
-            });
+        buffer.map_async(wgpu::MapMode::Read, .., move |result| {
+            // The receiver waits below (another thread's poll may run the callback on a
+            // shared device), so the send cannot fail.
+            let _ = sender.send(result);
+        });
         device
-            .poll(wgpu::PollType::wait_indefinitely())
+            .poll(wgpu::PollType::Wait {
+                submission_index: submission,
+                timeout: None,
+            })
             .expect("the device was lost while reading a frame back");
         receiver
             .recv()
             .expect("the readback mapping was dropped")
             .expect("could not map the frame readback buffer");
         let pixels = {
-            let mapped = self
-                .buffer
+            let mapped = buffer
                 .get_mapped_range(..)
                 .expect("the frame readback buffer is mapped");
             unpad(&mapped, self.width, self.height)
         };
-        self.buffer.unmap();
+        buffer.unmap();
+        self.read.set(read + 1);
         image::RgbaImage::from_raw(self.width, self.height, pixels)
             .expect("the rows hold width * height pixels")
     }

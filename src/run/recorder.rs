@@ -95,8 +95,8 @@ pub struct Recorder<'a> {
     fixed_particles: usize,
     bar: ProgressBar,
     frames: u32,
-    /// The index of the frame being made.
-    next_frame: u32,
+    /// The frame that `can_wait` let wait, until its `frame`.
+    waiting: Option<u32>,
     started: Instant,
     pub work: Work,
 }
@@ -203,7 +203,7 @@ impl<'a> Recorder<'a> {
             fixed_particles: initial.count(Kind::Wheel) + initial.count(Kind::Wall),
             bar,
             frames,
-            next_frame: first_frame,
+            waiting: None,
             started: Instant::now(),
             work: Work::default(),
             settings,
@@ -321,12 +321,12 @@ impl Recorder<'_> {
 }
 
 impl FrameSink for Recorder<'_> {
-    fn record(&mut self, sim: &Simulation, encoder: &mut wgpu::CommandEncoder) {
-        if !self.draws(self.next_frame) {
+    fn record(&mut self, sim: &Simulation, index: u32, encoder: &mut wgpu::CommandEncoder) {
+        if !self.draws(index) {
             return;
         }
-        let time = self.next_frame as f64 * self.interval;
-        self.renderer.set_frame(&self.queue, self.next_frame, time);
+        let time = index as f64 * self.interval;
+        self.renderer.set_frame(&self.queue, index, time);
         let b = &sim.buffers;
         let dynamic = ParticleBuffers::moving(sim);
         let walls = match &self.drawn_walls {
@@ -346,6 +346,21 @@ impl FrameSink for Recorder<'_> {
         self.renderer.encode(encoder, dynamic, walls);
     }
 
+    /// A frame waits unless it is checkpointed or exported, or the run is being stopped:
+    /// those read the simulation's state, which must still be the frame's.
+    fn can_wait(&mut self, index: u32) -> bool {
+        let checkpointed = (index + 1).is_multiple_of(self.settings.checkpoint_every);
+        let exported = self.series.is_some()
+            && self
+                .settings
+                .export_every
+                .is_some_and(|every| index.is_multiple_of(every));
+        let stopping = self.settings.stop.load(Ordering::SeqCst);
+        let waits = !(checkpointed || exported || stopping);
+        self.waiting = waits.then_some(index);
+        waits
+    }
+
     fn frame(
         &mut self,
         gpu: &Gpu,
@@ -356,13 +371,15 @@ impl FrameSink for Recorder<'_> {
             // The state is wrong: nothing of this frame is kept.
             return Ok(ControlFlow::Break(()));
         }
+        // A frame that waited comes after the next one was submitted: the state is ahead.
+        let waited = self.waiting.take() == Some(frame.index);
         let time = frame.index as f64 * self.interval;
         let folder = self.settings.folder;
-        self.next_frame = frame.index + 1;
         if self.draws(frame.index) {
             self.pngs.submit(
                 folder.frame_path(frame.index),
-                self.renderer.read_image(&gpu.device),
+                self.renderer
+                    .read_image(&gpu.device, Some(frame.drawn.clone())),
             );
         }
         let row = self
@@ -373,14 +390,15 @@ impl FrameSink for Recorder<'_> {
             log.append(&row)?;
         }
         self.stats_log
-            .append(&Recorder::stats_row(frame, time, sim.steps))?;
+            .append(&Recorder::stats_row(frame, time, frame.steps))?;
         if let (Some(series), Some(every)) = (self.series.as_mut(), self.settings.export_every) {
             if frame.index.is_multiple_of(every) {
                 export(sim, gpu, time, |s| Ok(series.write(frame.index, s)?))?;
             }
         }
         self.report(frame, time);
-        let stopping = self.settings.stop.load(Ordering::SeqCst);
+        // Asked to stop during a frame that waited: the next frame stops (it does not wait).
+        let stopping = self.settings.stop.load(Ordering::SeqCst) && !waited;
         if (frame.index + 1).is_multiple_of(self.settings.checkpoint_every) || stopping {
             self.checkpoint(gpu, sim, frame)?;
         }

@@ -274,10 +274,7 @@ impl Buffers {
             wall_position: vertices("wall position", &walls.position),
             wall_velocity: zeroed(device, "wall velocity", 16 * w, U::VERTEX),
             wall_state: zero("wall state", 8 * w),
-            near_fluid: zero(
-                "near fluid",
-                4 * (w + wheel_lists * n),
-            ),
+            near_fluid: zero("near fluid", 4 * (w + wheel_lists * n)),
             wall_field: init(
                 "wall field",
                 bytemuck::cast_slice(&wall_field_samples(initial)),
@@ -467,17 +464,25 @@ pub fn read_buffer(
     });
     let mut encoder = device.create_command_encoder(&Default::default());
     encoder.copy_buffer_to_buffer(buffer, 0, &staging, 0, bytes);
-    queue.submit([encoder.finish()]);
-    map_blocking(device, &staging)
+    let submission = queue.submit([encoder.finish()]);
+    map_blocking(device, &staging, Some(submission))
 }
 
-/// Map a MAP_READ buffer, wait, copy it out and unmap.
-pub fn map_blocking(device: &wgpu::Device, buffer: &wgpu::Buffer) -> Vec<u8> {
+/// Map a MAP_READ buffer, wait for `submission` (the last that writes it; all work
+/// submitted when `None`), copy it out and unmap.
+pub fn map_blocking(
+    device: &wgpu::Device,
+    buffer: &wgpu::Buffer,
+    submission: Option<wgpu::SubmissionIndex>,
+) -> Vec<u8> {
     buffer.map_async(wgpu::MapMode::Read, .., |result| {
         result.expect("mapping a readback buffer failed");
     });
     device
-        .poll(wgpu::PollType::wait_indefinitely())
+        .poll(wgpu::PollType::Wait {
+            submission_index: submission,
+            timeout: None,
+        })
         .expect("the GPU stopped answering");
     let data = buffer
         .get_mapped_range(..)

@@ -394,9 +394,14 @@ impl Simulation {
         );
     }
 
-    /// After the submission holding `encode_frame_stats` completed.
-    pub fn read_frame_stats(&self, device: &wgpu::Device) -> FrameStats {
-        let bytes = map_blocking(device, &self.buffers.stats_readback);
+    /// Once `submission`, the one holding `encode_frame_stats`, completed (waits for it;
+    /// for all work submitted when `None`).
+    pub fn read_frame_stats(
+        &self,
+        device: &wgpu::Device,
+        submission: Option<wgpu::SubmissionIndex>,
+    ) -> FrameStats {
+        let bytes = map_blocking(device, &self.buffers.stats_readback, submission);
         bytemuck::pod_read_unaligned(&bytes[..std::mem::size_of::<FrameStats>()])
     }
 
@@ -413,8 +418,8 @@ impl Simulation {
     pub fn current_stats(&self, gpu: &Gpu) -> FrameStats {
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
         self.encode_frame_stats(&mut encoder);
-        gpu.queue.submit([encoder.finish()]);
-        self.read_frame_stats(&gpu.device)
+        let submission = gpu.queue.submit([encoder.finish()]);
+        self.read_frame_stats(&gpu.device, Some(submission))
     }
 
     /// Every particle's state, in the order of the initial state (blocking; not per step).

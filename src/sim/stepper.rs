@@ -74,16 +74,29 @@ pub struct Frame {
     pub previous: FrameStats,
     /// The first health bound the state broke; the stepper stops after such a frame.
     pub trouble: Option<Trouble>,
+    /// Steps since the start at the frame's end (a resumed run continues the count).
+    pub steps: u64,
+    /// The submission holding what the sink recorded for the frame (its drawing), which
+    /// the sink waits for before it reads the frame's image back.
+    pub drawn: wgpu::SubmissionIndex,
 }
 
 /// What a caller does with the frames: draws them, writes files, measures.
 pub trait FrameSink {
-    /// Record into the frame's command buffer, after its steps and statistics (drawing, and
-    /// the copy of the image for readback).
-    fn record(&mut self, _sim: &Simulation, _encoder: &mut wgpu::CommandEncoder) {}
+    /// Record the sink's commands for frame `index` (drawing, and the copy of the image for
+    /// readback), submitted after the frame's steps and statistics.
+    fn record(&mut self, _sim: &Simulation, _index: u32, _encoder: &mut wgpu::CommandEncoder) {}
 
-    /// The frame's submission completed and its statistics are read back. Break to stop
-    /// the run after this frame.
+    /// Whether frame `index` (healthy, its statistics read) may wait for `frame` until the
+    /// next frame's commands are on the device, so that the device draws this one while
+    /// the CPU records the next. `frame` then reads nothing of the simulation but the
+    /// frame's own image and does not break the run. Default: no.
+    fn can_wait(&mut self, _index: u32) -> bool {
+        false
+    }
+
+    /// The frame's statistics are read back (its drawing may still be running: wait for
+    /// `Frame::drawn` before reading it back). Break to stop the run after this frame.
     fn frame(
         &mut self,
         gpu: &Gpu,
@@ -220,9 +233,12 @@ impl Stepper {
             }
         }
         self.sim.encode_frame_stats(&mut encoder);
-        sink.record(&self.sim, &mut encoder);
-        gpu.queue.submit([encoder.finish()]);
-        let stats = self.sim.read_frame_stats(&gpu.device);
+        let stepped = gpu.queue.submit([encoder.finish()]);
+        // The drawing in a submission of its own, so that the statistics need not wait for it.
+        let mut drawing = gpu.device.create_command_encoder(&Default::default());
+        sink.record(&self.sim, self.next, &mut drawing);
+        let drawn = gpu.queue.submit([drawing.finish()]);
+        let stats = self.sim.read_frame_stats(&gpu.device, Some(stepped));
         debug_assert!(
             self.sim.buffers.dynamic_count - stats.inactive <= self.sim.active_bound,
             "the steps dispatched fewer threads than there are active particles"
@@ -234,6 +250,8 @@ impl Stepper {
             stats,
             previous: std::mem::replace(&mut self.stats, stats),
             trouble: self.bounds.check(&stats).err(),
+            steps: self.sim.steps,
+            drawn,
         };
         self.next += 1;
         Ok(frame)
@@ -248,12 +266,7 @@ impl Stepper {
         until: u32,
         sink: &mut impl FrameSink,
     ) -> anyhow::Result<Ending> {
-        while self.next < until {
-            if let Some(ending) = self.run_one(gpu, self.plan(), sink)? {
-                return Ok(ending);
-            }
-        }
-        Ok(Ending::Done)
+        self.run_while(gpu, sink, |stepper| stepper.next < until)
     }
 
     /// Frames until the simulated time reaches `until` (s), within half a frame.
@@ -264,8 +277,34 @@ impl Stepper {
         sink: &mut impl FrameSink,
     ) -> anyhow::Result<Ending> {
         let half_frame = 0.5 * self.time.frame_interval;
-        while self.sim.time < until - half_frame {
-            if let Some(ending) = self.run_one(gpu, self.plan(), sink)? {
+        self.run_while(gpu, sink, |stepper| stepper.sim.time < until - half_frame)
+    }
+
+    /// Frames while `more`. A frame the sink lets wait (`FrameSink::can_wait`) goes to it
+    /// after the next frame is submitted, so that the device draws it while the CPU plans
+    /// and records the next one.
+    fn run_while(
+        &mut self,
+        gpu: &Gpu,
+        sink: &mut impl FrameSink,
+        more: impl Fn(&Stepper) -> bool,
+    ) -> anyhow::Result<Ending> {
+        let mut waiting: Option<Frame> = None;
+        while more(self) {
+            let frame = self.make(gpu, self.plan(), sink)?;
+            if let Some(earlier) = waiting.take() {
+                if let Some(ending) = hand(gpu, &self.sim, earlier, sink)? {
+                    return Ok(ending);
+                }
+            }
+            if frame.trouble.is_none() && sink.can_wait(frame.index) {
+                waiting = Some(frame);
+            } else if let Some(ending) = hand(gpu, &self.sim, frame, sink)? {
+                return Ok(ending);
+            }
+        }
+        if let Some(last) = waiting {
+            if let Some(ending) = hand(gpu, &self.sim, last, sink)? {
                 return Ok(ending);
             }
         }
@@ -275,27 +314,27 @@ impl Stepper {
     /// The state as it is, as the next frame (no steps: a render's frame 0), through the
     /// sink; how the run ended if it ends here.
     pub fn show(&mut self, gpu: &Gpu, sink: &mut impl FrameSink) -> anyhow::Result<Option<Ending>> {
-        self.run_one(gpu, FramePlan::STILL, sink)
+        let frame = self.make(gpu, FramePlan::STILL, sink)?;
+        hand(gpu, &self.sim, frame, sink)
     }
+}
 
-    /// One frame through the sink; how the run ended if it ends here.
-    fn run_one(
-        &mut self,
-        gpu: &Gpu,
-        plan: FramePlan,
-        sink: &mut impl FrameSink,
-    ) -> anyhow::Result<Option<Ending>> {
-        let frame = self.make(gpu, plan, sink)?;
-        let flow = sink.frame(gpu, &self.sim, &frame)?;
-        Ok(match frame.trouble {
-            Some(trouble) => Some(Ending::Failed {
-                index: frame.index,
-                trouble,
-            }),
-            None if flow.is_break() => Some(Ending::Stopped { index: frame.index }),
-            None => None,
-        })
-    }
+/// Give `frame` to the sink; how the run ended if it ends here.
+fn hand(
+    gpu: &Gpu,
+    sim: &Simulation,
+    frame: Frame,
+    sink: &mut impl FrameSink,
+) -> anyhow::Result<Option<Ending>> {
+    let flow = sink.frame(gpu, sim, &frame)?;
+    Ok(match frame.trouble {
+        Some(trouble) => Some(Ending::Failed {
+            index: frame.index,
+            trouble,
+        }),
+        None if flow.is_break() => Some(Ending::Stopped { index: frame.index }),
+        None => None,
+    })
 }
 
 #[cfg(test)]

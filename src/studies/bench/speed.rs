@@ -57,13 +57,23 @@ pub struct SpeedRecord {
 struct Drawn(FrameRenderer);
 
 impl FrameSink for Drawn {
-    fn record(&mut self, sim: &Simulation, encoder: &mut wgpu::CommandEncoder) {
+    fn record(&mut self, sim: &Simulation, _: u32, encoder: &mut wgpu::CommandEncoder) {
         let dynamic = ParticleBuffers::moving(sim);
         self.0.encode(encoder, dynamic, None);
     }
 
-    fn frame(&mut self, gpu: &Gpu, _: &Simulation, _: &Frame) -> anyhow::Result<ControlFlow<()>> {
-        self.0.read_image(&gpu.device);
+    /// Every frame waits, as in `render` (which holds back checkpointed frames only).
+    fn can_wait(&mut self, _: u32) -> bool {
+        true
+    }
+
+    fn frame(
+        &mut self,
+        gpu: &Gpu,
+        _: &Simulation,
+        frame: &Frame,
+    ) -> anyhow::Result<ControlFlow<()>> {
+        self.0.read_image(&gpu.device, Some(frame.drawn.clone()));
         Ok(ControlFlow::Continue(()))
     }
 }
