@@ -1,7 +1,8 @@
 //! `render`: a scenario in, PNG frames, logs and a video out. The stepper (`sim::Stepper`)
-//! records all of a frame's sub-steps into one command buffer, then the frame statistics and
-//! the drawing (`recorder.rs`), and reads back only those; PNGs are encoded on worker
-//! threads while the GPU computes on.
+//! records all of a frame's sub-steps and the frame statistics into one command buffer, the
+//! drawing (`recorder.rs`) into the next, and reads back only the statistics and the image;
+//! the image of a frame is read while the device steps the next one, and PNGs are encoded
+//! on worker threads while the GPU computes on.
 
 mod recorder;
 

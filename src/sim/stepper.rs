@@ -1,8 +1,10 @@
 //! The one frame loop. A `Stepper` plans each frame's time step (`FramePlan`, the only place
-//! that computes dt), records the frame's sub-steps, its statistics and whatever its sink
-//! draws into one command buffer, reads back only the statistics, checks the run's health,
-//! and hands the frame to the sink. Rendering, files, checkpoints and every study's
-//! measurements are sinks; none of them steps the simulation itself.
+//! that computes dt), records the frame's sub-steps and its statistics into one command
+//! buffer and whatever its sink draws into a second, reads back only the statistics, checks
+//! the run's health, and hands the frame to the sink: at once, or, when the sink lets it
+//! wait, after the next frame is submitted, so that the device draws it while the CPU plans
+//! the next. Rendering, files, checkpoints and every study's measurements are sinks; none of
+//! them steps the simulation itself.
 
 use super::buffers::FrameStats;
 use super::checkpoint::{Checkpoint, CheckpointError};
@@ -205,8 +207,8 @@ impl Stepper {
         &self.bounds
     }
 
-    /// The next frame: `plan()`'s sub-steps, then the statistics and the sink's commands,
-    /// in one submission.
+    /// The next frame: `plan()`'s sub-steps and the statistics in one submission, the
+    /// sink's commands in the next.
     pub fn advance(&mut self, gpu: &Gpu, sink: &mut impl FrameSink) -> anyhow::Result<Frame> {
         self.make(gpu, self.plan(), sink)
     }
