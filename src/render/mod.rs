@@ -22,6 +22,7 @@ use overlay::Overlay;
 use readback::Readback;
 use sprites::Sprites;
 use surface::FluidSurface;
+pub use surface::SurfacePass;
 use targets::Targets;
 
 /// Room (in l0) the default camera leaves around the inner box for shown walls (three
@@ -358,6 +359,20 @@ impl FrameRenderer {
             overlay.encode(encoder, &self.image);
         }
         self.readback.copy_from(encoder, self.drawing.image());
+    }
+
+    /// In the surface style, the passes of a frame up to `last`, without the overlay and the
+    /// copy for readback (the drawing's profile in `bench speed`); nothing in the particles
+    /// style.
+    pub fn encode_surface_until(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        dynamic: ParticleBuffers,
+        last: SurfacePass,
+    ) {
+        if let Drawing::Surface(surface) = &self.drawing {
+            surface.encode_until(encoder, dynamic, None, last);
+        }
     }
 
     /// The oldest frame encoded and not yet read, once `submission` (the one holding its

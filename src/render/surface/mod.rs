@@ -51,6 +51,31 @@ struct Uniforms {
     padding: [f32; 3],
 }
 
+/// The surface style's passes, in the order a frame draws them (`FluidSurface::encode_until`
+/// stops after one, for the drawing's profile in `bench speed`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum SurfacePass {
+    Scene,
+    Depth,
+    Tiles,
+    Smoothing,
+    Thickness,
+    Blur,
+    Shading,
+}
+
+impl SurfacePass {
+    pub const ALL: [SurfacePass; 7] = [
+        SurfacePass::Scene,
+        SurfacePass::Depth,
+        SurfacePass::Tiles,
+        SurfacePass::Smoothing,
+        SurfacePass::Thickness,
+        SurfacePass::Blur,
+        SurfacePass::Shading,
+    ];
+}
+
 /// Floor tiles along the tank's shorter horizontal side.
 const TILES_ACROSS: f32 = 4.0;
 
@@ -180,16 +205,37 @@ impl FluidSurface {
         dynamic: ParticleBuffers,
         walls: Option<ParticleBuffers>,
     ) {
+        self.encode_until(encoder, dynamic, walls, SurfacePass::Shading);
+    }
+
+    /// The passes of a frame up to `last` (the tiles count as one: they find where the
+    /// smoothing and the shading draw).
+    pub fn encode_until(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        dynamic: ParticleBuffers,
+        walls: Option<ParticleBuffers>,
+        last: SurfacePass,
+    ) {
         let t = &self.targets;
-        self.scene.encode(encoder, t, dynamic, walls);
-        self.fluid.encode_depth(encoder, t, dynamic);
-        if let Some(tiles) = &self.fluid_tiles {
-            tiles.encode(encoder);
+        for pass in SurfacePass::ALL
+            .into_iter()
+            .take_while(|&pass| pass <= last)
+        {
+            match pass {
+                SurfacePass::Scene => self.scene.encode(encoder, t, dynamic, walls),
+                SurfacePass::Depth => self.fluid.encode_depth(encoder, t, dynamic),
+                SurfacePass::Tiles => {
+                    if let Some(tiles) = &self.fluid_tiles {
+                        tiles.encode(encoder);
+                    }
+                }
+                SurfacePass::Smoothing => self.smoothing.encode(encoder),
+                SurfacePass::Thickness => self.fluid.encode_thickness(encoder, t, dynamic),
+                SurfacePass::Blur => self.blur.encode(encoder),
+                SurfacePass::Shading => self.shade.encode(encoder, t),
+            }
         }
-        self.smoothing.encode(encoder);
-        self.fluid.encode_thickness(encoder, t, dynamic);
-        self.blur.encode(encoder);
-        self.shade.encode(encoder, t);
     }
 
     pub fn image(&self) -> &wgpu::Texture {

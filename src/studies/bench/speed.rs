@@ -2,10 +2,11 @@
 //! goes per pass (wgpu timestamp queries where the adapter has them, else wall-clock batches),
 //! and the wall time of a whole frame, steps and drawing and readback, in either style.
 
+use super::drawing;
 use crate::gpu::Gpu;
 use crate::output::csv::{number, text, write_table};
 use crate::particle::Kind;
-use crate::render::{FrameRenderer, ParticleBuffers, View};
+use crate::render::{FrameRenderer, ParticleBuffers, SurfacePass, View};
 use crate::scenario::{self, InitialState, Scenario, Style};
 use crate::sim::{EachFrame, Frame, FrameSink, NoSink, Pass, Simulation, Stepper};
 use anyhow::Context;
@@ -51,6 +52,9 @@ pub struct SpeedRecord {
     pub frame_ms: Option<[f64; 2]>,
     /// The same for the drawing and readback alone, the state held still.
     pub draw_ms: Option<[f64; 2]>,
+    /// Milliseconds a frame of each pass of the surface style's drawing, where drawn
+    /// frames are asked for (`drawing::surface_passes`).
+    pub surface_passes: Vec<(SurfacePass, f64)>,
 }
 
 /// Draws every frame in one style and reads its image back, as `render` does.
@@ -80,14 +84,15 @@ impl FrameSink for Drawn {
 
 /// Median ms per frame of each style, the styles taking turns over `repeats` runs of
 /// `frames` frames (so both see the same stretch of the flow): with the frame's steps, and
-/// then the drawing alone (the state held still, drawn `frames` times).
+/// then the drawing alone (the state held still, drawn `frames` times); then the surface
+/// style's drawing by pass.
 fn frame_times(
     gpu: &Gpu,
     stepper: &mut Stepper,
     scenario: &Scenario,
     initial: &InitialState,
     options: &SpeedOptions,
-) -> anyhow::Result<[[f64; 2]; 2]> {
+) -> anyhow::Result<([[f64; 2]; 2], Vec<(SurfacePass, f64)>)> {
     let mut sinks = [Style::Particles, Style::Surface].map(|style| {
         let mut styled = scenario.clone();
         styled.render.style = style;
@@ -119,10 +124,14 @@ fn frame_times(
         t[t.len() / 2]
     };
     let [[particles, particles_still], [surface, surface_still]] = times;
-    Ok([
-        [median(particles), median(surface)],
-        [median(particles_still), median(surface_still)],
-    ])
+    let surface_passes = drawing::surface_passes(gpu, &stepper.sim, &sinks[1].0);
+    Ok((
+        [
+            [median(particles), median(surface)],
+            [median(particles_still), median(surface_still)],
+        ],
+        surface_passes,
+    ))
 }
 
 /// The default cases: every shipped scenario, and the dam break at about 30k fluid
@@ -256,9 +265,12 @@ pub fn measure(gpu: &Gpu, case: &str, options: &SpeedOptions) -> anyhow::Result<
     }
     runs.sort_by(|a, b| a.0.total_cmp(&b.0));
     let (seconds, steps, fluid_steps) = runs[runs.len() / 2];
-    let [frame_ms, draw_ms] = match options.drawn {
-        true => frame_times(gpu, &mut stepper, &scenario, &initial, options)?.map(Some),
-        false => [None, None],
+    let ([frame_ms, draw_ms], surface_passes) = match options.drawn {
+        true => {
+            let (times, passes) = frame_times(gpu, &mut stepper, &scenario, &initial, options)?;
+            (times.map(Some), passes)
+        }
+        false => ([None, None], Vec::new()),
     };
     let sim = &mut stepper.sim;
     let (passes, timing) = profile(gpu, sim, 20);
@@ -283,6 +295,7 @@ pub fn measure(gpu: &Gpu, case: &str, options: &SpeedOptions) -> anyhow::Result<
         timing,
         frame_ms,
         draw_ms,
+        surface_passes,
     })
 }
 
@@ -322,19 +335,39 @@ pub fn to_markdown(records: &[SpeedRecord]) -> String {
         text.push_str(&table_row(r));
         text.push('\n');
     }
+    let drawn: Vec<&SpeedRecord> = records
+        .iter()
+        .filter(|r| !r.surface_passes.is_empty())
+        .collect();
+    if !drawn.is_empty() {
+        text.push_str("\n| case | ms a frame of each pass of the surface style (the state held still) |\n|---|---|\n");
+        for r in drawn {
+            let passes: Vec<String> = r
+                .surface_passes
+                .iter()
+                .map(|(pass, ms)| format!("{pass:?} {ms:.1}"))
+                .collect();
+            let _ = writeln!(text, "| {} | {} |", r.case, passes.join(", "));
+        }
+    }
     text
 }
 
 /// `speed.csv`'s columns.
 const HEADER: &str = "case,device,fluid,wheel,walls,steps,seconds,fluid_steps_per_s,\
     particle_steps_per_s,timing,pass_ms,frame_ms_particles,frame_ms_surface,\
-    draw_ms_particles,draw_ms_surface";
+    draw_ms_particles,draw_ms_surface,surface_pass_ms";
 
 /// A record as a row of `speed.csv`; text fields quoted where they need it (a case's
 /// overrides hold commas and quotes).
 fn csv_row(r: &SpeedRecord) -> Vec<String> {
     let passes: Vec<String> = r
         .passes
+        .iter()
+        .map(|(p, ms)| format!("{p:?}={ms:.4}"))
+        .collect();
+    let surface: Vec<String> = r
+        .surface_passes
         .iter()
         .map(|(p, ms)| format!("{p:?}={ms:.4}"))
         .collect();
@@ -354,5 +387,6 @@ fn csv_row(r: &SpeedRecord) -> Vec<String> {
         r.frame_ms.map_or(String::new(), |t| number(t[1])),
         r.draw_ms.map_or(String::new(), |t| number(t[0])),
         r.draw_ms.map_or(String::new(), |t| number(t[1])),
+        surface.join(";"),
     ]
 }
