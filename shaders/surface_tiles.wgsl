@@ -18,20 +18,23 @@ struct Listing {
     tiles: array<u32>,
 }
 
-var<workgroup> any_water: atomic<u32>;
-
-// One workgroup per tile; the tile is listed as (y << 16) | x.
-@compute @workgroup_size(TILE, TILE)
-fn list_wet_tiles(
-    @builtin(global_invocation_id) pixel: vec3<u32>,
-    @builtin(local_invocation_index) local: u32,
-    @builtin(workgroup_id) tile: vec3<u32>,
-) {
-    if all(pixel.xy < textureDimensions(depth)) && textureLoad(depth, pixel.xy, 0).r > 0.0 {
-        atomicOr(&any_water, 1u);
+// One thread per tile, reading its pixels until it finds water (a dry tile reads all of
+// them); the tile is listed as (y << 16) | x. On lavapipe this costs a third of a workgroup
+// per tile with a barrier (docs/RENDERING.md).
+@compute @workgroup_size(8, 8)
+fn list_wet_tiles(@builtin(global_invocation_id) tile: vec3<u32>) {
+    let size = textureDimensions(depth);
+    if any(tile.xy * TILE >= size) {
+        return;
     }
-    workgroupBarrier();
-    if local == 0u && atomicLoad(&any_water) != 0u {
-        wet.tiles[atomicAdd(&wet.count, 1u)] = (tile.y << 16u) | tile.x;
+    let first = tile.xy * TILE;
+    let last = min(first + TILE, size);
+    for (var y = first.y; y < last.y; y++) {
+        for (var x = first.x; x < last.x; x++) {
+            if textureLoad(depth, vec2<u32>(x, y), 0).r > 0.0 {
+                wet.tiles[atomicAdd(&wet.count, 1u)] = (tile.y << 16u) | tile.x;
+                return;
+            }
+        }
     }
 }

@@ -67,6 +67,7 @@ impl FluidTiles {
         });
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, &self.group, &[]);
-        pass.dispatch_workgroups(self.tiles[0], self.tiles[1], 1);
+        // 8 x 8 tiles a workgroup (`list_wet_tiles`).
+        pass.dispatch_workgroups(self.tiles[0].div_ceil(8), self.tiles[1].div_ceil(8), 1);
     }
 }
