@@ -82,6 +82,9 @@ impl FrameSink for Drawn {
     }
 }
 
+/// Milliseconds a frame, [with its steps, the drawing alone] x [particles, surface].
+type StyleMs = [[f64; 2]; 2];
+
 /// Median ms per frame of each style, the styles taking turns over `repeats` runs of
 /// `frames` frames (so both see the same stretch of the flow): with the frame's steps, and
 /// then the drawing alone (the state held still, drawn `frames` times); then the surface
@@ -92,7 +95,7 @@ fn frame_times(
     scenario: &Scenario,
     initial: &InitialState,
     options: &SpeedOptions,
-) -> anyhow::Result<([[f64; 2]; 2], Vec<(SurfacePass, f64)>)> {
+) -> anyhow::Result<(StyleMs, Vec<(SurfacePass, f64)>)> {
     let mut sinks = [Style::Particles, Style::Surface].map(|style| {
         let mut styled = scenario.clone();
         styled.render.style = style;
