@@ -318,6 +318,20 @@ impl Recorder<'_> {
     fn draws(&self, index: u32) -> bool {
         self.settings.draw && index >= self.settings.drawn_from
     }
+
+    /// Whether a checkpoint is written after frame `index`.
+    fn checkpoints(&self, index: u32) -> bool {
+        (index + 1).is_multiple_of(self.settings.checkpoint_every)
+    }
+
+    /// Whether frame `index`'s particles are exported (`--export-every`).
+    fn exports(&self, index: u32) -> bool {
+        self.series.is_some()
+            && self
+                .settings
+                .export_every
+                .is_some_and(|every| index.is_multiple_of(every))
+    }
 }
 
 impl FrameSink for Recorder<'_> {
@@ -349,14 +363,8 @@ impl FrameSink for Recorder<'_> {
     /// A frame waits unless it is checkpointed or exported, or the run is being stopped:
     /// those read the simulation's state, which must still be the frame's.
     fn can_wait(&mut self, index: u32) -> bool {
-        let checkpointed = (index + 1).is_multiple_of(self.settings.checkpoint_every);
-        let exported = self.series.is_some()
-            && self
-                .settings
-                .export_every
-                .is_some_and(|every| index.is_multiple_of(every));
         let stopping = self.settings.stop.load(Ordering::SeqCst);
-        let waits = !(checkpointed || exported || stopping);
+        let waits = !(self.checkpoints(index) || self.exports(index) || stopping);
         self.waiting = waits.then_some(index);
         waits
     }
@@ -391,15 +399,15 @@ impl FrameSink for Recorder<'_> {
         }
         self.stats_log
             .append(&Recorder::stats_row(frame, time, frame.steps))?;
-        if let (Some(series), Some(every)) = (self.series.as_mut(), self.settings.export_every) {
-            if frame.index.is_multiple_of(every) {
+        if self.exports(frame.index) {
+            if let Some(series) = self.series.as_mut() {
                 export(sim, gpu, time, |s| Ok(series.write(frame.index, s)?))?;
             }
         }
         self.report(frame, time);
         // Asked to stop during a frame that waited: the next frame stops (it does not wait).
         let stopping = self.settings.stop.load(Ordering::SeqCst) && !waited;
-        if (frame.index + 1).is_multiple_of(self.settings.checkpoint_every) || stopping {
+        if self.checkpoints(frame.index) || stopping {
             self.checkpoint(gpu, sim, frame)?;
         }
         Ok(if stopping {

@@ -1,7 +1,8 @@
 //! The surface style's drawing pass by pass, for `bench speed`: each run of its passes from
 //! the first to one of them drawn `DRAWS` times in one submission, the state held still,
 //! timed by the CPU's clock (lavapipe's timestamps miss work, docs/PERFORMANCE.md); a pass
-//! costs the difference between the run that ends with it and the one before.
+//! costs the difference between the run that ends with it and the one before. The batch
+//! timer and the median serve the steps' profile in `speed.rs` too.
 
 use crate::gpu::Gpu;
 use crate::render::{FrameRenderer, ParticleBuffers, SurfacePass};
@@ -23,28 +24,41 @@ pub fn surface_passes(
     let mut times = vec![Vec::new(); SurfacePass::ALL.len()];
     for _ in 0..ROUNDS {
         for (last, samples) in SurfacePass::ALL.into_iter().zip(&mut times) {
-            let started = Instant::now();
-            let mut encoder = gpu.device.create_command_encoder(&Default::default());
-            for _ in 0..DRAWS {
-                renderer.encode_surface_until(&mut encoder, dynamic, last);
-            }
-            gpu.queue.submit([encoder.finish()]);
-            gpu.device
-                .poll(wgpu::PollType::wait_indefinitely())
-                .expect("the GPU stopped answering");
-            samples.push(started.elapsed().as_secs_f64() * 1e3 / DRAWS as f64);
+            samples.push(batch_ms(gpu, DRAWS, |encoder| {
+                renderer.encode_surface_until(encoder, dynamic, last)
+            }));
         }
     }
     let mut before = 0.0;
     SurfacePass::ALL
         .into_iter()
         .zip(times)
-        .map(|(pass, mut samples)| {
-            samples.sort_by(f64::total_cmp);
-            let upto = samples[samples.len() / 2];
+        .map(|(pass, samples)| {
+            let upto = median(samples);
             let ms = upto - before;
             before = upto;
             (pass, ms)
         })
         .collect()
+}
+
+/// Wall-clock milliseconds per time of what `record` records, recorded `times` times into
+/// one submission and waited for (the batches of `bench speed`'s profiles).
+pub fn batch_ms(gpu: &Gpu, times: u32, mut record: impl FnMut(&mut wgpu::CommandEncoder)) -> f64 {
+    let started = Instant::now();
+    let mut encoder = gpu.device.create_command_encoder(&Default::default());
+    for _ in 0..times {
+        record(&mut encoder);
+    }
+    gpu.queue.submit([encoder.finish()]);
+    gpu.device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .expect("the GPU stopped answering");
+    started.elapsed().as_secs_f64() * 1e3 / times as f64
+}
+
+/// The middle of `samples` (the upper one of an even count).
+pub fn median(mut samples: Vec<f64>) -> f64 {
+    samples.sort_by(f64::total_cmp);
+    samples[samples.len() / 2]
 }

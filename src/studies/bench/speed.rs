@@ -2,7 +2,7 @@
 //! goes per pass (wgpu timestamp queries where the adapter has them, else wall-clock batches),
 //! and the wall time of a whole frame, steps and drawing and readback, in either style.
 
-use super::drawing;
+use super::drawing::{self, median};
 use crate::gpu::Gpu;
 use crate::output::csv::{number, text, write_table};
 use crate::particle::Kind;
@@ -122,10 +122,6 @@ fn frame_times(
             }
         }
     }
-    let median = |mut t: Vec<f64>| {
-        t.sort_by(f64::total_cmp);
-        t[t.len() / 2]
-    };
     let [[particles, particles_still], [surface, surface_still]] = times;
     let surface_passes = drawing::surface_passes(gpu, &stepper.sim, &sinks[1].0);
     Ok((
@@ -212,16 +208,8 @@ fn profile(gpu: &Gpu, sim: &mut Simulation, steps: u32) -> (Vec<(Pass, f64)>, &'
         let per_pass = passes
             .iter()
             .map(|&pass| {
-                let started = Instant::now();
-                let mut encoder = gpu.device.create_command_encoder(&Default::default());
-                for _ in 0..steps {
-                    sim.encode_pass(&mut encoder, pass);
-                }
-                gpu.queue.submit([encoder.finish()]);
-                gpu.device
-                    .poll(wgpu::PollType::wait_indefinitely())
-                    .expect("the GPU stopped answering");
-                (pass, started.elapsed().as_secs_f64() * 1e3 / steps as f64)
+                let ms = drawing::batch_ms(gpu, steps, |encoder| sim.encode_pass(encoder, pass));
+                (pass, ms)
             })
             .collect();
         (per_pass, "batches")
