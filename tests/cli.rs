@@ -109,6 +109,31 @@ fn no_adapter_says_which_driver_to_install() {
     assert_clean_failure(&output, &["no GPU adapter", "mesa-vulkan-drivers"]);
 }
 
+/// The video, encoded as the frames were drawn, decodes to what the same encoder makes of
+/// the PNGs on disk (`assembled`): every frame, in order.
+fn assert_the_video_holds_the_frames(run: &Path, assembled: &Path) {
+    let resolved: toml::Table = std::fs::read_to_string(run.join("scenario.toml"))
+        .unwrap()
+        .parse()
+        .unwrap();
+    let setting = |key: &str| resolved["video"][key].as_integer().unwrap() as u32;
+    let frames = run.join("frames");
+    mps_wheel::output::video::assemble(&frames, setting("fps"), setting("crf"), assembled).unwrap();
+    let decoded = |video: &Path| {
+        let md5 = Command::new("ffmpeg")
+            .args(["-v", "error", "-i"])
+            .arg(video)
+            .args(["-f", "framemd5", "-"])
+            .output()
+            .unwrap();
+        assert!(md5.status.success(), "{}", stderr(&md5));
+        String::from_utf8(md5.stdout).unwrap()
+    };
+    let streamed = decoded(&run.join("video.mp4"));
+    assert_eq!(streamed.lines().filter(|l| !l.starts_with('#')).count(), 3);
+    assert_eq!(streamed, decoded(assembled));
+}
+
 #[test]
 fn a_run_writes_every_output_and_refuses_to_overwrite() {
     let dir = scratch("run");
@@ -158,6 +183,7 @@ fn a_run_writes_every_output_and_refuses_to_overwrite() {
     let stats = std::fs::read_to_string(root.join("stats.csv")).unwrap();
     assert!(stats
         .starts_with("frame,time_s,steps,dt_s,max_speed_m_s,fluid_particles,mean_density_ratio"));
+    assert_the_video_holds_the_frames(root, &dir.join("assembled.mp4"));
     // The resolved scenario runs again as it is.
     let again = render(
         &[

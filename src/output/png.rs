@@ -20,7 +20,8 @@ pub struct PngError {
     pub source: io::Error,
 }
 
-type Job = (PathBuf, RgbaImage);
+/// A frame to write, shared with the video it also goes into.
+type Job = (PathBuf, Arc<RgbaImage>);
 
 /// What one worker did: frames written, and its first failure.
 type Outcome = (usize, Option<PngError>);
@@ -49,7 +50,7 @@ impl PngWriter {
     }
 
     /// Queues `image` to be written to `path`; blocks while the queue is full.
-    pub fn submit(&self, path: PathBuf, image: RgbaImage) {
+    pub fn submit(&self, path: PathBuf, image: Arc<RgbaImage>) {
         self.jobs
             .send((path, image))
             .expect("the PNG writer threads outlive the writer");
@@ -138,7 +139,7 @@ mod tests {
         let dir = scratch("png-writer");
         let writer = PngWriter::new(3);
         for i in 0..20 {
-            writer.submit(dir.join(format!("frame_{i:05}.png")), frame(i));
+            writer.submit(dir.join(format!("frame_{i:05}.png")), Arc::new(frame(i)));
         }
         assert_eq!(writer.finish().unwrap(), 20);
         let mut names: Vec<String> = fs::read_dir(&dir)
@@ -164,8 +165,8 @@ mod tests {
         let dir = scratch("png-writer-failure");
         let missing = dir.join("no such folder").join("frame_00000.png");
         let writer = PngWriter::new(2);
-        writer.submit(missing.clone(), frame(0));
-        writer.submit(dir.join("frame_00001.png"), frame(1));
+        writer.submit(missing.clone(), Arc::new(frame(0)));
+        writer.submit(dir.join("frame_00001.png"), Arc::new(frame(1)));
         let error = writer.finish().unwrap_err();
         assert_eq!(error.path, missing);
         assert_eq!(error.source.kind(), io::ErrorKind::NotFound);

@@ -270,16 +270,24 @@ fn failure(
     )
 }
 
-/// Assemble the video unless asked not to: its path, or a note saying why there is none.
-fn assemble_video(
+/// The video unless asked not to: its path, or a note saying why there is none. It was
+/// encoded as the frames came (`streamed`), or is assembled from the PNGs now, also when
+/// that encoding failed.
+fn finish_video(
     folder: &OutputFolder,
     scenario: &Scenario,
     no_video: bool,
+    streamed: Option<Result<(), VideoError>>,
 ) -> anyhow::Result<(Option<PathBuf>, Option<String>)> {
     if no_video {
         return Ok((None, None));
     }
     let path = folder.video_path();
+    match streamed {
+        Some(Ok(())) => return Ok((Some(path), None)),
+        Some(Err(e)) => eprintln!("{e}; assembling the video from the frames instead"),
+        None => {}
+    }
     match video::assemble(
         &folder.frames_dir(),
         scenario.video.fps,
@@ -294,13 +302,13 @@ fn assemble_video(
 
 /// Frame 0 (the initial state, unless resuming), then every frame to `frames`, all on disk
 /// at the end; a failure or an interruption is an error that says what is on disk and how
-/// to go on.
+/// to go on. With the work done, the outcome of the video encoded as the frames came.
 fn make_frames(
     scene: &mut Scene,
     mut recorder: Recorder,
     folder: &OutputFolder,
     frames: u32,
-) -> anyhow::Result<recorder::Work> {
+) -> anyhow::Result<(recorder::Work, Option<Result<(), VideoError>>)> {
     let stepper = &mut scene.stepper;
     let mut ending = if stepper.next_frame() == 0 {
         stepper.show(&scene.gpu, &mut recorder)?
@@ -313,8 +321,7 @@ fn make_frames(
     match ending.expect("the run ended") {
         Ending::Done => {
             let work = recorder.work;
-            recorder.finish()?;
-            Ok(work)
+            Ok((work, recorder.finish()?))
         }
         Ending::Failed { index, trouble } => {
             let kept = recorder.abandon().map_or(String::new(), |_| {
@@ -359,6 +366,7 @@ pub fn run(options: &RunOptions) -> anyhow::Result<Summary> {
             folder.root().display()
         );
     }
+    let no_video = options.no_video || options.no_frames || options.still.is_some();
     let settings = Settings {
         folder: &folder,
         export_every: options.export_every,
@@ -367,6 +375,7 @@ pub fn run(options: &RunOptions) -> anyhow::Result<Summary> {
         quiet: options.quiet,
         stop: interrupted(),
         drawn_from: options.still.map_or(0, |_| frames - 1),
+        video: (!no_video).then_some(&scenario.video),
     };
     let recorder = Recorder::new(
         &scene.gpu,
@@ -378,10 +387,9 @@ pub fn run(options: &RunOptions) -> anyhow::Result<Summary> {
     )?;
     let started = Instant::now();
     let (steps_at_start, time_at_start) = (scene.stepper.sim.steps, scene.stepper.sim.time);
-    let work = make_frames(&mut scene, recorder, &folder, frames)?;
+    let (work, streamed) = make_frames(&mut scene, recorder, &folder, frames)?;
     let wall_seconds = started.elapsed().as_secs_f64();
-    let no_video = options.no_video || options.no_frames || options.still.is_some();
-    let (video, video_note) = assemble_video(&folder, &scenario, no_video)?;
+    let (video, video_note) = finish_video(&folder, &scenario, no_video, streamed)?;
     let initial = &scene.initial;
     let sim = &scene.stepper.sim;
     Ok(Summary {

@@ -5,18 +5,21 @@
 use crate::gpu::Gpu;
 use crate::output::csv::{CsvLog, StatsRow, WheelRow};
 use crate::output::names::CHECKPOINT_FILE;
+use crate::output::video::{VideoError, VideoStream};
 use crate::output::vtk::{self, PvdSeries};
 use crate::output::{write_atomic, OutputFolder, PngWriter};
 use crate::particle::Kind;
 use crate::physics::hydraulic_power;
 use crate::render::{FrameRenderer, ParticleBuffers, View};
-use crate::scenario::{InitialState, Scenario};
+use crate::scenario::{InitialState, Scenario, Video};
 use crate::sim::{Frame, FrameSink, FrameStats, Simulation, Snapshot};
+use image::RgbaImage;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::ops::ControlFlow;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use std::time::Instant;
 
 /// Where the frames go, and how often the state is saved.
@@ -31,6 +34,8 @@ pub struct Settings<'a> {
     pub stop: &'static AtomicBool,
     /// The first frame drawn and written (a still draws only the last).
     pub drawn_from: u32,
+    /// The video to encode as the frames are drawn, when the run makes one.
+    pub video: Option<&'a Video>,
 }
 
 /// Fluid and all particles times steps so far, for the throughput.
@@ -38,6 +43,45 @@ pub struct Settings<'a> {
 pub struct Work {
     pub fluid_steps: f64,
     pub particle_steps: f64,
+}
+
+/// The video encoded as the frames come: wanted until the first frame gives its size. A run
+/// that resumes, or whose encoder could not start, has the video assembled from the PNGs at
+/// the end instead.
+enum Encoding {
+    Wanted(Video),
+    On(VideoStream),
+    Off,
+}
+
+impl Encoding {
+    /// Queues `image`, starting the encoder at the first frame.
+    fn push(&mut self, folder: &OutputFolder, image: &Arc<RgbaImage>) {
+        if let Encoding::Wanted(video) = self {
+            let (fps, crf) = (video.fps, video.crf);
+            let dir = folder.frames_dir();
+            let size = image.dimensions();
+            *self = VideoStream::start(&dir, size, fps, crf, &folder.video_path())
+                .map_or(Encoding::Off, Encoding::On);
+        }
+        if let Encoding::On(stream) = self {
+            stream.push(Arc::clone(image));
+        }
+    }
+
+    /// The finished video's outcome, if it was encoded as the frames came.
+    fn finish(self) -> Option<Result<(), VideoError>> {
+        match self {
+            Encoding::On(stream) => Some(stream.finish()),
+            Encoding::Wanted(_) | Encoding::Off => None,
+        }
+    }
+
+    fn abandon(self) {
+        if let Encoding::On(stream) = self {
+            stream.abandon();
+        }
+    }
 }
 
 /// The tank's wall sites as particles to draw, where the walls are fields (`show_walls`).
@@ -85,6 +129,7 @@ pub struct Recorder<'a> {
     drawn_walls: Option<DrawnWalls>,
     workers: usize,
     pngs: PngWriter,
+    video: Encoding,
     wheel_log: Option<CsvLog<WheelRow>>,
     stats_log: CsvLog<StatsRow>,
     series: Option<PvdSeries>,
@@ -203,6 +248,12 @@ impl<'a> Recorder<'a> {
             view,
             workers,
             pngs: PngWriter::new(workers),
+            video: match settings.video {
+                Some(video) if !resuming && settings.drawn_from == 0 => {
+                    Encoding::Wanted(video.clone())
+                }
+                _ => Encoding::Off,
+            },
             wheel_log,
             stats_log,
             series,
@@ -306,16 +357,20 @@ impl<'a> Recorder<'a> {
         Ok(())
     }
 
-    /// Wait for the frames still being encoded: how many were written since the last
-    /// checkpoint, or the first failure.
-    pub fn finish(self) -> anyhow::Result<usize> {
+    /// Wait for the frames still being encoded, or the first failure: the video's outcome,
+    /// if it was encoded as the frames came.
+    pub fn finish(self) -> anyhow::Result<Option<Result<(), VideoError>>> {
         self.bar.finish_and_clear();
-        Ok(self.pngs.finish()?)
+        self.pngs.finish()?;
+        Ok(self.video.finish())
     }
 
-    /// The same, leaving the progress bar where it is (a failed or interrupted run).
+    /// The frames still being encoded written, the video dropped, the progress bar left
+    /// where it is (a failed or interrupted run): how many frames were written since the
+    /// last checkpoint, or the first failure.
     pub fn abandon(self) -> anyhow::Result<usize> {
         self.bar.abandon();
+        self.video.abandon();
         Ok(self.pngs.finish()?)
     }
 }
@@ -392,11 +447,12 @@ impl FrameSink for Recorder<'_> {
         let time = frame.index as f64 * self.interval;
         let folder = self.settings.folder;
         if self.draws(frame.index) {
-            self.pngs.submit(
-                folder.frame_path(frame.index),
+            let image = Arc::new(
                 self.renderer
                     .read_image(&gpu.device, Some(frame.drawn.clone())),
             );
+            self.video.push(folder, &image);
+            self.pngs.submit(folder.frame_path(frame.index), image);
         }
         let row = self
             .wheel_log

@@ -1,10 +1,14 @@
-//! Assembling the rendered frames into an H.264 MP4 with ffmpeg.
+//! The rendered frames as an H.264 MP4, made by ffmpeg: encoded while they are drawn
+//! ([`VideoStream`]), or assembled from the PNGs afterwards ([`assemble`]).
+
+mod stream;
+pub use stream::VideoStream;
 
 use super::names::FRAME_PATTERN;
 use std::fs;
 use std::io;
 use std::path::{Path, PathBuf};
-use std::process::{Command, ExitStatus, Stdio};
+use std::process::{Command, ExitStatus, Output, Stdio};
 
 /// How much of ffmpeg's error output a [`VideoError::Failed`] keeps.
 const STDERR_TAIL_LINES: usize = 20;
@@ -70,39 +74,77 @@ pub fn assemble_with(
     output: &Path,
 ) -> Result<(), VideoError> {
     let temporary = temporary_path(output);
-    let command = || command_line(frames_dir, fps, crf, output);
     let run = Command::new(ffmpeg_program)
         .args(arguments(frames_dir, fps, crf, &temporary))
         .stdin(Stdio::null())
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .output();
-    let result = match run {
-        Err(error) if error.kind() == io::ErrorKind::NotFound => Err(VideoError::Missing {
-            frames_dir: frames_dir.to_path_buf(),
-            command: command(),
-        }),
-        Err(error) => Err(VideoError::Start {
-            frames_dir: frames_dir.to_path_buf(),
-            command: command(),
-            error,
-        }),
-        Ok(done) if !done.status.success() => Err(VideoError::Failed {
-            frames_dir: frames_dir.to_path_buf(),
-            command: command(),
-            status: done.status,
-            stderr_tail: tail(&String::from_utf8_lossy(&done.stderr)),
-        }),
-        Ok(_) => {
-            return fs::rename(&temporary, output).map_err(|error| VideoError::Rename {
-                from: temporary.clone(),
-                to: output.to_path_buf(),
-                error,
-            })
-        }
+    let remedy = Remedy {
+        frames_dir,
+        command: command_line(frames_dir, fps, crf, output),
     };
-    let _ = fs::remove_file(&temporary);
-    result
+    remedy.judge(run, Ok(()), &temporary)?;
+    finish(&temporary, output)
+}
+
+/// What an error tells the user to do: where the frames are, and the command that makes
+/// the video from them.
+struct Remedy<'a> {
+    frames_dir: &'a Path,
+    command: String,
+}
+
+impl Remedy<'_> {
+    /// ffmpeg's run (`fed`: whether its input was written whole) as a [`VideoError`],
+    /// removing the `temporary` video of a failed run.
+    fn judge(
+        self,
+        run: io::Result<Output>,
+        fed: io::Result<()>,
+        temporary: &Path,
+    ) -> Result<(), VideoError> {
+        let judged = self.verdict(run, fed);
+        if judged.is_err() {
+            let _ = fs::remove_file(temporary);
+        }
+        judged
+    }
+
+    fn verdict(self, run: io::Result<Output>, fed: io::Result<()>) -> Result<(), VideoError> {
+        let frames_dir = self.frames_dir.to_path_buf();
+        let command = self.command;
+        match run {
+            Err(error) if error.kind() == io::ErrorKind::NotFound => Err(VideoError::Missing {
+                frames_dir,
+                command,
+            }),
+            Err(error) => Err(VideoError::Start {
+                frames_dir,
+                command,
+                error,
+            }),
+            Ok(done) if !done.status.success() || fed.is_err() => Err(VideoError::Failed {
+                frames_dir,
+                command,
+                status: done.status,
+                stderr_tail: match fed {
+                    Err(e) if done.status.success() => format!("its input broke off: {e}"),
+                    _ => tail(&String::from_utf8_lossy(&done.stderr)),
+                },
+            }),
+            Ok(_) => Ok(()),
+        }
+    }
+}
+
+/// The finished video moved from its temporary name to `output`.
+fn finish(temporary: &Path, output: &Path) -> Result<(), VideoError> {
+    fs::rename(temporary, output).map_err(|error| VideoError::Rename {
+        from: temporary.to_path_buf(),
+        to: output.to_path_buf(),
+        error,
+    })
 }
 
 /// The shell command (quoted, copy-pasteable) that makes `output` from the frames.
@@ -120,20 +162,26 @@ pub fn temporary_path(output: &Path) -> PathBuf {
 }
 
 fn arguments(frames_dir: &Path, fps: u32, crf: u32, output: &Path) -> Vec<String> {
-    let absolute = |path: &Path| {
-        std::path::absolute(path)
-            .unwrap_or_else(|_| path.to_path_buf())
-            .display()
-            .to_string()
-    };
-    [
+    let pattern = absolute(&frames_dir.join(FRAME_PATTERN));
+    let input = [
         "-y",
         "-loglevel",
         "error",
         "-framerate",
         &fps.to_string(),
         "-i",
-        &absolute(&frames_dir.join(FRAME_PATTERN)),
+        &pattern,
+    ];
+    input
+        .map(str::to_owned)
+        .into_iter()
+        .chain(encoding(crf, output))
+        .collect()
+}
+
+/// How every video is encoded: x264 at quality `crf`, into `output`.
+fn encoding(crf: u32, output: &Path) -> impl Iterator<Item = String> {
+    [
         "-c:v",
         "libx264",
         // A third faster than x264's default "medium" at the same quality (crf), for a
@@ -150,7 +198,15 @@ fn arguments(frames_dir: &Path, fps: u32, crf: u32, output: &Path) -> Vec<String
         &absolute(output),
     ]
     .map(str::to_owned)
-    .to_vec()
+    .into_iter()
+}
+
+/// `path` made absolute, for ffmpeg (which may run elsewhere) and for the messages.
+fn absolute(path: &Path) -> String {
+    std::path::absolute(path)
+        .unwrap_or_else(|_| path.to_path_buf())
+        .display()
+        .to_string()
 }
 
 /// Quote `word` for a POSIX shell unless it is plainly safe.
