@@ -146,6 +146,29 @@ pub struct Recorder<'a> {
     pub work: Work,
 }
 
+/// The frame's drawing: the scene, with the wheel drawn solid and the overlay where the
+/// scenario has them.
+fn renderer(
+    gpu: &Gpu,
+    sim: &Simulation,
+    scenario: &Scenario,
+    initial: &InitialState,
+    view: &View,
+) -> FrameRenderer {
+    let mut renderer = FrameRenderer::new(&gpu.device, view);
+    if let Some(wheel) = &scenario.wheel {
+        let state = &sim.buffers.wheel_state;
+        renderer.add_wheel(&gpu.device, wheel, initial.spacing, state);
+    }
+    if scenario.render.overlay {
+        let wheel = scenario.wheel.is_some();
+        let stats = &sim.buffers.stats;
+        let interval = scenario.time.frame_interval;
+        renderer.add_overlay(&gpu.device, &gpu.queue, stats, wheel, interval);
+    }
+    renderer
+}
+
 fn progress(frames: u32, quiet: bool) -> ProgressBar {
     if quiet || !std::io::stderr().is_terminal() {
         return ProgressBar::hidden();
@@ -227,20 +250,7 @@ impl<'a> Recorder<'a> {
         let bar = progress(frames, settings.quiet);
         bar.set_position(first_frame as u64);
         let fields = initial.wall_field.is_some();
-        let mut renderer = FrameRenderer::new(&gpu.device, &view);
-        if let Some(wheel) = &scenario.wheel {
-            renderer.add_wheel(
-                &gpu.device,
-                wheel,
-                initial.spacing,
-                &sim.buffers.wheel_state,
-            );
-        }
-        if scenario.render.overlay {
-            let wheel = scenario.wheel.is_some();
-            let stats = &sim.buffers.stats;
-            renderer.add_overlay(&gpu.device, &gpu.queue, stats, wheel, interval);
-        }
+        let renderer = renderer(gpu, sim, scenario, initial, &view);
         Ok(Recorder {
             drawn_walls: (view.show_walls && fields).then(|| DrawnWalls::new(&gpu.device, initial)),
             renderer,
