@@ -1,7 +1,7 @@
 //! The method's constants and weight functions (seed eqs. 2-4, 8), shared by the GPU passes
 //! and the f64 reference so that both use the same numbers.
 
-use crate::scenario::{DensityWeight, GradientForm, Physics};
+use crate::scenario::{DensityWeight, GradientForm, Packing, Physics};
 use glam::DVec3;
 
 /// Space dimension d of eq. 9.
@@ -32,6 +32,8 @@ pub struct Constants {
     pub gradient_correction: bool,
     pub shifting: f64,
     pub artificial_viscosity: f64,
+    /// The lattice the water starts on, whose number densities are n0.
+    pub packing: Packing,
 }
 
 /// A particle whose moment matrix (d / n0 sum w r r^T / r^2 over its gradient neighbours,
@@ -44,7 +46,8 @@ impl Constants {
         let re_gradient = physics.re_gradient * spacing;
         let re_density = physics.re_density * spacing;
         let weight = physics.density_weight;
-        let lattice = lattice_offsets(physics.re_density.max(physics.re_gradient), spacing);
+        let radius = physics.re_density.max(physics.re_gradient);
+        let lattice = lattice_offsets(physics.packing, radius, spacing);
         let n0_density = lattice
             .iter()
             .map(|&r| density_weight(weight, r, re_density))
@@ -76,6 +79,7 @@ impl Constants {
             gradient_correction: physics.gradient_correction,
             shifting: physics.shifting,
             artificial_viscosity: physics.artificial_viscosity,
+            packing: physics.packing,
         }
     }
 
@@ -98,14 +102,10 @@ impl Constants {
     pub fn squeeze_stiffness(&self) -> f64 {
         let eps = 1e-6;
         let reach = (self.re_density / self.spacing).ceil() as i64 + 1;
+        let squeeze = DVec3::new(1.0, 1.0 - eps, 1.0);
         let mut squeezed = 0.0;
-        for i in -reach..=reach {
-            for j in -reach..=reach {
-                for k in -reach..=reach {
-                    let x = DVec3::new(i as f64, j as f64 * (1.0 - eps), k as f64);
-                    squeezed += self.density_weight(x.length() * self.spacing);
-                }
-            }
+        for x in self.packing.offsets(reach) {
+            squeezed += self.density_weight((x * squeeze).length() * self.spacing);
         }
         (squeezed - self.n0_density) / (self.n0_density * eps)
     }
@@ -136,23 +136,16 @@ pub fn gradient_weight(r: f64, re: f64) -> f64 {
     }
 }
 
-/// Distances from a simple cubic lattice point to its neighbours within `radius` spacings.
-fn lattice_offsets(radius: f64, spacing: f64) -> Vec<f64> {
+/// Distances from a site of the lattice to its neighbours within `radius` spacings.
+fn lattice_offsets(packing: Packing, radius: f64, spacing: f64) -> Vec<f64> {
     let reach = radius.ceil() as i64;
-    let mut distances = Vec::new();
-    for i in -reach..=reach {
-        for j in -reach..=reach {
-            for k in -reach..=reach {
-                if (i, j, k) != (0, 0, 0) {
-                    let r = ((i * i + j * j + k * k) as f64).sqrt();
-                    if r < radius {
-                        distances.push(r * spacing);
-                    }
-                }
-            }
-        }
-    }
-    distances
+    packing
+        .offsets(reach)
+        .into_iter()
+        .map(|x| x.length())
+        .filter(|&r| r > 0.0 && r < radius)
+        .map(|r| r * spacing)
+        .collect()
 }
 
 /// Hydraulic power (W) of a mass flow (kg/s) falling through `head` (m) and arriving at
@@ -169,8 +162,8 @@ mod tests {
     fn lattice_number_densities_match_the_seed_radii() {
         let c = Constants::new(&Physics::default(), 0.01);
         // 122 neighbours inside 3.1 l0 and 32 inside 2.1 l0 on a simple cubic lattice.
-        assert_eq!(lattice_offsets(3.1, 1.0).len(), 122);
-        assert_eq!(lattice_offsets(2.1, 1.0).len(), 32);
+        assert_eq!(lattice_offsets(Packing::Cubic, 3.1, 1.0).len(), 122);
+        assert_eq!(lattice_offsets(Packing::Cubic, 2.1, 1.0).len(), 32);
         assert!((c.n0_density - 24.3281).abs() < 1e-4, "{}", c.n0_density);
         assert!((c.n0_gradient - 14.4186).abs() < 1e-4, "{}", c.n0_gradient);
     }

@@ -417,3 +417,38 @@ fn pressure_coupling_friction_and_load_match_the_reference() {
         assert!(largest < 1e-4, "positions differ by up to {largest} l0");
     }
 }
+
+/// Water and wall particles on one face-centred cubic lattice (`physics.packing = "fcc"`),
+/// under the stabilized method, squeezed to its hydrostatic start: twenty steps of a still
+/// block on the GPU against the reference.
+#[test]
+fn a_still_block_on_the_fcc_lattice_tracks_the_reference() {
+    let gpu = gpu();
+    let scenario = common::scenario(
+        r#"
+        [particles]
+        spacing = 0.01
+        [tank]
+        size = [0.08, 0.12, 0.06]
+        boundary = "particles"
+        [[water]]
+        min = [0.0, 0.0, 0.0]
+        max = [0.08, 0.1, 0.06]
+        [physics]
+        packing = "fcc"
+        gradient = "symmetric"
+        artificial_viscosity = 0.2
+        hydrostatic_start = true
+        "#,
+    );
+    let initial = InitialState::build(&scenario);
+    assert!(initial.count(Kind::Fluid) > 400);
+    let mut reference = Reference::new(&initial, &scenario.physics);
+    let (stepper, frame) = one_frame(&gpu, &initial, &scenario, 20);
+    reference.advance(&frame.plan);
+    let s = stepper.sim.snapshot(&gpu);
+    let (position, speed) = differences(&s, &reference);
+    assert!(position < 1e-4, "positions differ by up to {position} l0");
+    assert!(speed < 1e-3, "velocities differ by up to {speed} m/s");
+    assert!(reference.max_fluid_speed() > 1e-4, "nothing moved");
+}

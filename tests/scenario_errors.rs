@@ -201,6 +201,12 @@ fn broken() -> Vec<(&'static str, String, Option<usize>, &'static str)> {
             "physics.artificial_viscosity",
         ),
         (
+            "fcc-in-cubic-walls",
+            format!("{GOOD}\n[physics]\npacking = \"fcc\"\n"),
+            Some(19),
+            "tank.boundary = \"particles\"",
+        ),
+        (
             "unknown-gradient",
             format!("{GOOD}\n[physics]\ngradient = \"central\"\n"),
             Some(19),

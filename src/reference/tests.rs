@@ -3,7 +3,8 @@
 use super::Reference;
 use crate::particle::Kind;
 use crate::scenario::{
-    Boundary, GradientForm, InitialState, Particles, Physics, Scenario, Tank, Time, WaterBlock,
+    Boundary, GradientForm, InitialState, Packing, Particles, Physics, Scenario, Tank, Time,
+    WaterBlock,
 };
 use crate::wheel::WheelBody;
 use glam::DVec3;
@@ -388,6 +389,47 @@ fn hydrostatic_block_stays_calm() {
         (0.0, 0.0)
     );
     assert!(r.pressure.iter().any(|&p| p > 0.0));
+}
+
+#[test]
+fn fcc_water_in_fcc_walls_starts_at_its_reference_density_everywhere_below_the_surface() {
+    // Water and walls are one face-centred cubic lattice, so every particle that does not
+    // see the free surface (deeper than re under the top layer) has the lattice's own
+    // number density, n0 of the fcc lattice (1 % below the cubic's), at the floor, the
+    // sides and the corners alike; and a uniform pressure pushes none of them.
+    let mut scenario = still_block(Boundary::Particles);
+    scenario.physics.packing = Packing::Fcc;
+    let initial = InitialState::build(&scenario);
+    let mut r = Reference::new(&initial, &scenario.physics);
+    let cubic = crate::physics::Constants::new(&Physics::default(), L0).n0_density;
+    let n0 = r.constants.n0_density;
+    assert!(
+        (n0 / cubic - 0.992).abs() < 0.001,
+        "fcc n0 {n0}, cubic {cubic}"
+    );
+    r.update_pressure();
+    let fluid: Vec<usize> = (0..r.len()).filter(|&i| r.kind[i] == Kind::Fluid).collect();
+    let top = fluid
+        .iter()
+        .map(|&i| r.position[i].y)
+        .fold(f64::MIN, f64::max);
+    let deep: Vec<usize> = fluid
+        .iter()
+        .copied()
+        .filter(|&i| r.position[i].y < top - r.constants.re_density)
+        .collect();
+    assert!(deep.len() > 100, "{} deep particles", deep.len());
+    for &i in &deep {
+        let n = r.number_density[i];
+        assert!((n - n0).abs() < 1e-9 * n0, "n {n} at {:?}", r.position[i]);
+    }
+    r.pressure.iter_mut().for_each(|p| *p = 1000.0);
+    r.constants.gradient = GradientForm::Symmetric;
+    let gradients = r.pressure_gradient();
+    for &i in &deep {
+        let g = gradients[i].pressure.length();
+        assert!(g < 1e-6, "grad P {g} Pa/m at {:?}", r.position[i]);
+    }
 }
 
 #[test]

@@ -1,7 +1,7 @@
 //! Particle generation: water blocks, the wheel, the inflow's pool and the tank's walls (as
 //! particles, or as fields), on a simple cubic lattice.
 
-use super::{Axis, Boundary, Scenario, WheelShape};
+use super::{Axis, Boundary, Packing, Scenario, WheelShape};
 use crate::particle::Kind;
 use crate::physics::Constants;
 use crate::walls::{TankLattice, WallField};
@@ -156,7 +156,8 @@ impl InitialState {
     pub fn build(s: &Scenario) -> InitialState {
         let l0 = s.particles.spacing;
         let n: [i64; 3] = s.tank.size.map(|x| (x / l0).round().max(1.0) as i64);
-        let tank_size = DVec3::new(n[0] as f64, n[1] as f64, n[2] as f64) * l0;
+        let interior = s.physics.packing.interior(s.tank.size, l0);
+        let tank_size = interior * l0;
         let outer = s.tank.wall_layers as f64 * l0;
         let headroom = s.tank.headroom.unwrap_or(0.5 * tank_size.y);
         let tank = TankLattice {
@@ -185,14 +186,14 @@ impl InitialState {
             .iter()
             .flat_map(|body| body.rest.iter().map(|&r| r + body.centre))
             .collect();
-        state.add_water(s, n, &wheel_sites);
+        state.add_water(s, interior, &wheel_sites);
         if s.physics.hydrostatic_start {
             state.squeeze_to_hydrostatic(s);
         }
         state.wheel = wheel.map(|body| state.add_wheel(body, &wheel_sites));
         state.inflow = s.inflow.as_ref().map(|spec| state.add_pool(spec));
         match s.tank.boundary {
-            Boundary::Particles => state.add_walls(),
+            Boundary::Particles => state.add_walls(s.physics.packing),
             Boundary::Fields => {
                 let constants = Constants::new(&s.physics, l0);
                 state.wall_field = Some(Arc::new(WallField::new(&tank, &constants)));
@@ -219,45 +220,43 @@ impl InitialState {
         self.kind.push(kind);
     }
 
-    /// Fluid on the lattice sites of the tank's n cells inside a water block, with its
-    /// velocity, except within 0.9 l0 of a wheel particle.
-    fn add_water(&mut self, s: &Scenario, n: [i64; 3], wheel_sites: &[DVec3]) {
+    /// Fluid on the sites of the packing's lattice in the tank's interior (l0) that lie inside a
+    /// water block, with its velocity, except within 0.9 l0 of a wheel particle.
+    fn add_water(&mut self, s: &Scenario, interior: DVec3, wheel_sites: &[DVec3]) {
         let l0 = self.spacing;
         let clearance2 = (0.9 * l0).powi(2);
-        for k in 0..n[2] {
-            for j in 0..n[1] {
-                for i in 0..n[0] {
-                    let p = site(i, j, k, l0);
-                    let Some(block) = s
-                        .water
-                        .iter()
-                        .find(|b| (0..3).all(|a| p[a] >= b.min[a] && p[a] <= b.max[a]))
-                    else {
-                        continue;
-                    };
-                    if wheel_sites
-                        .iter()
-                        .any(|w| w.distance_squared(p) < clearance2)
-                    {
-                        continue;
-                    }
-                    self.push(p, DVec3::from(block.velocity), Kind::Fluid);
-                }
+        for site in s.physics.packing.sites_in(DVec3::ZERO, interior) {
+            let p = site * l0;
+            let Some(block) = s
+                .water
+                .iter()
+                .find(|b| (0..3).all(|a| p[a] >= b.min[a] && p[a] <= b.max[a]))
+            else {
+                continue;
+            };
+            if wheel_sites
+                .iter()
+                .any(|w| w.distance_squared(p) < clearance2)
+            {
+                continue;
             }
+            self.push(p, DVec3::from(block.velocity), Kind::Fluid);
         }
     }
 
     /// Fluid of the blocks that stand on the floor moved down so that each layer's spacing
     /// in height is l0 (1 - eps(y)), eps = g (top - y) / (c^2 k) with k the lattice's
     /// `squeeze_stiffness`: eq. 8 then gives rho g (top - y), the hydrostatic pressure.
-    /// The bottom layer stays at l0 / 2; integrating the spacing from there,
-    /// y' = y - a (top (y - y0) - (y^2 - y0^2) / 2), a = g / (c^2 k).
+    /// The bottom layer stays half a layer above the floor (l0 / 2 on the cubic lattice);
+    /// integrating the spacing from there, y' = y - a (top (y - y0) - (y^2 - y0^2) / 2),
+    /// a = g / (c^2 k).
     fn squeeze_to_hydrostatic(&mut self, s: &Scenario) {
         let l0 = self.spacing;
         let constants = Constants::new(&s.physics, l0);
         let a = constants.gravity.length()
             / (constants.sound_speed.powi(2) * constants.squeeze_stiffness());
-        let y0 = 0.5 * l0;
+        let half_layer = s.physics.packing.half_layer() * l0;
+        let y0 = half_layer;
         let block_of = |p: DVec3| {
             s.water.iter().position(|b| {
                 b.min[1] <= y0 && (0..3).all(|k| p[k] >= b.min[k] && p[k] <= b.max[k])
@@ -269,7 +268,7 @@ impl InitialState {
         let mut top = vec![f64::NEG_INFINITY; s.water.len()];
         for &i in &fluid {
             if let Some(b) = block_of(self.position[i]) {
-                top[b] = top[b].max(self.position[i].y + 0.5 * l0);
+                top[b] = top[b].max(self.position[i].y + half_layer);
             }
         }
         for &i in &fluid {
@@ -303,17 +302,15 @@ impl InitialState {
         body
     }
 
-    /// A wall particle on every site of the tank's wall lattice: the floor and the four sides.
-    fn add_walls(&mut self) {
-        for [i, j, k] in self.tank.sites() {
-            self.push(site(i, j, k, self.spacing), DVec3::ZERO, Kind::Wall);
+    /// A wall particle on every site of the tank's wall lattice, the floor and the four
+    /// sides: the water's lattice continued through the faces.
+    fn add_walls(&mut self, packing: Packing) {
+        let l0 = self.spacing;
+        let interior = self.tank_size / l0;
+        for site in packing.wall_sites(interior, self.tank.layers as f64) {
+            self.push(site * l0, DVec3::ZERO, Kind::Wall);
         }
     }
-}
-
-/// The centre of lattice cell (i, j, k); cell (0, 0, 0) is the tank's inner corner.
-fn site(i: i64, j: i64, k: i64, l0: f64) -> DVec3 {
-    DVec3::new(i as f64 + 0.5, j as f64 + 0.5, k as f64 + 0.5) * l0
 }
 
 /// The wheel at rest at angle 0: its particles, mass m = density l0^3 each and

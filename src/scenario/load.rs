@@ -3,8 +3,8 @@
 
 use super::shipped::{shipped, Shipped, SHIPPED};
 use super::{
-    Drain, Inflow, Particles, Physics, Render, Scenario, Surface, Tank, Time, Video, WaterBlock,
-    WheelSpec,
+    Boundary, Drain, Inflow, Packing, Particles, Physics, Render, Scenario, Surface, Tank, Time,
+    Video, WaterBlock, WheelSpec,
 };
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -408,6 +408,7 @@ fn validate(s: &Scenario) -> Result<(), Invalid> {
         check_drain(d)?;
     }
     check_physics(&s.physics)?;
+    check_packing(s)?;
     check_time(&s.time)?;
     check_render(&s.render)?;
     check_video(&s.video)
@@ -456,6 +457,30 @@ fn check_tank(tank: &Tank, l0: f64) -> Result<(), Invalid> {
         )?;
     }
     Ok(())
+}
+
+/// Across the tables: the fcc packing needs walls of its own lattice, so wall particles,
+/// and water that starts in the tank (the inflow emits a cubic lattice).
+fn check_packing(s: &Scenario) -> Result<(), Invalid> {
+    if s.physics.packing != Packing::Fcc {
+        return Ok(());
+    }
+    check(
+        s.tank.boundary == Boundary::Particles,
+        "physics.packing",
+        "packing = \"fcc\" needs the walls as particles (the walls' fields are sums over the \
+         cubic wall lattice)"
+            .into(),
+        "add tank.boundary = \"particles\", or use packing = \"cubic\"",
+    )?;
+    check(
+        s.inflow.is_none(),
+        "physics.packing",
+        "packing = \"fcc\" is for water that starts in the tank; the inflow emits it on the \
+         cubic lattice"
+            .into(),
+        "use packing = \"cubic\" with an [inflow]",
+    )
 }
 
 /// Across the tables: something to simulate, water, an inflow or a wheel.

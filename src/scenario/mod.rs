@@ -5,6 +5,7 @@
 
 mod generate;
 mod load;
+mod packing;
 mod shipped;
 
 pub use crate::wheel::Coupling;
@@ -12,6 +13,7 @@ pub use generate::{estimate_counts, wheel_blocks, InflowBody, InitialState, Whee
 pub use load::{
     load, locate_key, parse, resolve, resolve_path, shipped_names, Location, ScenarioError, Source,
 };
+pub use packing::Packing;
 pub use shipped::{shipped, Shipped, SHIPPED};
 
 use serde::{Deserialize, Serialize};
@@ -296,6 +298,10 @@ pub struct Physics {
     /// particles push apart by alpha c l0 times their closing speed over r (docs/METHOD.md
     /// step 6); 0: none.
     pub artificial_viscosity: f64,
+    /// The lattice the water starts on, whose number density is n0: the seed's simple
+    /// cubic, or face-centred cubic, which holds still where the cubic lattice jiggles
+    /// (docs/ACCURACY.md); fcc needs the walls as particles (of the same lattice).
+    pub packing: Packing,
 }
 
 impl Default for Physics {
@@ -316,6 +322,7 @@ impl Default for Physics {
             shifting: 0.0,
             hydrostatic_start: false,
             artificial_viscosity: 0.0,
+            packing: Packing::Cubic,
         }
     }
 }
