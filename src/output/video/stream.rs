@@ -85,11 +85,6 @@ impl VideoStream {
         })
     }
 
-    /// The size every frame pushed must have.
-    pub fn size(&self) -> (u32, u32) {
-        self.size
-    }
-
     /// Queues the next frame; blocks while [`QUEUED_FRAMES`] wait.
     pub fn push(&self, frame: Arc<RgbaImage>) {
         assert_eq!(frame.dimensions(), self.size, "a frame of another size");
