@@ -67,7 +67,7 @@ pub fn case_overrides(spacing: f64) -> Vec<(String, String)> {
     vec![set("particles.spacing", spacing)]
 }
 
-/// Run the still tank at spacing l0 (m).
+/// Run the still tank at spacing l0 (m), unless `overrides` set another.
 pub fn run(
     gpu: &Gpu,
     spacing: f64,
@@ -77,6 +77,8 @@ pub fn run(
     let mut all = case_overrides(spacing);
     all.extend_from_slice(overrides);
     let mut run = Run::start(gpu, "hydrostatic", &all)?;
+    // An override of the spacing wins over `spacing`: measure with the one that ran.
+    let spacing = run.initial.spacing;
     let constants = run.simulation().constants.clone();
     let tank = run.initial.tank_size;
     let fluid = run.initial.count(Kind::Fluid);
