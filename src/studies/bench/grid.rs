@@ -65,8 +65,9 @@ pub const DEFAULTS: Variant = Variant {
 
 /// One setting changed at a time from the defaults (METHOD.md: re 2.1/3.1 l0, smooth
 /// weight, c = 12 m/s, Courant numbers 0.2 flow and 0.5 acoustic), one cheap combination,
-/// and issue 11's ingredients alone and as `physics.method = "stabilized"`.
-pub const VARIANTS: [Variant; 13] = [
+/// and issue 11's ingredients alone, as `physics.method = "stabilized"`, and that on the fcc
+/// lattice (which needs the walls as particles).
+pub const VARIANTS: [Variant; 14] = [
     DEFAULTS,
     Variant {
         name: "re_density 2.1",
@@ -118,6 +119,14 @@ pub const VARIANTS: [Variant; 13] = [
     Variant {
         name: "stabilized",
         overrides: &[("physics.method", "stabilized")],
+    },
+    Variant {
+        name: "stabilized, fcc",
+        overrides: &[
+            ("physics.method", "stabilized"),
+            ("physics.packing", "fcc"),
+            ("tank.boundary", "particles"),
+        ],
     },
 ];
 
