@@ -111,30 +111,41 @@ impl Remedy<'_> {
         judged
     }
 
-    fn verdict(self, run: io::Result<Output>, fed: io::Result<()>) -> Result<(), VideoError> {
+    /// ffmpeg that could not be started: missing, or refused.
+    fn unstarted(self, error: io::Error) -> VideoError {
         let frames_dir = self.frames_dir.to_path_buf();
         let command = self.command;
-        match run {
-            Err(error) if error.kind() == io::ErrorKind::NotFound => Err(VideoError::Missing {
+        if error.kind() == io::ErrorKind::NotFound {
+            VideoError::Missing {
                 frames_dir,
                 command,
-            }),
-            Err(error) => Err(VideoError::Start {
+            }
+        } else {
+            VideoError::Start {
                 frames_dir,
                 command,
                 error,
-            }),
-            Ok(done) if !done.status.success() || fed.is_err() => Err(VideoError::Failed {
-                frames_dir,
-                command,
-                status: done.status,
-                stderr_tail: match fed {
-                    Err(e) if done.status.success() => format!("its input broke off: {e}"),
-                    _ => tail(&String::from_utf8_lossy(&done.stderr)),
-                },
-            }),
-            Ok(_) => Ok(()),
+            }
         }
+    }
+
+    fn verdict(self, run: io::Result<Output>, fed: io::Result<()>) -> Result<(), VideoError> {
+        let done = match run {
+            Err(error) => return Err(self.unstarted(error)),
+            Ok(done) => done,
+        };
+        if done.status.success() && fed.is_ok() {
+            return Ok(());
+        }
+        Err(VideoError::Failed {
+            frames_dir: self.frames_dir.to_path_buf(),
+            command: self.command,
+            status: done.status,
+            stderr_tail: match fed {
+                Err(e) if done.status.success() => format!("its input broke off: {e}"),
+                _ => tail(&String::from_utf8_lossy(&done.stderr)),
+            },
+        })
     }
 }
 

@@ -65,7 +65,7 @@ impl VideoStream {
         lowest_priority(&mut command);
         let mut ffmpeg = match command.spawn() {
             Ok(child) => child,
-            Err(e) => return Err(remedy().judge(Err(e), Ok(()), &temporary).unwrap_err()),
+            Err(e) => return Err(remedy().unstarted(e)),
         };
         let input = ffmpeg.stdin.take().expect("ffmpeg's input is piped");
         let (frames, queue) = mpsc::sync_channel(QUEUED_FRAMES);
@@ -183,6 +183,13 @@ mod tests {
         }))
     }
 
+    /// A scratch folder and the video's path in it.
+    fn scratch_video(name: &str) -> (Scratch, PathBuf) {
+        let scratch = Scratch::new(name);
+        let video = scratch.path().join("video.mp4");
+        (scratch, video)
+    }
+
     /// The frames ffmpeg finds in `video`, counted by decoding it.
     fn frames_in(video: &Path) -> usize {
         let decoded = Command::new("ffmpeg")
@@ -197,8 +204,7 @@ mod tests {
 
     #[test]
     fn streamed_frames_become_an_mp4_of_as_many_frames() {
-        let scratch = Scratch::new("video-stream");
-        let video = scratch.path().join("video.mp4");
+        let (scratch, video) = scratch_video("video-stream");
         // An odd size, so the pad filter matters.
         let size = (63, 35);
         let stream = VideoStream::start(scratch.path(), size, 30, 28, &video).unwrap();
@@ -213,8 +219,7 @@ mod tests {
 
     #[test]
     fn an_abandoned_stream_leaves_no_video() {
-        let scratch = Scratch::new("video-stream-abandoned");
-        let video = scratch.path().join("video.mp4");
+        let (scratch, video) = scratch_video("video-stream-abandoned");
         let size = (32, 18);
         let stream = VideoStream::start(scratch.path(), size, 30, 28, &video).unwrap();
         stream.push(frame(0, size));
@@ -225,8 +230,7 @@ mod tests {
 
     #[test]
     fn a_failing_encoder_is_reported_with_the_command_to_make_the_video() {
-        let scratch = Scratch::new("video-stream-failing");
-        let video = scratch.path().join("video.mp4");
+        let (scratch, video) = scratch_video("video-stream-failing");
         let size = (32, 18);
         // `false` exits at once with status 1: the writes break off and the run failed.
         let stream =
@@ -245,8 +249,7 @@ mod tests {
 
     #[test]
     fn a_missing_encoder_is_said_at_the_start() {
-        let scratch = Scratch::new("video-stream-missing");
-        let video = scratch.path().join("video.mp4");
+        let (scratch, video) = scratch_video("video-stream-missing");
         let missing = VideoStream::start_with(
             "mps-wheel-no-such-ffmpeg",
             scratch.path(),
