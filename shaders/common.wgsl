@@ -273,3 +273,9 @@ fn is_wall_site(s: vec3<f32>) -> bool {
     let inside = all(s >= vec3<f32>(0.0)) && s.x < n.x && s.z < n.z;
     return within && !inside;
 }
+
+// The inverse of a 3x3 matrix (its determinant nonzero).
+fn inverse3(m: mat3x3<f32>) -> mat3x3<f32> {
+    let rows = mat3x3<f32>(cross(m[1], m[2]), cross(m[2], m[0]), cross(m[0], m[1]));
+    return transpose(rows) * (1.0 / dot(m[0], rows[0]));
+}

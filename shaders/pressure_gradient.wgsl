@@ -9,11 +9,14 @@
 // -SHIFTING l0^2 d / n0 sum_j r_ij / |r_ij|^2 w(r_ij) (Lind et al. 2012).
 // Optionally an artificial viscosity (Monaghan's, in the form of eq. 9): each approaching
 // fluid neighbour j adds Pi_ij = ARTIFICIAL_VISCOSITY c l0 max(0, -u_ij . r_ij) / |r_ij|^2
-// (a pressure over rho0) to the sum, uncorrected, so that the pair pushes apart.
+// (a pressure over rho0) to the sum, uncorrected, so that the pair pushes apart; with
+// RECONSTRUCTED, only the part of its closing speed that the pair's velocity gradients
+// (velocity_gradient.wgsl) do not explain (`closing_speed`).
 // The neighbours come from the list step 5 made (positions have not moved since), or from
 // the grid when the list overflowed. Walls that are fields join with their sites at the
-// water's pressure extrapolated to them (`wall_terms`, walls/field.rs). Written into the scratch buffer, since neighbours still
-// read the old positions.
+// water's pressure extrapolated to them (`wall_terms`, walls/field.rs). Written into the
+// scratch buffer, since neighbours still read the old positions; with RECONSTRUCTED its
+// tail holds the velocity gradients (`velocity_gradient_at`).
 
 @group(1) @binding(0) var<storage, read> position: array<vec4<f32>>;
 @group(1) @binding(1) var<storage, read> velocity: array<vec4<f32>>;
@@ -43,20 +46,16 @@ override SYMMETRIC: bool = false;
 override SHIFTING: f32 = 0.0;
 override INTERIOR_DETERMINANT: f32 = 0.85;
 override ARTIFICIAL_VISCOSITY: f32 = 0.0;
+override RECONSTRUCTED: bool = false;
 
-fn inverse3(m: mat3x3<f32>) -> mat3x3<f32> {
-    let rows = mat3x3<f32>(cross(m[1], m[2]), cross(m[2], m[0]), cross(m[0], m[1]));
-    return transpose(rows) * (1.0 / dot(m[0], rows[0]));
-}
-
-// du: u_j - u_i of a fluid neighbour, zero for a wall or the wheel (the wheel would not
-// feel the artificial viscosity's reaction).
-fn add_neighbour(sums: ptr<function, GradientSums>, x: vec3<f32>, pressure: f32, du: vec3<f32>) {
+// closing: the artificial viscosity's closing speed of the pair (`closing_speed`), zero
+// for a wall or the wheel (the wheel would not feel the viscosity's reaction).
+fn add_neighbour(sums: ptr<function, GradientSums>, x: vec3<f32>, pressure: f32, closing: f32) {
     let r2 = dot(x, x);
     if r2 < scene.re_gradient * scene.re_gradient && r2 > 0.0 {
         let term = x * (gradient_weight(sqrt(r2)) / r2);
         if ARTIFICIAL_VISCOSITY > 0.0 {
-            (*sums).closing += max(0.0, -dot(du, x)) / r2 * term;
+            (*sums).closing += closing / r2 * term;
         }
         (*sums).weighted_pressure += pressure * term;
         (*sums).weighted += term;
@@ -92,9 +91,37 @@ fn wall_terms(r: vec3<f32>, pressure: f32, floor: f32, sums: ptr<function, Gradi
     return (base - floor) * walls.gradient + head * scene.density * walls.hydrostatic;
 }
 
-// u_j - u_i for the artificial viscosity: zero unless j is fluid.
-fn relative_velocity(q: vec4<f32>, v: vec4<f32>, u: vec3<f32>) -> vec3<f32> {
-    return select(v.xyz - u, vec3<f32>(0.0), kind_of(q) != FLUID);
+// The closing speed -(u_j - u_i) . x >= 0 the artificial viscosity acts on, zero unless
+// moving j (at q, velocity v; i at p, velocity u) is fluid. With RECONSTRUCTED, only what a linear field leaves
+// of it: each side carried to the midpoint along its own gradient, u_i + phi G_i x / 2 and
+// u_j - phi G_j x / 2, with van Leer's limiter phi = 4 q / (1 + q)^2 of q = x.G_i x / x.G_j x
+// (zero where they disagree in sign), as in CRKSPH (Frontiere, Raskin & Owen 2017); never
+// more than the pair's own (src/reference/pressure_gradient.rs, `closing_speed`).
+// G_j, written after the scratch's positions and velocities (velocity_gradient.wgsl).
+fn velocity_gradient_at(j: u32) -> mat3x3<f32> {
+    let at = 2u * scene.dynamic_count + 3u * j;
+    return mat3x3<f32>(scratch[at].xyz, scratch[at + 1u].xyz, scratch[at + 2u].xyz);
+}
+
+fn closing_speed(q: vec4<f32>, v: vec4<f32>, p: vec3<f32>, u: vec3<f32>, g_i: mat3x3<f32>, j: u32) -> f32 {
+    if ARTIFICIAL_VISCOSITY == 0.0 || kind_of(q) != FLUID {
+        return 0.0;
+    }
+    let x = q.xyz - p;
+    let du = v.xyz - u;
+    let closing = max(0.0, -dot(du, x));
+    if !RECONSTRUCTED || closing == 0.0 {
+        return closing;
+    }
+    let g_j = velocity_gradient_at(j);
+    let a = dot(x, g_i * x);
+    let b = dot(x, g_j * x);
+    var phi = 0.0;
+    if a * b > 0.0 {
+        let ratio = a / b;
+        phi = 4.0 * ratio / ((1.0 + ratio) * (1.0 + ratio));
+    }
+    return clamp(-dot(du - 0.5 * phi * (g_i + g_j) * x, x), 0.0, closing);
 }
 
 @compute @workgroup_size(PARTICLE_WORKGROUP)
@@ -110,6 +137,10 @@ fn correct(@builtin(global_invocation_id) gid: vec3<u32>) {
     if kind_of(p) != FLUID {
         return;
     }
+    var g_i = mat3x3<f32>();
+    if RECONSTRUCTED {
+        g_i = velocity_gradient_at(i);
+    }
     var sums = GradientSums(vec3<f32>(0.0), vec3<f32>(0.0), u.w, 0.0, vec3<f32>(0.0), 0.0, mat3x3<f32>(), vec3<f32>(0.0));
     let list = i * NEIGHBOUR_SLOTS;
     let listed = neighbours[list];
@@ -118,11 +149,11 @@ fn correct(@builtin(global_invocation_id) gid: vec3<u32>) {
             let j = neighbours[list + k];
             if (j & WALL_BIT) != 0u {
                 let w = j & ~WALL_BIT;
-                add_neighbour(&sums, wall_position[w].xyz - p.xyz, wall_state[w].y, vec3<f32>(0.0));
+                add_neighbour(&sums, wall_position[w].xyz - p.xyz, wall_state[w].y, 0.0);
             } else {
                 let q = position[j];
                 let v = velocity[j];
-                add_neighbour(&sums, q.xyz - p.xyz, v.w, relative_velocity(q, v, u.xyz));
+                add_neighbour(&sums, q.xyz - p.xyz, v.w, closing_speed(q, v, p.xyz, u.xyz, g_i, j));
             }
         }
     } else {
@@ -133,12 +164,12 @@ fn correct(@builtin(global_invocation_id) gid: vec3<u32>) {
                 for (var j = moving.x; j < moving.y; j++) {
                     let q = position[j];
                     let v = velocity[j];
-                    add_neighbour(&sums, q.xyz - p.xyz, v.w, relative_velocity(q, v, u.xyz));
+                    add_neighbour(&sums, q.xyz - p.xyz, v.w, closing_speed(q, v, p.xyz, u.xyz, g_i, j));
                 }
                 if WALL_PARTICLES {
                     let walls = row_span(box, y, z, 1u);
                     for (var j = walls.x; j < walls.y; j++) {
-                        add_neighbour(&sums, wall_position[j].xyz - p.xyz, wall_state[j].y, vec3<f32>(0.0));
+                        add_neighbour(&sums, wall_position[j].xyz - p.xyz, wall_state[j].y, 0.0);
                     }
                 }
             }

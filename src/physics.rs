@@ -32,6 +32,7 @@ pub struct Constants {
     pub gradient_correction: bool,
     pub shifting: f64,
     pub artificial_viscosity: f64,
+    pub viscosity_reconstruction: bool,
     /// The lattice the water starts on, whose number densities are n0.
     pub packing: Packing,
 }
@@ -40,6 +41,11 @@ pub struct Constants {
 /// the identity in a full lattice) has a determinant below this is at a surface or a wall:
 /// its gradient is not corrected and it is not shifted.
 pub const INTERIOR_DETERMINANT: f64 = 0.85;
+
+/// A fluid particle whose fluid neighbours' moment matrix (as above, fluid only) has a
+/// determinant below this has less water around it than a half space (1/8): its velocity
+/// gradient is not reconstructed (`physics.viscosity_reconstruction`).
+pub const RECONSTRUCTION_DETERMINANT: f64 = 0.1;
 
 impl Constants {
     pub fn new(physics: &Physics, spacing: f64) -> Constants {
@@ -79,6 +85,7 @@ impl Constants {
             gradient_correction: physics.gradient_correction,
             shifting: physics.shifting,
             artificial_viscosity: physics.artificial_viscosity,
+            viscosity_reconstruction: physics.viscosity_reconstruction,
             packing: physics.packing,
         }
     }

@@ -195,6 +195,9 @@ fn assert_gradient_pass_matches(
 ) {
     let gpu = gpu();
     let mut sim = Simulation::new(&gpu, initial, physics).unwrap();
+    if sim.has(Pass::VelocityGradient) {
+        run_pass(&mut sim, &gpu, Pass::VelocityGradient);
+    }
     run_pass(&mut sim, &gpu, Pass::PressureGradient);
     let (dr, du) = differences(&sim.snapshot(&gpu), reference);
     assert!(
@@ -236,6 +239,31 @@ fn symmetric_gradient_and_artificial_viscosity_match_the_reference() {
         assert!(
             minimum > 100 && inviscid > 100,
             "{boundary:?}: {minimum} changed by the form, {inviscid} by the viscosity"
+        );
+    }
+}
+
+/// The artificial viscosity with its reconstruction (`physics.viscosity_reconstruction`):
+/// the velocity gradients between steps 5 and 6 and the reconstructed closing speeds in
+/// step 6 give the same velocities on both sides, among a turning wheel, and the
+/// reconstruction is at work (the reference without it differs).
+#[test]
+fn reconstructed_artificial_viscosity_matches_the_reference() {
+    for boundary in BOUNDARIES {
+        let (initial, physics) = random_state(5, true, boundary);
+        let with = |viscosity_reconstruction: bool| Physics {
+            gradient: GradientForm::Symmetric,
+            artificial_viscosity: 0.2,
+            viscosity_reconstruction,
+            ..physics.clone()
+        };
+        let reference = corrected_reference(&initial, &with(true));
+        assert_gradient_pass_matches(boundary, &initial, &with(true), &reference);
+        let plain = corrected_reference(&initial, &with(false));
+        let changed = moved(&reference.velocity, &plain.velocity, 1e-3);
+        assert!(
+            changed > 100,
+            "{boundary:?}: {changed} changed by the reconstruction"
         );
     }
 }

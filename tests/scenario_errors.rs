@@ -207,6 +207,12 @@ fn broken() -> Vec<(&'static str, String, Option<usize>, &'static str)> {
             "tank.boundary = \"particles\"",
         ),
         (
+            "reconstruction-without-viscosity",
+            format!("{GOOD}\n[physics]\nviscosity_reconstruction = true\n"),
+            Some(19),
+            "physics.artificial_viscosity",
+        ),
+        (
             "unknown-gradient",
             format!("{GOOD}\n[physics]\ngradient = \"central\"\n"),
             Some(19),

@@ -8,6 +8,7 @@ mod pressure;
 mod pressure_gradient;
 #[cfg(test)]
 mod tests;
+mod velocity_gradient;
 mod viscosity;
 mod wheel;
 mod wheel_pressure;

@@ -45,11 +45,15 @@ impl Reference {
     ///
     /// With `artificial_viscosity` alpha, every fluid j (not a wall or the wheel, which would
     /// not feel the reaction) that approaches i adds
-    /// Pi_ij = alpha c l0 max(0, -(u_j - u_i) . x) / r^2 to a sum of eq. 9's form, uncorrected.
+    /// Pi_ij = alpha c l0 max(0, -(u_j - u_i) . x) / r^2 to a sum of eq. 9's form, uncorrected;
+    /// with `viscosity_reconstruction`, the closing speed of `closing_speed`.
     pub(super) fn pressure_gradient(&self) -> Vec<Gradient> {
         let c = &self.constants;
         let grid = self.grid();
         let coefficient = DIMENSION / c.n0_gradient;
+        let gradients = c
+            .viscosity_reconstruction
+            .then(|| self.velocity_gradients());
         (0..self.len())
             .map(|i| {
                 if self.kind[i] != Kind::Fluid {
@@ -69,6 +73,7 @@ impl Reference {
                     }
                     GradientForm::Symmetric => p_min = -p_min,
                 }
+                let g_i = gradients.as_ref().map_or(DMat3::ZERO, |g| g[i]);
                 let (mut sum, mut concentration, mut moment, mut closing) =
                     (DVec3::ZERO, DVec3::ZERO, DMat3::ZERO, DVec3::ZERO);
                 grid.for_each_neighbour(&self.position, i, c.re_gradient, |j, x, r| {
@@ -79,8 +84,9 @@ impl Reference {
                         concentration += term;
                         moment += DMat3::from_cols(x * term.x, x * term.y, x * term.z);
                         if self.kind[j] == Kind::Fluid {
-                            let approach = -(self.velocity[j] - self.velocity[i]).dot(x);
-                            closing += approach.max(0.0) / (r * r) * term;
+                            let du = self.velocity[j] - self.velocity[i];
+                            let g_j = gradients.as_ref().map(|g| (g_i, g[j]));
+                            closing += closing_speed(du, x, g_j) / (r * r) * term;
                         }
                     }
                 });
@@ -135,4 +141,30 @@ impl Reference {
         let head = (mean / (weight.length() * c.re_gradient)).clamp(0.0, 1.0);
         (mean - head * weight.dot(offset) / weights, head)
     }
+}
+
+/// The closing speed -(u_j - u_i) . x of a fluid pair (x = r_j - r_i), at least zero, that the
+/// artificial viscosity acts on. With the pair's velocity gradients (G_i, G_j), only what a
+/// linear field leaves of it: each side's velocity carried to the midpoint along its own
+/// gradient, u_i + phi G_i x / 2 and u_j - phi G_j x / 2, with van Leer's limiter phi =
+/// 4 q / (1 + q)^2 of q = x.G_i x / x.G_j x (zero where the two disagree in sign), as in
+/// CRKSPH (Frontiere, Raskin & Owen 2017); never more than the pair's own closing speed,
+/// so the viscosity only ever opposes an approach.
+pub(super) fn closing_speed(du: DVec3, x: DVec3, gradients: Option<(DMat3, DMat3)>) -> f64 {
+    let closing = (-du.dot(x)).max(0.0);
+    let Some((g_i, g_j)) = gradients else {
+        return closing;
+    };
+    if closing == 0.0 {
+        return 0.0;
+    }
+    let (a, b) = (x.dot(g_i * x), x.dot(g_j * x));
+    let phi = if a * b > 0.0 {
+        let q = a / b;
+        4.0 * q / ((1.0 + q) * (1.0 + q))
+    } else {
+        0.0
+    };
+    let reconstructed = -(du - 0.5 * phi * (g_i + g_j) * x).dot(x);
+    reconstructed.clamp(0.0, closing)
 }

@@ -589,6 +589,74 @@ fn artificial_viscosity_pushes_an_approaching_pair_apart_and_leaves_a_receding_o
 }
 
 #[test]
+fn the_reconstructed_viscosity_leaves_a_uniform_compression_alone_and_damps_noise() {
+    // A cube of 9^3 fluid particles on the lattice. In a uniform compression, u = -k x,
+    // every pair approaches and the plain viscosity pushes them all apart; the velocity
+    // gradient is exact (-k I) wherever the fluid around is at least a half space, so the
+    // reconstruction leaves nothing of the closing speed there. Random velocities of the
+    // same size have no linear part to explain, and the reconstruction leaves most of the
+    // viscosity on them.
+    let cube = |velocity: &dyn Fn(DVec3) -> DVec3, reconstruction: bool| {
+        let physics = Physics {
+            artificial_viscosity: 0.2,
+            viscosity_reconstruction: reconstruction,
+            ..weightless()
+        };
+        let mut particles = Vec::new();
+        for [i, j, k] in (0..729).map(|n| [n % 9, n / 9 % 9, n / 81]) {
+            let x = (DVec3::new(i as f64, j as f64, k as f64) - 4.0) * L0;
+            particles.push((x, velocity(x), Kind::Fluid));
+        }
+        scene(&particles, None, &physics)
+    };
+    let k = 10.0;
+    let compression = |x: DVec3| -k * x;
+    let r = cube(&compression, true);
+    let gradients = r.velocity_gradients();
+    let centre = (0..r.len())
+        .find(|&i| r.position[i].length() < 1e-12)
+        .unwrap();
+    let exact = glam::DMat3::from_diagonal(DVec3::splat(-k));
+    assert!(
+        (gradients[centre] - exact).abs_diff_eq(glam::DMat3::ZERO, 1e-9),
+        "{}",
+        gradients[centre]
+    );
+    // Over the particles whose neighbours all have a gradient (not near the cube's edges,
+    // where the water around is thinner than a half space), the closing that is left,
+    // against the plain viscosity's.
+    let grid = r.grid();
+    let reconstructed: Vec<usize> = (0..r.len())
+        .filter(|&i| {
+            let mut all = gradients[i] != glam::DMat3::ZERO;
+            grid.for_each_neighbour(&r.position, i, r.constants.re_gradient, |j, _, _| {
+                all &= gradients[j] != glam::DMat3::ZERO;
+            });
+            all
+        })
+        .collect();
+    assert!(reconstructed.len() > 200, "{}", reconstructed.len());
+    let total = |r: &Reference| -> f64 {
+        let g = r.pressure_gradient();
+        reconstructed.iter().map(|&i| g[i].closing.length()).sum()
+    };
+    let plain = total(&cube(&compression, false));
+    let left = total(&r) / plain;
+    assert!(plain > 0.0 && left < 1e-9, "{left} of {plain}");
+    let mut random = Random::new(3);
+    let noise: Vec<DVec3> = (0..729).map(|_| (random.vector() - 0.5) * k * L0).collect();
+    let noisy = |x: DVec3| {
+        let n = ((x / L0 + 4.0).round().as_ivec3() * glam::IVec3::new(1, 9, 81)).element_sum();
+        noise[n as usize]
+    };
+    let left = total(&cube(&noisy, true)) / total(&cube(&noisy, false));
+    assert!(
+        (0.5..=1.0).contains(&left),
+        "{left} of the noise's viscosity left"
+    );
+}
+
+#[test]
 fn the_symmetric_gradient_keeps_momentum_and_the_minimum_form_does_not() {
     // A loose cluster of fluid particles, no walls, random pressures: the symmetric form's
     // pair terms cancel, so sum_i grad P_i = 0 to rounding; eq. 9 with Pmin's does not.

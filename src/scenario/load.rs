@@ -735,6 +735,15 @@ fn check_physics(p: &Physics) -> Result<(), Invalid> {
             p.artificial_viscosity
         ),
         "use 0.02, or 0 for none",
+    )?;
+    check(
+        !p.viscosity_reconstruction || p.artificial_viscosity > 0.0,
+        "physics.viscosity_reconstruction",
+        "viscosity_reconstruction shapes the artificial viscosity, which is off \
+         (artificial_viscosity = 0)"
+            .into(),
+        "set physics.artificial_viscosity (e.g. 0.2, or method = \"stabilized\"), or drop \
+         viscosity_reconstruction",
     )
 }
 

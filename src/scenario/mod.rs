@@ -298,6 +298,13 @@ pub struct Physics {
     /// particles push apart by alpha c l0 times their closing speed over r (docs/METHOD.md
     /// step 6); 0: none.
     pub artificial_viscosity: f64,
+    /// The artificial viscosity acts only on what a linear velocity field leaves of a
+    /// pair's closing speed: each side's velocity carried to the pair's midpoint along its
+    /// own gradient, limited where the two gradients disagree (the reconstruction of
+    /// Frontiere, Raskin & Owen 2017, CRKSPH), so that a smooth compression feels little
+    /// of it and particle-scale noise all of it (docs/METHOD.md step 6); off: the whole
+    /// closing speed.
+    pub viscosity_reconstruction: bool,
     /// The lattice the water starts on, whose number density is n0: the seed's simple
     /// cubic, or face-centred cubic, which holds still where the cubic lattice jiggles
     /// (docs/ACCURACY.md); fcc needs the walls as particles (of the same lattice).
@@ -322,6 +329,7 @@ impl Default for Physics {
             shifting: 0.0,
             hydrostatic_start: false,
             artificial_viscosity: 0.0,
+            viscosity_reconstruction: false,
             packing: Packing::Cubic,
         }
     }

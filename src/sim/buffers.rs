@@ -5,6 +5,7 @@
 use super::scene::{tail_cells, Grid, Scene};
 use super::sizes::{EMISSION_SLOTS, NEIGHBOUR_SLOTS, SCAN_BLOCK};
 use crate::particle::Kind;
+use crate::physics::Constants;
 use crate::scenario::{Coupling, InitialState};
 use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
@@ -130,7 +131,11 @@ pub struct Buffers {
     pub id: wgpu::Buffer,
     pub id_sorted: wgpu::Buffer,
     pub number_density: wgpu::Buffer,
-    /// Two arrays of `dynamic_count` vec4: positions then velocities written by a pass.
+    /// Two arrays of `dynamic_count` vec4: positions then velocities written by a pass;
+    /// with `physics.viscosity_reconstruction`, then each moving particle's velocity
+    /// gradient, three vec4 (its columns), from between steps 5 and 6 for step 6 (which
+    /// writes the first two arrays: a buffer of its own would pass the default limit of 8
+    /// storage buffers per shader).
     pub scratch: wgpu::Buffer,
     pub wall_position: wgpu::Buffer,
     /// Zero, for drawing walls with the same vertex layout as moving particles.
@@ -185,6 +190,17 @@ fn zeroed(device: &wgpu::Device, label: &str, bytes: u64, extra: U) -> wgpu::Buf
     })
 }
 
+/// The scratch buffer: positions and velocities, and with the viscosity's reconstruction
+/// the velocity gradients (three vec4 each; `Buffers::scratch`).
+fn scratch_bytes(moving: u64, constants: &Constants) -> u64 {
+    let vectors = if constants.viscosity_reconstruction {
+        5
+    } else {
+        2
+    };
+    16 * vectors * moving
+}
+
 /// Bytes per moving particle in the largest buffer (the neighbour list of steps 5-6), which
 /// sets how many particles a device's largest buffer binding can hold.
 pub const LARGEST_PER_PARTICLE: u64 = 4 * NEIGHBOUR_SLOTS as u64;
@@ -227,6 +243,7 @@ impl Buffers {
         initial: &InitialState,
         scene: &Scene,
         grid: &Grid,
+        constants: &Constants,
     ) -> Buffers {
         let moving = MovingArrays::new(initial);
         let cells = grid.cell_count() as u64;
@@ -270,7 +287,7 @@ impl Buffers {
             id: init("id", bytemuck::cast_slice(&moving.id), U::empty()),
             id_sorted: zero("id sorted", 4 * n),
             number_density: zero("number density", 4 * n),
-            scratch: zero("scratch", 32 * n),
+            scratch: zero("scratch", scratch_bytes(n, constants)),
             wall_position: vertices("wall position", &walls.position),
             wall_velocity: zeroed(device, "wall velocity", 16 * w, U::VERTEX),
             wall_state: zero("wall state", 8 * w),
@@ -281,6 +298,7 @@ impl Buffers {
                 U::empty(),
             ),
             neighbours: zero("neighbours", 4 * NEIGHBOUR_SLOTS as u64 * n),
+
             wheel_rest: init("wheel rest", bytemuck::cast_slice(&moving.rest), U::empty()),
             wheel_torque: zero("wheel torque", torques),
             wheel_state: init("wheel state", bytemuck::bytes_of(&moving.wheel), U::empty()),

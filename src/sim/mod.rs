@@ -15,6 +15,7 @@ mod pressure_gradient;
 mod scene;
 mod sizes;
 mod stepper;
+mod velocity_gradient;
 mod viscosity;
 mod wheel;
 mod wheel_pressure;
@@ -39,6 +40,7 @@ use kernel::{Context, Shared};
 use predict::Predict;
 use pressure::Pressure;
 use pressure_gradient::PressureGradient;
+use velocity_gradient::VelocityGradient;
 use viscosity::Viscosity;
 use wheel::Wheel;
 use wheel_pressure::WheelPressure;
@@ -103,12 +105,13 @@ pub enum Pass {
     Wheel,
     Pressure,
     WheelPressure,
+    VelocityGradient,
     PressureGradient,
 }
 
 impl Pass {
     /// The passes of one step, in order (`encode_step` records the same).
-    pub const STEP: [Pass; 8] = [
+    pub const STEP: [Pass; 9] = [
         Pass::Viscosity,
         Pass::Predict,
         Pass::Grid,
@@ -116,6 +119,7 @@ impl Pass {
         Pass::Wheel,
         Pass::Pressure,
         Pass::WheelPressure,
+        Pass::VelocityGradient,
         Pass::PressureGradient,
     ];
 
@@ -154,6 +158,7 @@ pub struct Simulation {
     wheel_pressure: Option<WheelPressure>,
     inflow: Option<Inflow>,
     pressure: Pressure,
+    velocity_gradient: Option<VelocityGradient>,
     pressure_gradient: PressureGradient,
     frame_stats: FrameStatsPass,
     /// Simulated time and steps so far.
@@ -182,7 +187,7 @@ impl Simulation {
         check_capacity(gpu, moving as u64, walls as u64, grid.cell_count() as u64)?;
         let scene = Scene::new(initial, &constants, &grid, moving as u32, walls as u32);
         let device = &gpu.device;
-        let buffers = Buffers::new(device, initial, &scene, &grid);
+        let buffers = Buffers::new(device, initial, &scene, &grid, &constants);
         let shared = Shared::new(device, &buffers);
         let smooth = physics.density_weight == DensityWeight::Smooth;
         let wall_particles = initial.wall_field.is_none();
@@ -208,6 +213,9 @@ impl Simulation {
             wheel_pressure: coupled.then(|| WheelPressure::new(&context)),
             inflow: initial.inflow.map(|body| Inflow::new(&context, body)),
             pressure: Pressure::new(&context, !coupled),
+            velocity_gradient: constants
+                .viscosity_reconstruction
+                .then(|| VelocityGradient::new(&context)),
             pressure_gradient: PressureGradient::new(&context, &constants),
             frame_stats: FrameStatsPass::new(&context),
             buffers,
@@ -348,6 +356,11 @@ impl Simulation {
                     w.record(pass, active)
                 }
             }
+            Pass::VelocityGradient => {
+                if let Some(v) = &self.velocity_gradient {
+                    v.record(pass, active)
+                }
+            }
             Pass::PressureGradient => self.pressure_gradient.record(pass, active),
         }
     }
@@ -368,12 +381,14 @@ impl Simulation {
         self.steps += 1;
     }
 
-    /// Whether the scene has this pass (viscosity only when nu > 0, the wheel's with a wheel).
+    /// Whether the scene has this pass (viscosity only when nu > 0, the wheel's with a wheel,
+    /// the velocity gradient with the viscosity's reconstruction).
     pub fn has(&self, pass: Pass) -> bool {
         match pass {
             Pass::Viscosity => self.viscosity.is_some(),
             Pass::Wheel => self.wheel.is_some(),
             Pass::WheelPressure => self.wheel_pressure.is_some(),
+            Pass::VelocityGradient => self.velocity_gradient.is_some(),
             _ => true,
         }
     }

@@ -25,6 +25,10 @@ impl PressureGradient {
             ),
             ("SHIFTING", constants.shifting),
             ("ARTIFICIAL_VISCOSITY", constants.artificial_viscosity),
+            (
+                "RECONSTRUCTED",
+                f64::from(u8::from(constants.viscosity_reconstruction)),
+            ),
             ("INTERIOR_DETERMINANT", INTERIOR_DETERMINANT),
         ];
         PressureGradient {
