@@ -80,8 +80,8 @@ fn gpu_f32_follows_the_f64_reference_for_fifty_steps() {
     let checkpoints = precision::run(&gpu, 5, &[]).unwrap();
     assert_eq!(checkpoints.len(), 5);
     for d in &checkpoints {
-        // Measured at 50 steps: positions 3.5e-6 l0 RMS, 1.5e-5 l0 at most; pressure 3e-5 of
-        // rho g h; wheel angle 1.1e-7 rad. f32 rounding explains 1e-6..1e-5; any difference
+        // Measured at 50 steps: positions 3.6e-6 l0 RMS, 2.1e-5 l0 at most; pressure 3.9e-5
+        // of rho g h; wheel angle 9.3e-8 rad. f32 rounding explains 1e-6..1e-5; any difference
         // in a pass's algorithm moves particles by far more than 1e-4 l0 in 50 steps.
         assert!(d.position_rms < 2e-5, "{d:?}");
         assert!(d.position_max < 1e-4, "{d:?}");
@@ -93,15 +93,22 @@ fn gpu_f32_follows_the_f64_reference_for_fifty_steps() {
 #[test]
 fn falling_block_turns_the_wheel_alike_at_two_coarse_resolutions() {
     let gpu = gpu();
-    let c = wheel::convergence(&gpu, &[0.02, 0.04 / 3.0], wheel::DURATION, &[]).unwrap();
+    // The shipped wheel scenes' coupling: the water's pressure on the blades as well as the
+    // collisions (the seed's collisions alone do not converge, docs/ACCURACY.md).
+    let pressure = [(
+        "wheel.coupling".to_string(),
+        "\"impulse+pressure\"".to_string(),
+    )];
+    let c = wheel::convergence(&gpu, &[0.02, 0.04 / 3.0], wheel::DURATION, &pressure).unwrap();
     let [coarse, fine] = [&c.runs[0], &c.runs[1]].map(|r| r.omega.last().unwrap().1);
-    // Measured: omega ends at -13.3 and -14.6 rad/s (clockwise from +z: the block falls on the
-    // +x blade), RMS difference 0.12 of RMS omega. The bounds catch a wheel that turns the
-    // wrong way, misses the impulse or depends on resolution much more than now.
+    // Measured: omega ends at -11.17 and -11.00 rad/s (clockwise from +z: the block falls on
+    // the +x blade), RMS difference 0.032 of RMS omega (0.28 rad/s). The bounds catch a wheel
+    // that turns the wrong way, misses the impulse or depends on resolution three times more
+    // than now (the seed's collisions alone differ by 0.77 of RMS omega here).
     assert!(
         coarse < -5.0 && fine < -5.0,
         "final omega {coarse}, {fine} rad/s"
     );
     let relative = c.differences[0] / wheel::rms_omega(&c.runs[1]);
-    assert!(relative < 0.25, "RMS difference {relative:.3} of RMS omega");
+    assert!(relative < 0.1, "RMS difference {relative:.3} of RMS omega");
 }
