@@ -93,13 +93,9 @@ fn gpu_f32_follows_the_f64_reference_for_fifty_steps() {
 #[test]
 fn falling_block_turns_the_wheel_alike_at_two_coarse_resolutions() {
     let gpu = gpu();
-    // The shipped wheel scenes' coupling: the water's pressure on the blades as well as the
-    // collisions (the seed's collisions alone do not converge, docs/ACCURACY.md).
-    let pressure = [(
-        "wheel.coupling".to_string(),
-        "\"impulse+pressure\"".to_string(),
-    )];
-    let c = wheel::convergence(&gpu, &[0.02, 0.04 / 3.0], wheel::DURATION, &pressure).unwrap();
+    // Under the shipped wheel scenes' coupling, the water's pressure on the blades as well
+    // as the collisions (`wheel::study_scene`).
+    let c = wheel::convergence(&gpu, &[0.02, 0.04 / 3.0], wheel::DURATION, &[]).unwrap();
     let [coarse, fine] = [&c.runs[0], &c.runs[1]].map(|r| r.omega.last().unwrap().1);
     // Measured: omega ends at -11.17 and -11.00 rad/s (clockwise from +z: the block falls on
     // the +x blade), RMS difference 0.032 of RMS omega (0.28 rad/s). The bounds catch a wheel

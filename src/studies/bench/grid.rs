@@ -66,8 +66,9 @@ pub const DEFAULTS: Variant = Variant {
 /// One setting changed at a time from the defaults (METHOD.md: re 2.1/3.1 l0, smooth
 /// weight, c = 12 m/s, Courant numbers 0.2 flow and 0.5 acoustic), one cheap combination,
 /// and issue 11's ingredients alone, as `physics.method = "stabilized"`, and that on the fcc
-/// lattice (which needs the walls as particles).
-pub const VARIANTS: [Variant; 14] = [
+/// lattice (which needs the walls as particles), there also with the artificial viscosity
+/// reconstructed.
+pub const VARIANTS: [Variant; 15] = [
     DEFAULTS,
     Variant {
         name: "re_density 2.1",
@@ -126,6 +127,15 @@ pub const VARIANTS: [Variant; 14] = [
             ("physics.method", "stabilized"),
             ("physics.packing", "fcc"),
             ("tank.boundary", "particles"),
+        ],
+    },
+    Variant {
+        name: "stabilized, fcc, reconstructed",
+        overrides: &[
+            ("physics.method", "stabilized"),
+            ("physics.packing", "fcc"),
+            ("tank.boundary", "particles"),
+            ("physics.viscosity_reconstruction", "true"),
         ],
     },
 ];

@@ -14,9 +14,10 @@ pub const FRAME_INTERVAL: f64 = 0.01;
 /// Simulated time of one run (s): the fall (0.18 s) and the wheel's spin-up after impact.
 pub const DURATION: f64 = 0.6;
 
-/// The spacings of the self-convergence series (m): issue 11's four resolutions, each a
-/// whole number of spacings in every length of `scaled_cross`.
-pub const SERIES: [f64; 4] = [0.02, 0.04 / 3.0, 0.01, 0.008];
+/// The spacings of the self-convergence series (m): issue 11's four resolutions and a
+/// fifth, finer one (the coarsest's blades are only 2 particles thick), each a whole number
+/// of spacings in every length of `scaled_cross`.
+pub const SERIES: [f64; 5] = [0.02, 0.04 / 3.0, 0.01, 0.008, 0.04 / 6.0];
 
 /// The blades' thickness (m): like every other length of the scene, the same at every
 /// spacing of the series (2, 3, 4 and 5 particles), so that the wheel's shape, mass and
@@ -39,6 +40,15 @@ pub fn scaled_cross(spacing: f64) -> Vec<(String, String)> {
     ]
 }
 
+/// The series' scene: `scaled_cross` under the shipped wheel scenes' coupling, the water's
+/// pressure on the blades as well as the collisions (`wheel.coupling = "impulse"` in the
+/// overrides gives the seed's, which does not converge; docs/ACCURACY.md).
+pub fn study_scene(spacing: f64) -> Vec<(String, String)> {
+    let mut overrides = scaled_cross(spacing);
+    overrides.push(set("wheel.coupling", "\"impulse+pressure\""));
+    overrides
+}
+
 #[derive(Debug, Clone)]
 pub struct WheelRun {
     pub spacing: f64,
@@ -47,14 +57,14 @@ pub struct WheelRun {
     pub cost: Cost,
 }
 
-/// The scaled cross wheel at spacing l0 for `duration` seconds.
+/// The series' scene (`study_scene`) at spacing l0 for `duration` seconds.
 pub fn run(
     gpu: &Gpu,
     spacing: f64,
     duration: f64,
     overrides: &Overrides,
 ) -> anyhow::Result<WheelRun> {
-    let mut all = scaled_cross(spacing);
+    let mut all = study_scene(spacing);
     all.extend_from_slice(overrides);
     let mut run = Run::start(gpu, "cross-drop", &all)?;
     let mut omega = vec![(0.0, run.stats.wheel_omega as f64)];

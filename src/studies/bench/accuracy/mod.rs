@@ -110,7 +110,7 @@ fn resolved_scenario(point: &Point) -> anyhow::Result<Scenario> {
     let mut overrides = match point.case {
         Case::DamBreak => dam_break::case_overrides(columns(point)),
         Case::Hydrostatic => hydrostatic::case_overrides(point.spacing),
-        Case::Wheel => wheel::scaled_cross(point.spacing),
+        Case::Wheel => wheel::study_scene(point.spacing),
     };
     overrides.extend(point.variant.overrides());
     load(point.case.scenario(), &overrides)
