@@ -10,7 +10,7 @@ use std::path::Path;
 
 const WIDTH: u32 = 1800;
 const HEIGHT: u32 = 640;
-const LEGEND_WIDTH: u32 = 240;
+const LEGEND_WIDTH: u32 = 300;
 
 /// Draw the records' chart into a PNG at `path`.
 pub fn draw(records: &[Record], path: &Path) -> anyhow::Result<()> {
