@@ -91,18 +91,19 @@ fn wall_terms(r: vec3<f32>, pressure: f32, floor: f32, sums: ptr<function, Gradi
     return (base - floor) * walls.gradient + head * scene.density * walls.hydrostatic;
 }
 
-// The closing speed -(u_j - u_i) . x >= 0 the artificial viscosity acts on, zero unless
-// moving j (at q, velocity v; i at p, velocity u) is fluid. With RECONSTRUCTED, only what a linear field leaves
-// of it: each side carried to the midpoint along its own gradient, u_i + phi G_i x / 2 and
-// u_j - phi G_j x / 2, with van Leer's limiter phi = 4 q / (1 + q)^2 of q = x.G_i x / x.G_j x
-// (zero where they disagree in sign), as in CRKSPH (Frontiere, Raskin & Owen 2017); never
-// more than the pair's own (src/reference/pressure_gradient.rs, `closing_speed`).
 // G_j, written after the scratch's positions and velocities (velocity_gradient.wgsl).
 fn velocity_gradient_at(j: u32) -> mat3x3<f32> {
     let at = 2u * scene.dynamic_count + 3u * j;
     return mat3x3<f32>(scratch[at].xyz, scratch[at + 1u].xyz, scratch[at + 2u].xyz);
 }
 
+// The closing speed -(u_j - u_i) . x >= 0 the artificial viscosity acts on, zero unless
+// moving j (at q, velocity v; i at p, velocity u) is fluid. With RECONSTRUCTED, only what a
+// linear field leaves of it: each side carried to the midpoint along its own gradient,
+// u_i + phi G_i x / 2 and u_j - phi G_j x / 2, with van Leer's limiter phi = 4 q / (1 + q)^2
+// of q = x.G_i x / x.G_j x (zero where they disagree in sign), as in CRKSPH (Frontiere,
+// Raskin & Owen 2017); never more than the pair's own (src/reference/pressure_gradient.rs,
+// `closing_speed`).
 fn closing_speed(q: vec4<f32>, v: vec4<f32>, p: vec3<f32>, u: vec3<f32>, g_i: mat3x3<f32>, j: u32) -> f32 {
     if ARTIFICIAL_VISCOSITY == 0.0 || kind_of(q) != FLUID {
         return 0.0;

@@ -298,7 +298,6 @@ impl Buffers {
                 U::empty(),
             ),
             neighbours: zero("neighbours", 4 * NEIGHBOUR_SLOTS as u64 * n),
-
             wheel_rest: init("wheel rest", bytemuck::cast_slice(&moving.rest), U::empty()),
             wheel_torque: zero("wheel torque", torques),
             wheel_state: init("wheel state", bytemuck::bytes_of(&moving.wheel), U::empty()),

@@ -1,9 +1,10 @@
 //! Self-convergence of the cross wheel: omega(t) of the same scene at successively finer
-//! spacing. The scene is `scenarios/cross-drop.toml` (the seed's impulse coupling) scaled
-//! so that every length is a multiple of 0.04 m, and so a whole number of spacings at
+//! spacing. The scene is `scenarios/cross-drop.toml` scaled so that every length is a
+//! multiple of 0.04 m, and so a whole number of spacings at
 //! l0 = 0.02, 0.04/3, 0.01, 0.008, 0.04/6, 0.005: tank 0.48 x 0.40 x 0.12, axle at
 //! (0.24, 0.16), blades 0.12 long, 0.08 wide and 0.04 thick, a block 0.12 x 0.08 x 0.12
-//! that falls 0.16 onto the blade on the +x side.
+//! that falls 0.16 onto the blade on the +x side; under the pressure coupling
+//! (`study_scene`), since the seed's impulses alone do not converge.
 
 use super::{set, Cost, Overrides, Run};
 use crate::gpu::Gpu;
@@ -20,12 +21,13 @@ pub const DURATION: f64 = 0.6;
 pub const SERIES: [f64; 5] = [0.02, 0.04 / 3.0, 0.01, 0.008, 0.04 / 6.0];
 
 /// The blades' thickness (m): like every other length of the scene, the same at every
-/// spacing of the series (2, 3, 4 and 5 particles), so that the wheel's shape, mass and
+/// spacing of the series (2 to 6 particles), so that the wheel's shape, mass and
 /// moment of inertia do not change with resolution (a blade of one particle, the scenario's
 /// default, is l0 thick and weighs in proportion to l0).
 pub const BLADE_THICKNESS: f64 = 0.04;
 
-/// The overrides that turn `cross.toml` into the scaled scene at spacing l0.
+/// The overrides that turn `cross-drop.toml` into the scaled scene at spacing l0 (its own
+/// coupling, the seed's impulses; `precision.rs` uses it so).
 pub fn scaled_cross(spacing: f64) -> Vec<(String, String)> {
     vec![
         set("particles.spacing", spacing),
