@@ -178,6 +178,9 @@ fn start(options: &RunOptions) -> anyhow::Result<Start> {
         });
     }
     let (mut scenario, source) = scenario::load(&options.scenario, &options.overrides)?;
+    if let Some(note) = scenario::wheel_scale::note(&source, &scenario) {
+        eprintln!("{note}");
+    }
     if let Some(frames) = options.frames {
         scenario.time.frames = frames;
     }

@@ -7,6 +7,7 @@ mod generate;
 mod load;
 mod packing;
 mod shipped;
+pub mod wheel_scale;
 
 pub use crate::wheel::Coupling;
 pub use generate::{estimate_counts, wheel_blocks, InflowBody, InitialState, WheelBlock};
