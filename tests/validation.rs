@@ -93,7 +93,7 @@ fn gpu_f32_follows_the_f64_reference_for_fifty_steps() {
 #[test]
 fn falling_block_turns_the_wheel_alike_at_two_coarse_resolutions() {
     let gpu = gpu();
-    // Under the shipped wheel scenes' coupling, the water's pressure on the blades as well
+    // Under the main job's (`cross`'s) coupling, the water's pressure on the blades as well
     // as the collisions (`wheel::study_scene`).
     let c = wheel::convergence(&gpu, &[0.02, 0.04 / 3.0], wheel::DURATION, &[]).unwrap();
     let [coarse, fine] = [&c.runs[0], &c.runs[1]].map(|r| r.omega.last().unwrap().1);

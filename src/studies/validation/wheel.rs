@@ -42,7 +42,7 @@ pub fn scaled_cross(spacing: f64) -> Vec<(String, String)> {
     ]
 }
 
-/// The series' scene: `scaled_cross` under the shipped wheel scenes' coupling, the water's
+/// The series' scene: `scaled_cross` under the main job's (`cross`'s) coupling, the water's
 /// pressure on the blades as well as the collisions (`wheel.coupling = "impulse"` in the
 /// overrides gives the seed's, which does not converge; docs/ACCURACY.md).
 pub fn study_scene(spacing: f64) -> Vec<(String, String)> {
