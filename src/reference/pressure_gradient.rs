@@ -53,7 +53,7 @@ impl Reference {
         let coefficient = DIMENSION / c.n0_gradient;
         let gradients = c
             .viscosity_reconstruction
-            .then(|| self.velocity_gradients());
+            .then(|| self.velocity_gradients(&grid));
         (0..self.len())
             .map(|i| {
                 if self.kind[i] != Kind::Fluid {

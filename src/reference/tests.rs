@@ -612,7 +612,8 @@ fn the_reconstructed_viscosity_leaves_a_uniform_compression_alone_and_damps_nois
     let k = 10.0;
     let compression = |x: DVec3| -k * x;
     let r = cube(&compression, true);
-    let gradients = r.velocity_gradients();
+    let grid = r.grid();
+    let gradients = r.velocity_gradients(&grid);
     let centre = (0..r.len())
         .find(|&i| r.position[i].length() < 1e-12)
         .unwrap();
@@ -625,7 +626,6 @@ fn the_reconstructed_viscosity_leaves_a_uniform_compression_alone_and_damps_nois
     // Over the particles whose neighbours all have a gradient (not near the cube's edges,
     // where the water around is thinner than a half space), the closing that is left,
     // against the plain viscosity's.
-    let grid = r.grid();
     let reconstructed: Vec<usize> = (0..r.len())
         .filter(|&i| {
             let mut all = gradients[i] != glam::DMat3::ZERO;

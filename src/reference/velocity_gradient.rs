@@ -1,6 +1,7 @@
 //! Between steps 5 and 6, with `physics.viscosity_reconstruction`: each fluid particle's
 //! velocity gradient, for the artificial viscosity's reconstruction in step 6.
 
+use super::neighbours::Grid;
 use super::Reference;
 use crate::particle::Kind;
 use crate::physics::{DIMENSION, RECONSTRUCTION_DETERMINANT};
@@ -12,9 +13,8 @@ impl Reference {
     /// for every other particle, and where the normalised moment d / n0_grad sum x x^T
     /// w_grad / r^2 has a determinant under RECONSTRUCTION_DETERMINANT (less water around i
     /// than a half space).
-    pub(super) fn velocity_gradients(&self) -> Vec<DMat3> {
+    pub(super) fn velocity_gradients(&self, grid: &Grid) -> Vec<DMat3> {
         let c = &self.constants;
-        let grid = self.grid();
         (0..self.len())
             .map(|i| {
                 if self.kind[i] != Kind::Fluid {

@@ -37,15 +37,15 @@ pub fn note(source: &Source, scenario: &Scenario) -> Option<String> {
         .map(|(key, count)| {
             format!(
                 "{key} {:.4} m instead of {:.4} m",
-                count * spacing,
-                count * file_spacing
+                count.abs() * spacing,
+                count.abs() * file_spacing
             )
         })
         .collect::<Vec<_>>()
         .join(", ");
     let keep = unset
         .iter()
-        .map(|(key, count)| format!("--set wheel.{key}={}", (count * scale).round().max(1.0)))
+        .map(|(key, count)| format!("--set wheel.{key}={}", scaled_count(*count, scale)))
         .collect::<Vec<_>>()
         .join(" ");
     Some(format!(
@@ -54,6 +54,12 @@ pub fn note(source: &Source, scenario: &Scenario) -> Option<String> {
          wheel, add {keep}",
         source.path.display()
     ))
+}
+
+/// A particle count scaled to another spacing: the nearest whole count, at least one, with
+/// the count's sign (a negative lip stands on the blade's other face).
+fn scaled_count(count: f64, scale: f64) -> f64 {
+    (count.abs() * scale).round().max(1.0).copysign(count)
 }
 
 #[cfg(test)]
@@ -93,6 +99,14 @@ mod tests {
         .unwrap();
         let text = note(&source, &scenario).expect("a note");
         assert!(!text.contains("blade_width") && text.contains("blade_thickness=2"));
+    }
+
+    #[test]
+    fn a_scaled_count_keeps_its_sign_and_at_least_one_particle() {
+        assert_eq!(scaled_count(2.0, 2.0), 4.0);
+        assert_eq!(scaled_count(-1.0, 2.0), -2.0);
+        assert_eq!(scaled_count(1.0, 0.4), 1.0);
+        assert_eq!(scaled_count(-1.0, 0.4), -1.0);
     }
 
     #[test]
