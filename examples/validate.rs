@@ -203,13 +203,22 @@ fn print_dam_break(
 }
 
 /// The static torque over rho g V x arm (the pressure coupling) at three spacings, thick
-/// and thin blades, walls as fields and as particles: docs/WHEEL.md's table.
+/// and thin blades, walls as fields and as particles: docs/WHEEL.md's table (fields only
+/// with a `physics.wall_weight`, which wall particles do not take).
 fn print_static_torques(gpu: &Gpu, overrides: &Overrides) -> anyhow::Result<()> {
     println!("| spacing l0 | blade | walls | expected (N m) | measured (N m) | ratio |");
     println!("|---|---|---|---|---|---|");
+    let fields_only = overrides
+        .iter()
+        .any(|(key, _)| key == "physics.wall_weight");
+    let boundaries = if fields_only {
+        &[Boundary::Fields][..]
+    } else {
+        &[Boundary::Fields, Boundary::Particles][..]
+    };
     for thickness in [3, 1] {
         for spacing in [0.01, 0.008, 0.005] {
-            for boundary in [Boundary::Fields, Boundary::Particles] {
+            for &boundary in boundaries {
                 let blade = Blade {
                     spacing,
                     thickness,

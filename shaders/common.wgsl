@@ -109,7 +109,7 @@ override WALL_PARTICLES: bool = true;
 // and the end, then from `wall_table` the same for the walls.
 @group(0) @binding(1) var<storage, read> cell_start: array<u32>;
 // Without wall particles, the walls' sums on a grid of 1 / WALL_FIELD_SAMPLES l0: per
-// sample (V in 1/m, n_w), (H, 0) (walls/field.rs).
+// sample (V in 1/m, n_w), (H, the side walls' vertical moment) (walls/field.rs).
 @group(0) @binding(2) var<storage, read> wall_field: array<vec4<f32>>;
 
 // How many particles the last scan of the cell counts covered: the slots the sort permutes.
@@ -219,6 +219,7 @@ struct WallSums {
     density: f32,
     gradient: vec3<f32>,
     hydrostatic: vec3<f32>,
+    side_moment: f32,
 }
 
 // walls/mod.rs `fold_axis`: the middle of a long axis onto one cell, its far end next to it.
@@ -234,9 +235,9 @@ fn fold_axis(x: f32, n: f32) -> f32 {
 }
 
 // The walls' sums at r (m), interpolated trilinearly (`WallField::sample`); zero off the
-// field's grid. H only `with_hydrostatic`.
+// field's grid. H and the side walls' moment only `with_hydrostatic`.
 fn wall_sums(r: vec3<f32>, with_hydrostatic: bool) -> WallSums {
-    var sums = WallSums(0.0, vec3<f32>(0.0), vec3<f32>(0.0));
+    var sums = WallSums(0.0, vec3<f32>(0.0), vec3<f32>(0.0), 0.0);
     let x = r * scene.inverse_spacing;
     let n = scene.tank_cells;
     let folded = vec3<f32>(fold_axis(x.x, n.x), fold_axis(x.y, n.y), fold_axis(x.z, n.z));
@@ -259,7 +260,9 @@ fn wall_sums(r: vec3<f32>, with_hydrostatic: bool) -> WallSums {
         sums.density += w * a.w;
         sums.gradient += w * a.xyz;
         if with_hydrostatic {
-            sums.hydrostatic += w * wall_field[index + 1u].xyz;
+            let b = wall_field[index + 1u];
+            sums.hydrostatic += w * b.xyz;
+            sums.side_moment += w * b.w;
         }
     }
     return sums;
@@ -272,6 +275,13 @@ fn is_wall_site(s: vec3<f32>) -> bool {
     let within = all(s >= vec3<f32>(-l)) && s.x < n.x + l && s.y < n.y && s.z < n.z + l;
     let inside = all(s >= vec3<f32>(0.0)) && s.x < n.x && s.z < n.z;
     return within && !inside;
+}
+
+// Where moving particle j's vertical support lies in the scratch buffer's tail
+// (wall_support.wgsl): after the positions and velocities, and after the velocity gradients
+// when there are any (buffers.rs).
+fn support_at(j: u32, after_gradients: bool) -> u32 {
+    return select(2u, 5u, after_gradients) * scene.dynamic_count + j;
 }
 
 // The inverse of a 3x3 matrix (its determinant nonzero).

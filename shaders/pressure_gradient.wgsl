@@ -38,6 +38,10 @@ struct GradientSums {
     moment: mat3x3<f32>,
     // sum Pi_ij r_ij w / |r_ij|^2 / (alpha c l0), the artificial viscosity's.
     closing: vec3<f32>,
+    // With FLOOR_WEIGHT, over the fluid j: sum P_j (s_j - 1) g^ . r_ij w / |r_ij|^2 and
+    // sum g^ . r_ij w / |r_ij|^2 (`add_support`).
+    supported_pressure: f32,
+    fluid_vertical: f32,
 }
 
 // The corrected gradient and the shifting (`physics.gradient_correction`, `.shifting`).
@@ -47,6 +51,10 @@ override SHIFTING: f32 = 0.0;
 override INTERIOR_DETERMINANT: f32 = 0.85;
 override ARTIFICIAL_VISCOSITY: f32 = 0.0;
 override RECONSTRUCTED: bool = false;
+// `physics.wall_weight = "floor"` (walls that are fields, the symmetric form): the field's
+// H holds the floor's sites alone, and the fluid pairs' vertical terms take the particles'
+// vertical supports s (wall_support.wgsl): P_i s_i + P_j s_j in place of P_i + P_j.
+override FLOOR_WEIGHT: bool = false;
 
 // closing: the artificial viscosity's closing speed of the pair (`closing_speed`), zero
 // for a wall or the wheel (the wheel would not feel the viscosity's reaction).
@@ -80,15 +88,34 @@ fn add_neighbour(sums: ptr<function, GradientSums>, x: vec3<f32>, pressure: f32,
 // P_j = P~_i + f_i rho0 g . x_j with P~_i = P-_i - f_i rho0 g . x-_i, the mean extrapolated
 // to r_i (in the manner of Adami et al. 2012): (P~_i - Pmin_i) V + f_i rho0 H (-P_i in
 // Pmin_i's place with SYMMETRIC, `floor`).
-fn wall_terms(r: vec3<f32>, pressure: f32, floor: f32, sums: ptr<function, GradientSums>) -> vec3<f32> {
+fn wall_terms(walls: WallSums, pressure: f32, floor: f32, sums: ptr<function, GradientSums>) -> vec3<f32> {
     let own = scene.re_gradient * scene.inverse_spacing - 1.0;
     let weights = own + (*sums).weights;
     let mean = (own * pressure + (*sums).pressure_weighted) / weights;
     let weight = scene.density * scene.gravity;
     let head = clamp(mean / (length(weight) * scene.re_gradient), 0.0, 1.0);
     let base = mean - head * dot(weight, (*sums).offset_weighted) / weights;
-    let walls = wall_sums(r, true);
     return (base - floor) * walls.gradient + head * scene.density * walls.hydrostatic;
+}
+
+// With FLOOR_WEIGHT, fluid neighbour j (x = r_j - r_i, pressure P_j) adds its share of
+// the vertical supports' terms.
+fn add_support(sums: ptr<function, GradientSums>, x: vec3<f32>, pressure: f32, j: u32) {
+    let r2 = dot(x, x);
+    if r2 < scene.re_gradient * scene.re_gradient && r2 > 0.0 {
+        let vertical = dot(x, normalize(scene.gravity)) * gradient_weight(sqrt(r2)) / r2;
+        let support = scratch[support_at(j, RECONSTRUCTED)].x;
+        (*sums).supported_pressure += pressure * (support - 1.0) * vertical;
+        (*sums).fluid_vertical += vertical;
+    }
+}
+
+// Moving neighbour j at q with velocity v (pressure v.w), for i at p with velocity u.
+fn add_moving(sums: ptr<function, GradientSums>, q: vec4<f32>, v: vec4<f32>, p: vec3<f32>, u: vec3<f32>, g_i: mat3x3<f32>, j: u32) {
+    add_neighbour(sums, q.xyz - p, v.w, closing_speed(q, v, p, u, g_i, j));
+    if FLOOR_WEIGHT && kind_of(q) == FLUID {
+        add_support(sums, q.xyz - p, v.w, j);
+    }
 }
 
 // G_j, written after the scratch's positions and velocities (velocity_gradient.wgsl).
@@ -142,7 +169,7 @@ fn correct(@builtin(global_invocation_id) gid: vec3<u32>) {
     if RECONSTRUCTED {
         g_i = velocity_gradient_at(i);
     }
-    var sums = GradientSums(vec3<f32>(0.0), vec3<f32>(0.0), u.w, 0.0, vec3<f32>(0.0), 0.0, mat3x3<f32>(), vec3<f32>(0.0));
+    var sums = GradientSums(vec3<f32>(0.0), vec3<f32>(0.0), u.w, 0.0, vec3<f32>(0.0), 0.0, mat3x3<f32>(), vec3<f32>(0.0), 0.0, 0.0);
     let list = i * NEIGHBOUR_SLOTS;
     let listed = neighbours[list];
     if listed < NEIGHBOUR_SLOTS {
@@ -152,9 +179,7 @@ fn correct(@builtin(global_invocation_id) gid: vec3<u32>) {
                 let w = j & ~WALL_BIT;
                 add_neighbour(&sums, wall_position[w].xyz - p.xyz, wall_state[w].y, 0.0);
             } else {
-                let q = position[j];
-                let v = velocity[j];
-                add_neighbour(&sums, q.xyz - p.xyz, v.w, closing_speed(q, v, p.xyz, u.xyz, g_i, j));
+                add_moving(&sums, position[j], velocity[j], p.xyz, u.xyz, g_i, j);
             }
         }
     } else {
@@ -163,9 +188,7 @@ fn correct(@builtin(global_invocation_id) gid: vec3<u32>) {
             for (var y = box.lo.y; y <= box.hi.y; y++) {
                 let moving = row_span(box, y, z, 0u);
                 for (var j = moving.x; j < moving.y; j++) {
-                    let q = position[j];
-                    let v = velocity[j];
-                    add_neighbour(&sums, q.xyz - p.xyz, v.w, closing_speed(q, v, p.xyz, u.xyz, g_i, j));
+                    add_moving(&sums, position[j], velocity[j], p.xyz, u.xyz, g_i, j);
                 }
                 if WALL_PARTICLES {
                     let walls = row_span(box, y, z, 1u);
@@ -179,7 +202,12 @@ fn correct(@builtin(global_invocation_id) gid: vec3<u32>) {
     let floor = select(sums.smallest, -u.w, SYMMETRIC);
     var sum = sums.weighted_pressure - floor * sums.weighted;
     if !WALL_PARTICLES {
-        sum += wall_terms(p.xyz, u.w, floor, &sums);
+        sum += wall_terms(wall_sums(p.xyz, true), u.w, floor, &sums);
+    }
+    if FLOOR_WEIGHT {
+        let support = scratch[support_at(i, RECONSTRUCTED)].x;
+        let vertical = sums.supported_pressure + u.w * (support - 1.0) * sums.fluid_vertical;
+        sum += vertical * normalize(scene.gravity);
     }
     var gradient = 3.0 / scene.n0_gradient * sum;
     let moment = sums.moment * (3.0 / scene.n0_gradient);

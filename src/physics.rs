@@ -1,7 +1,7 @@
 //! The method's constants and weight functions (seed eqs. 2-4, 8), shared by the GPU passes
 //! and the f64 reference so that both use the same numbers.
 
-use crate::scenario::{DensityWeight, GradientForm, Packing, Physics};
+use crate::scenario::{DensityWeight, GradientForm, Packing, Physics, WallWeight};
 use glam::DVec3;
 
 /// Space dimension d of eq. 9.
@@ -35,6 +35,7 @@ pub struct Constants {
     pub viscosity_reconstruction: bool,
     /// The lattice the water starts on, whose number densities are n0.
     pub packing: Packing,
+    pub wall_weight: WallWeight,
 }
 
 /// A particle whose moment matrix (d / n0 sum w r r^T / r^2 over its gradient neighbours,
@@ -87,6 +88,7 @@ impl Constants {
             artificial_viscosity: physics.artificial_viscosity,
             viscosity_reconstruction: physics.viscosity_reconstruction,
             packing: physics.packing,
+            wall_weight: physics.wall_weight,
         }
     }
 

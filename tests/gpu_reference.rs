@@ -10,7 +10,7 @@ use glam::DVec3;
 use mps_wheel::gpu::Gpu;
 use mps_wheel::particle::Kind;
 use mps_wheel::reference::Reference;
-use mps_wheel::scenario::{Boundary, GradientForm, InitialState, Physics, Scenario};
+use mps_wheel::scenario::{Boundary, GradientForm, InitialState, Physics, Scenario, WallWeight};
 use mps_wheel::sim::{Frame, NoSink, Pass, Simulation, Snapshot, Stepper};
 
 const DT: f64 = 4e-4;
@@ -195,8 +195,10 @@ fn assert_gradient_pass_matches(
 ) {
     let gpu = gpu();
     let mut sim = Simulation::new(&gpu, initial, physics).unwrap();
-    if sim.has(Pass::VelocityGradient) {
-        run_pass(&mut sim, &gpu, Pass::VelocityGradient);
+    for pass in [Pass::VelocityGradient, Pass::WallSupport] {
+        if sim.has(pass) {
+            run_pass(&mut sim, &gpu, pass);
+        }
     }
     run_pass(&mut sim, &gpu, Pass::PressureGradient);
     let (dr, du) = differences(&sim.snapshot(&gpu), reference);
@@ -266,6 +268,30 @@ fn reconstructed_artificial_viscosity_matches_the_reference() {
             "{boundary:?}: {changed} changed by the reconstruction"
         );
     }
+}
+
+/// The floor holding the water's weight (`physics.wall_weight = "floor"`, walls as fields,
+/// the symmetric form): the vertical supports between steps 5 and 6 and the fluid pairs'
+/// terms in step 6 give the same velocities on both sides, among a turning wheel, and the
+/// option is at work (the reference without it differs).
+#[test]
+fn floor_held_weight_matches_the_reference() {
+    let (initial, physics) = random_state(6, true, Boundary::Fields);
+    let with = |wall_weight: WallWeight| Physics {
+        gradient: GradientForm::Symmetric,
+        wall_weight,
+        ..physics.clone()
+    };
+    let reference = corrected_reference(&initial, &with(WallWeight::Floor));
+    assert_gradient_pass_matches(
+        Boundary::Fields,
+        &initial,
+        &with(WallWeight::Floor),
+        &reference,
+    );
+    let shared = corrected_reference(&initial, &with(WallWeight::Shared));
+    let changed = moved(&reference.velocity, &shared.velocity, 1e-3);
+    assert!(changed > 100, "{changed} changed by the floor's weight");
 }
 
 /// The same with the corrected gradient and shifting (`physics.gradient_correction`,

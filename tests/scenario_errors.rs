@@ -207,6 +207,21 @@ fn broken() -> Vec<(&'static str, String, Option<usize>, &'static str)> {
             "tank.boundary = \"particles\"",
         ),
         (
+            "floor-weight-with-the-seeds-gradient",
+            format!("{GOOD}\n[physics]\nwall_weight = \"floor\"\n"),
+            Some(19),
+            "gradient = \"symmetric\"",
+        ),
+        (
+            "floor-weight-with-wall-particles",
+            format!(
+                "{}\n[physics]\nwall_weight = \"floor\"\nmethod = \"stabilized\"\n",
+                GOOD.replace("[tank]\n", "[tank]\nboundary = \"particles\"\n")
+            ),
+            Some(20),
+            "drop tank.boundary = \"particles\"",
+        ),
+        (
             "reconstruction-without-viscosity",
             format!("{GOOD}\n[physics]\nviscosity_reconstruction = true\n"),
             Some(19),

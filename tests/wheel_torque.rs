@@ -11,13 +11,17 @@ use mps_wheel::scenario::{Boundary, Coupling};
 use mps_wheel::studies::validation::static_torque::{static_torque, Blade, Torque};
 
 fn torque(thickness: u32, coupling: Coupling) -> Torque {
+    torque_with(thickness, coupling, &[])
+}
+
+fn torque_with(thickness: u32, coupling: Coupling, overrides: &[(String, String)]) -> Torque {
     let blade = Blade {
         spacing: 0.01,
         thickness,
         coupling,
         boundary: Boundary::Fields,
     };
-    let torque = static_torque(&gpu(), blade, &[]).unwrap_or_else(|e| panic!("{e}"));
+    let torque = static_torque(&gpu(), blade, overrides).unwrap_or_else(|e| panic!("{e}"));
     println!("{blade:?}: {torque:?}, ratio {:.3}", torque.ratio());
     torque
 }
@@ -41,4 +45,20 @@ fn resting_water_presses_a_thick_blade_with_its_weight() {
 fn resting_water_presses_a_thin_blade_with_its_weight() {
     let t = torque(1, Coupling::ImpulsePressure);
     assert!((t.ratio() - 1.0).abs() < 0.2, "{t:?}");
+}
+
+/// With the floor holding the weight (`physics.wall_weight = "floor"`, docs/WHEEL.md), the
+/// narrow tank's side walls take none of it: issue 11's 0.97 to 1.03 (measured 1.010 and
+/// 1.007 here; 0.921 and 0.924 with the side walls sharing it).
+#[test]
+fn resting_water_presses_the_blade_with_all_its_weight_when_the_floor_holds_it() {
+    let overrides = [
+        ("physics.method", "stabilized"),
+        ("physics.wall_weight", "floor"),
+    ]
+    .map(|(k, v)| (k.to_string(), v.to_string()));
+    for thickness in [3, 1] {
+        let t = torque_with(thickness, Coupling::ImpulsePressure, &overrides);
+        assert!((t.ratio() - 1.0).abs() < 0.03, "{thickness} thick: {t:?}");
+    }
 }

@@ -10,6 +10,7 @@ mod pressure_gradient;
 mod tests;
 mod velocity_gradient;
 mod viscosity;
+mod wall_support;
 mod wheel;
 mod wheel_pressure;
 

@@ -3,7 +3,7 @@
 use super::Reference;
 use crate::particle::Kind;
 use crate::physics::{DIMENSION, INTERIOR_DETERMINANT};
-use crate::scenario::GradientForm;
+use crate::scenario::{GradientForm, WallWeight};
 use glam::{DMat3, DVec3};
 
 /// Eq. 9 at one fluid particle, and what the options make of it.
@@ -47,6 +47,10 @@ impl Reference {
     /// not feel the reaction) that approaches i adds
     /// Pi_ij = alpha c l0 max(0, -(u_j - u_i) . x) / r^2 to a sum of eq. 9's form, uncorrected;
     /// with `viscosity_reconstruction`, the closing speed of `closing_speed`.
+    ///
+    /// With `wall_weight = "floor"` (the symmetric form), the field's H holds the floor's
+    /// sites only, and each fluid pair's vertical term takes the particles' vertical
+    /// supports (`vertical_supports`): P_i s_i + P_j s_j in place of P_i + P_j along g.
     pub(super) fn pressure_gradient(&self) -> Vec<Gradient> {
         let c = &self.constants;
         let grid = self.grid();
@@ -54,6 +58,8 @@ impl Reference {
         let gradients = c
             .viscosity_reconstruction
             .then(|| self.velocity_gradients(&grid));
+        let supports = (c.wall_weight == WallWeight::Floor).then(|| self.vertical_supports(&grid));
+        let down = c.gravity.normalize();
         (0..self.len())
             .map(|i| {
                 if self.kind[i] != Kind::Fluid {
@@ -76,6 +82,7 @@ impl Reference {
                 let g_i = gradients.as_ref().map_or(DMat3::ZERO, |g| g[i]);
                 let (mut sum, mut concentration, mut moment, mut closing) =
                     (DVec3::ZERO, DVec3::ZERO, DMat3::ZERO, DVec3::ZERO);
+                let mut supported = 0.0;
                 grid.for_each_neighbour(&self.position, i, c.re_gradient, |j, x, r| {
                     // w_grad(0) = 0: a coincident particle adds nothing (and no 0 / 0).
                     if r > 0.0 {
@@ -83,6 +90,10 @@ impl Reference {
                         sum += (self.pressure[j] - p_min) * term;
                         concentration += term;
                         moment += DMat3::from_cols(x * term.x, x * term.y, x * term.z);
+                        if let (Some(s), Kind::Fluid) = (&supports, self.kind[j]) {
+                            let (p_i, p_j) = (self.pressure[i], self.pressure[j]);
+                            supported += (p_i * (s[i] - 1.0) + p_j * (s[j] - 1.0)) * down.dot(term);
+                        }
                         if self.kind[j] == Kind::Fluid {
                             let du = self.velocity[j] - self.velocity[i];
                             let g_j = gradients.as_ref().map(|g| (g_i, g[j]));
@@ -95,6 +106,7 @@ impl Reference {
                     let (base, head) = self.water_pressure_around(&grid, i);
                     sum += (base - p_min) * s.gradient + head * c.density * s.hydrostatic;
                 }
+                sum += supported * down;
                 let moment = coefficient * moment;
                 let interior = moment.determinant() > INTERIOR_DETERMINANT;
                 let mut pressure = coefficient * sum;

@@ -3,8 +3,8 @@
 
 use super::shipped::{shipped, Shipped, SHIPPED};
 use super::{
-    Boundary, Drain, Inflow, Packing, Particles, Physics, Render, Scenario, Surface, Tank, Time,
-    Video, WaterBlock, WheelSpec,
+    Boundary, Drain, GradientForm, Inflow, Packing, Particles, Physics, Render, Scenario, Surface,
+    Tank, Time, Video, WallWeight, WaterBlock, WheelSpec,
 };
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -409,6 +409,7 @@ fn validate(s: &Scenario) -> Result<(), Invalid> {
     }
     check_physics(&s.physics)?;
     check_packing(s)?;
+    check_wall_weight(s)?;
     check_time(&s.time)?;
     check_render(&s.render)?;
     check_video(&s.video)
@@ -480,6 +481,31 @@ fn check_packing(s: &Scenario) -> Result<(), Invalid> {
          cubic lattice"
             .into(),
         "use packing = \"cubic\" with an [inflow]",
+    )
+}
+
+/// Across the tables: only walls that are fields can leave the weight to the floor, and
+/// only under the symmetric gradient, whose pair terms the vertical supports keep equal and
+/// opposite.
+fn check_wall_weight(s: &Scenario) -> Result<(), Invalid> {
+    if s.physics.wall_weight == WallWeight::Shared {
+        return Ok(());
+    }
+    check(
+        s.tank.boundary == Boundary::Fields,
+        "physics.wall_weight",
+        "wall_weight = \"floor\" shapes the walls' fields; wall particles always share the \
+         weight"
+            .into(),
+        "drop tank.boundary = \"particles\", or drop wall_weight",
+    )?;
+    check(
+        s.physics.gradient == GradientForm::Symmetric,
+        "physics.wall_weight",
+        "wall_weight = \"floor\" needs the symmetric gradient (its pair terms stay equal and \
+         opposite)"
+            .into(),
+        "add gradient = \"symmetric\" (or method = \"stabilized\"), or drop wall_weight",
     )
 }
 

@@ -250,6 +250,21 @@ pub const STABILIZED: [(&str, &str); 3] = [
     ("hydrostatic_start", "true"),
 ];
 
+/// What holds the water's weight where the walls are fields (`physics.wall_weight`).
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum WallWeight {
+    /// The wall sites stand in for the water beyond the walls in every direction, the side
+    /// walls' too: near a side wall they carry part of the weight of the water beside them,
+    /// as the seed's wall particles do.
+    #[default]
+    Shared,
+    /// Only the floor's sites take the water's hydrostatic head; the side walls push along
+    /// their normal alone, and near them the water's own vertical pressure gradient counts
+    /// for the part of the neighbourhood the walls hold (docs/METHOD.md step 6).
+    Floor,
+}
+
 /// The pressure gradient's form (eq. 9).
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
@@ -310,6 +325,10 @@ pub struct Physics {
     /// cubic, or face-centred cubic, which holds still where the cubic lattice jiggles
     /// (docs/ACCURACY.md); fcc needs the walls as particles (of the same lattice).
     pub packing: Packing,
+    /// Where the walls are fields: whether the side walls share the water's weight with
+    /// the floor (`"shared"`, as wall particles do) or the floor holds all of it
+    /// (`"floor"`).
+    pub wall_weight: WallWeight,
 }
 
 impl Default for Physics {
@@ -332,6 +351,7 @@ impl Default for Physics {
             artificial_viscosity: 0.0,
             viscosity_reconstruction: false,
             packing: Packing::Cubic,
+            wall_weight: WallWeight::Shared,
         }
     }
 }

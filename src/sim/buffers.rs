@@ -6,7 +6,7 @@ use super::scene::{tail_cells, Grid, Scene};
 use super::sizes::{EMISSION_SLOTS, NEIGHBOUR_SLOTS, SCAN_BLOCK};
 use crate::particle::Kind;
 use crate::physics::Constants;
-use crate::scenario::{Coupling, InitialState};
+use crate::scenario::{Coupling, InitialState, WallWeight};
 use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
 use wgpu::BufferUsages as U;
@@ -133,9 +133,10 @@ pub struct Buffers {
     pub number_density: wgpu::Buffer,
     /// Two arrays of `dynamic_count` vec4: positions then velocities written by a pass;
     /// with `physics.viscosity_reconstruction`, then each moving particle's velocity
-    /// gradient, three vec4 (its columns), from between steps 5 and 6 for step 6 (which
-    /// writes the first two arrays: a buffer of its own would pass the default limit of 8
-    /// storage buffers per shader).
+    /// gradient, three vec4 (its columns), and with `physics.wall_weight = "floor"` its
+    /// vertical support, a vec4, from between steps 5 and 6 for step 6 (which writes the
+    /// first two arrays: a buffer of its own would pass the default limit of 8 storage
+    /// buffers per shader).
     pub scratch: wgpu::Buffer,
     pub wall_position: wgpu::Buffer,
     /// Zero, for drawing walls with the same vertex layout as moving particles.
@@ -190,15 +191,17 @@ fn zeroed(device: &wgpu::Device, label: &str, bytes: u64, extra: U) -> wgpu::Buf
     })
 }
 
-/// The scratch buffer: positions and velocities, and with the viscosity's reconstruction
-/// the velocity gradients (three vec4 each; `Buffers::scratch`).
+/// The scratch buffer: positions and velocities, with the viscosity's reconstruction the
+/// velocity gradients (three vec4 each), and with `wall_weight = "floor"` the vertical
+/// supports (one vec4 each; `Buffers::scratch`, `support_at` in common.wgsl).
 fn scratch_bytes(moving: u64, constants: &Constants) -> u64 {
-    let vectors = if constants.viscosity_reconstruction {
-        5
+    let gradients = if constants.viscosity_reconstruction {
+        3
     } else {
-        2
+        0
     };
-    16 * vectors * moving
+    let supports = u64::from(constants.wall_weight == WallWeight::Floor);
+    16 * (2 + gradients + supports) * moving
 }
 
 /// Bytes per moving particle in the largest buffer (the neighbour list of steps 5-6), which
@@ -294,7 +297,7 @@ impl Buffers {
             near_fluid: zero("near fluid", 4 * (w + wheel_lists * n)),
             wall_field: init(
                 "wall field",
-                bytemuck::cast_slice(&wall_field_samples(initial)),
+                bytemuck::cast_slice(&wall_field_samples(initial, constants)),
                 U::empty(),
             ),
             neighbours: zero("neighbours", 4 * NEIGHBOUR_SLOTS as u64 * n),
@@ -329,9 +332,10 @@ impl Buffers {
     }
 }
 
-/// The wall field as the shaders read it (`wall_sums` in `shaders/common.wgsl`).
-fn wall_field_samples(initial: &InitialState) -> Vec<[f32; 4]> {
-    let Some(field) = &initial.wall_field else {
+/// The wall field for these constants as the shaders read it (`wall_sums` in
+/// `shaders/common.wgsl`).
+fn wall_field_samples(initial: &InitialState, constants: &Constants) -> Vec<[f32; 4]> {
+    let Some(field) = initial.wall_field_for(constants) else {
         return Vec::new();
     };
     let l0 = initial.spacing;
@@ -342,7 +346,7 @@ fn wall_field_samples(initial: &InitialState) -> Vec<[f32; 4]> {
             let (v, h) = (s.gradient / l0, s.hydrostatic);
             [
                 [v.x as f32, v.y as f32, v.z as f32, s.density as f32],
-                [h.x as f32, h.y as f32, h.z as f32, 0.0],
+                [h.x as f32, h.y as f32, h.z as f32, s.side_moment as f32],
             ]
         })
         .collect()

@@ -17,6 +17,7 @@ mod sizes;
 mod stepper;
 mod velocity_gradient;
 mod viscosity;
+mod wall_support;
 mod wheel;
 mod wheel_pressure;
 
@@ -29,7 +30,7 @@ pub use stepper::{EachFrame, Ending, Frame, FramePlan, FrameSink, NoSink, Steppe
 use crate::gpu::Gpu;
 use crate::particle::Kind;
 use crate::physics::Constants;
-use crate::scenario::{Coupling, DensityWeight, InitialState, Physics};
+use crate::scenario::{Coupling, DensityWeight, InitialState, Physics, WallWeight};
 use buffers::{map_blocking, read_buffer, Buffers};
 use collision::Collision;
 use frame_stats::FrameStatsPass;
@@ -42,6 +43,7 @@ use pressure::Pressure;
 use pressure_gradient::PressureGradient;
 use velocity_gradient::VelocityGradient;
 use viscosity::Viscosity;
+use wall_support::WallSupport;
 use wheel::Wheel;
 use wheel_pressure::WheelPressure;
 
@@ -106,12 +108,13 @@ pub enum Pass {
     Pressure,
     WheelPressure,
     VelocityGradient,
+    WallSupport,
     PressureGradient,
 }
 
 impl Pass {
     /// The passes of one step, in order (`encode_step` records the same).
-    pub const STEP: [Pass; 9] = [
+    pub const STEP: [Pass; 10] = [
         Pass::Viscosity,
         Pass::Predict,
         Pass::Grid,
@@ -120,6 +123,7 @@ impl Pass {
         Pass::Pressure,
         Pass::WheelPressure,
         Pass::VelocityGradient,
+        Pass::WallSupport,
         Pass::PressureGradient,
     ];
 
@@ -159,6 +163,7 @@ pub struct Simulation {
     inflow: Option<Inflow>,
     pressure: Pressure,
     velocity_gradient: Option<VelocityGradient>,
+    wall_support: Option<WallSupport>,
     pressure_gradient: PressureGradient,
     frame_stats: FrameStatsPass,
     /// Simulated time and steps so far.
@@ -216,6 +221,8 @@ impl Simulation {
             velocity_gradient: constants
                 .viscosity_reconstruction
                 .then(|| VelocityGradient::new(&context)),
+            wall_support: (constants.wall_weight == WallWeight::Floor)
+                .then(|| WallSupport::new(&context, &constants)),
             pressure_gradient: PressureGradient::new(&context, &constants),
             frame_stats: FrameStatsPass::new(&context),
             buffers,
@@ -361,6 +368,11 @@ impl Simulation {
                     v.record(pass, active)
                 }
             }
+            Pass::WallSupport => {
+                if let Some(w) = &self.wall_support {
+                    w.record(pass, active)
+                }
+            }
             Pass::PressureGradient => self.pressure_gradient.record(pass, active),
         }
     }
@@ -382,13 +394,15 @@ impl Simulation {
     }
 
     /// Whether the scene has this pass (viscosity only when nu > 0, the wheel's with a wheel,
-    /// the velocity gradient with the viscosity's reconstruction).
+    /// the velocity gradient with the viscosity's reconstruction, the walls' support with
+    /// `wall_weight = "floor"`).
     pub fn has(&self, pass: Pass) -> bool {
         match pass {
             Pass::Viscosity => self.viscosity.is_some(),
             Pass::Wheel => self.wheel.is_some(),
             Pass::WheelPressure => self.wheel_pressure.is_some(),
             Pass::VelocityGradient => self.velocity_gradient.is_some(),
+            Pass::WallSupport => self.wall_support.is_some(),
             _ => true,
         }
     }

@@ -2,15 +2,15 @@
 
 use super::kernel::{Context, Kernel, Shader};
 use crate::physics::{Constants, INTERIOR_DETERMINANT};
-use crate::scenario::GradientForm;
+use crate::scenario::{GradientForm, WallWeight};
 
 pub struct PressureGradient {
     kernel: Kernel,
 }
 
 impl PressureGradient {
-    /// With the gradient's form, its correction, the shifting and the artificial viscosity
-    /// that `constants` ask for.
+    /// With the gradient's form, its correction, the shifting, the artificial viscosity
+    /// and the walls' share of the weight that `constants` ask for.
     pub fn new(context: &Context, constants: &Constants) -> PressureGradient {
         let wgsl = include_str!("../../shaders/pressure_gradient.wgsl");
         let shader = Shader::new(context, "pressure_gradient", wgsl);
@@ -30,6 +30,10 @@ impl PressureGradient {
                 f64::from(u8::from(constants.viscosity_reconstruction)),
             ),
             ("INTERIOR_DETERMINANT", INTERIOR_DETERMINANT),
+            (
+                "FLOOR_WEIGHT",
+                f64::from(u8::from(constants.wall_weight == WallWeight::Floor)),
+            ),
         ];
         PressureGradient {
             kernel: shader.kernel(context, "correct", &options),

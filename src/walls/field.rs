@@ -4,7 +4,11 @@
 //!
 //! - `density`: n_w(x) = sum_j w(|x_j|), the walls' share of the number density (eq. 4);
 //! - `gradient`: V(x) = sum_j x_j / |x_j|^2 w_grad(|x_j|);
-//! - `hydrostatic`: H(x) = sum_j (g . x_j) x_j / |x_j|^2 w_grad(|x_j|).
+//! - `hydrostatic`: H(x) = sum_j (g . x_j) x_j / |x_j|^2 w_grad(|x_j|);
+//! - `side_moment`: with `physics.wall_weight = "floor"`, H sums the floor's sites only
+//!   and this is the side walls' share of the vertical moment, sum_j (g^ . x_j)^2 /
+//!   |x_j|^2 w_grad(|x_j|) over their sites (g^ = g / |g|), which the water's own vertical
+//!   gradient then stands in for (`shaders/pressure_gradient.wgsl`); zero otherwise.
 //!
 //! With the wall's pressure extrapolated from the water around the particle, P_j = P~_i +
 //! f_i rho0 g . x_j (in the manner of Adami et al. 2012; `shaders/pressure_gradient.wgsl`
@@ -15,7 +19,7 @@
 
 use super::{Fold, TankLattice};
 use crate::physics::Constants;
-use crate::scenario::DensityWeight;
+use crate::scenario::{DensityWeight, WallWeight};
 use glam::DVec3;
 
 /// Samples per lattice unit.
@@ -27,6 +31,7 @@ pub struct WallSample {
     pub density: f64,
     pub gradient: DVec3,
     pub hydrostatic: DVec3,
+    pub side_moment: f64,
 }
 
 impl WallSample {
@@ -34,6 +39,7 @@ impl WallSample {
         self.density += weight * other.density;
         self.gradient += weight * other.gradient;
         self.hydrostatic += weight * other.hydrostatic;
+        self.side_moment += weight * other.side_moment;
     }
 }
 
@@ -44,6 +50,7 @@ struct Method {
     re_gradient: f64,
     weight: DensityWeight,
     gravity: DVec3,
+    wall_weight: WallWeight,
 }
 
 impl Method {
@@ -53,6 +60,7 @@ impl Method {
             re_gradient: c.re_gradient / c.spacing,
             weight: c.density_weight,
             gravity: c.gravity,
+            wall_weight: c.wall_weight,
         }
     }
 }
@@ -73,6 +81,7 @@ pub fn exact(tank: &TankLattice, constants: &Constants, x: DVec3) -> WallSample 
     let l0 = constants.spacing;
     let (re_n, re_g) = (constants.re_density / l0, constants.re_gradient / l0);
     let g = constants.gravity;
+    let floor_only = constants.wall_weight == WallWeight::Floor;
     let mut s = WallSample::default();
     tank.for_each_site_near(x, re_n.max(re_g), |site| {
         let offset = site - x;
@@ -82,7 +91,12 @@ pub fn exact(tank: &TankLattice, constants: &Constants, x: DVec3) -> WallSample 
         let w = crate::physics::gradient_weight(r, re_g);
         if w > 0.0 {
             s.gradient += offset * (w / (r * r));
-            s.hydrostatic += offset * (g.dot(offset) * w / (r * r));
+            // The floor's sites lie below the tank's inner floor, y = 0.
+            if !floor_only || site.y < 0.0 {
+                s.hydrostatic += offset * (g.dot(offset) * w / (r * r));
+            } else {
+                s.side_moment += g.normalize().dot(offset).powi(2) * w / (r * r);
+            }
         }
     });
     s
@@ -194,6 +208,65 @@ mod tests {
             "{floor:?}"
         );
         assert!(floor.gradient.y < 0.0 && floor.gradient.x.abs() < 1e-12);
+    }
+}
+
+#[cfg(test)]
+mod floor_weight {
+    use super::*;
+    use crate::scenario::Physics;
+
+    /// With `wall_weight = "floor"` H leaves out the side walls' sites, and what it leaves
+    /// out along g is |g| times the side walls' vertical moment, which is zero where only
+    /// the floor is in reach; n_w and V do not change.
+    #[test]
+    fn the_side_walls_vertical_share_moves_from_h_to_their_moment() {
+        let shared = Constants::new(&Physics::default(), 0.01);
+        let floor = Constants::new(
+            &Physics {
+                wall_weight: WallWeight::Floor,
+                ..Physics::default()
+            },
+            0.01,
+        );
+        let tank = TankLattice {
+            cells: [30, 20, 12],
+            layers: 3,
+        };
+        let down = shared.gravity.normalize();
+        let g = shared.gravity.length();
+        for x in [
+            DVec3::new(0.5, 8.5, 6.0),
+            DVec3::new(15.2, 10.0, 0.7),
+            DVec3::new(0.6, 0.5, 0.5),
+            DVec3::new(29.4, 1.3, 6.0),
+            DVec3::new(15.5, 0.5, 6.5),
+        ] {
+            let (a, b) = (exact(&tank, &shared, x), exact(&tank, &floor, x));
+            assert_eq!((a.density, a.gradient), (b.density, b.gradient), "{x}");
+            assert_eq!(a.side_moment, 0.0);
+            let moved = (a.hydrostatic - b.hydrostatic).dot(down);
+            assert!(
+                (moved - g * b.side_moment).abs() < 1e-9,
+                "{x}: {moved} vs {b:?}"
+            );
+        }
+        // On the floor, away from the sides: only floor sites, so nothing moves.
+        let middle = exact(&tank, &floor, DVec3::new(15.5, 0.5, 6.5));
+        assert_eq!(middle.side_moment, 0.0);
+        // Beside a side wall, far above the floor: the side wall's share is all of it.
+        let side = exact(&tank, &floor, DVec3::new(0.5, 8.5, 6.0));
+        // Its sites at one and two spacings out give 0.77 (a sixth of the whole, 3 / n0 of it).
+        assert!(
+            side.side_moment > 0.5 && side.hydrostatic.length() == 0.0,
+            "{side:?}"
+        );
+        assert!(
+            exact(&tank, &shared, DVec3::new(0.5, 8.5, 6.0))
+                .hydrostatic
+                .dot(down)
+                > 1.0
+        );
     }
 }
 
