@@ -67,8 +67,8 @@ pub const DEFAULTS: Variant = Variant {
 /// weight, c = 12 m/s, Courant numbers 0.2 flow and 0.5 acoustic), one cheap combination,
 /// and issue 11's ingredients alone, as `physics.method = "stabilized"`, and that on the fcc
 /// lattice (which needs the walls as particles), there also with the artificial viscosity
-/// reconstructed.
-pub const VARIANTS: [Variant; 15] = [
+/// reconstructed, and with the floor holding the water's weight.
+pub const VARIANTS: [Variant; 16] = [
     DEFAULTS,
     Variant {
         name: "re_density 2.1",
@@ -136,6 +136,13 @@ pub const VARIANTS: [Variant; 15] = [
             ("physics.packing", "fcc"),
             ("tank.boundary", "particles"),
             ("physics.viscosity_reconstruction", "true"),
+        ],
+    },
+    Variant {
+        name: "stabilized, floor weight",
+        overrides: &[
+            ("physics.method", "stabilized"),
+            ("physics.wall_weight", "floor"),
         ],
     },
 ];
