@@ -14,9 +14,11 @@
 // (velocity_gradient.wgsl) do not explain (`closing_speed`).
 // The neighbours come from the list step 5 made (positions have not moved since), or from
 // the grid when the list overflowed. Walls that are fields join with their sites at the
-// water's pressure extrapolated to them (`wall_terms`, walls/field.rs). Written into the
-// scratch buffer, since neighbours still read the old positions; with RECONSTRUCTED its
-// tail holds the velocity gradients (`velocity_gradient_at`).
+// water's pressure extrapolated to them (`wall_terms`, walls/field.rs); with FLOOR_WEIGHT
+// only the floor's sites carry weight, and the fluid pairs' vertical terms make up for the
+// side walls' (`add_support`). Written into the scratch buffer, since neighbours still
+// read the old positions; its tail holds the velocity gradients with RECONSTRUCTED
+// (`velocity_gradient_at`) and the vertical supports with FLOOR_WEIGHT (`support_at`).
 
 @group(1) @binding(0) var<storage, read> position: array<vec4<f32>>;
 @group(1) @binding(1) var<storage, read> velocity: array<vec4<f32>>;

@@ -213,6 +213,12 @@ fn broken() -> Vec<(&'static str, String, Option<usize>, &'static str)> {
             "gradient = \"symmetric\"",
         ),
         (
+            "floor-weight-without-gravity",
+            format!("{GOOD}\n[physics]\nwall_weight = \"floor\"\ngravity = [0.0, 0.0, 0.0]\n"),
+            Some(19),
+            "give physics.gravity",
+        ),
+        (
             "floor-weight-with-wall-particles",
             format!(
                 "{}\n[physics]\nwall_weight = \"floor\"\nmethod = \"stabilized\"\n",

@@ -500,6 +500,14 @@ fn check_wall_weight(s: &Scenario) -> Result<(), Invalid> {
         "drop tank.boundary = \"particles\", or drop wall_weight",
     )?;
     check(
+        s.physics.gravity != [0.0; 3],
+        "physics.wall_weight",
+        "wall_weight = \"floor\" leaves the weight to the floor, and without gravity there is \
+         none"
+            .into(),
+        "drop wall_weight, or give physics.gravity",
+    )?;
+    check(
         s.physics.gradient == GradientForm::Symmetric,
         "physics.wall_weight",
         "wall_weight = \"floor\" needs the symmetric gradient (its pair terms stay equal and \
