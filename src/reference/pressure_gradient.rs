@@ -59,7 +59,7 @@ impl Reference {
             .viscosity_reconstruction
             .then(|| self.velocity_gradients(&grid));
         let supports = (c.wall_weight == WallWeight::Floor).then(|| self.vertical_supports(&grid));
-        let down = c.gravity.normalize();
+        let down = c.gravity.normalize_or_zero();
         (0..self.len())
             .map(|i| {
                 if self.kind[i] != Kind::Fluid {
@@ -106,7 +106,9 @@ impl Reference {
                     let (base, head) = self.water_pressure_around(&grid, i);
                     sum += (base - p_min) * s.gradient + head * c.density * s.hydrostatic;
                 }
-                sum += supported * down;
+                if supports.is_some() {
+                    sum += supported * down;
+                }
                 let moment = coefficient * moment;
                 let interior = moment.determinant() > INTERIOR_DETERMINANT;
                 let mut pressure = coefficient * sum;

@@ -12,7 +12,7 @@ impl Reference {
     /// fluid.
     pub(super) fn vertical_supports(&self, grid: &Grid) -> Vec<f64> {
         let c = &self.constants;
-        let down = c.gravity.normalize();
+        let down = c.gravity.normalize_or_zero();
         (0..self.len())
             .map(|i| {
                 let wall = match &self.walls {

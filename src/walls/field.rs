@@ -95,7 +95,7 @@ pub fn exact(tank: &TankLattice, constants: &Constants, x: DVec3) -> WallSample 
             if !floor_only || site.y < 0.0 {
                 s.hydrostatic += offset * (g.dot(offset) * w / (r * r));
             } else {
-                s.side_moment += g.normalize().dot(offset).powi(2) * w / (r * r);
+                s.side_moment += g.normalize_or_zero().dot(offset).powi(2) * w / (r * r);
             }
         }
     });
