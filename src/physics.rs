@@ -119,6 +119,12 @@ impl Constants {
         (squeezed - self.n0_density) / (self.n0_density * eps)
     }
 
+    /// Whether the floor alone holds the water's weight (`physics.wall_weight = "floor"`):
+    /// the field's H over the floor's sites, the vertical supports of step 6.
+    pub fn floor_holds_weight(&self) -> bool {
+        self.wall_weight == WallWeight::Floor
+    }
+
     /// The largest radius any pass searches.
     pub fn search_radius(&self) -> f64 {
         self.re_density.max(self.re_gradient)

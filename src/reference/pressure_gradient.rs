@@ -3,7 +3,7 @@
 use super::Reference;
 use crate::particle::Kind;
 use crate::physics::{DIMENSION, INTERIOR_DETERMINANT};
-use crate::scenario::{GradientForm, WallWeight};
+use crate::scenario::GradientForm;
 use glam::{DMat3, DVec3};
 
 /// Eq. 9 at one fluid particle, and what the options make of it.
@@ -58,7 +58,9 @@ impl Reference {
         let gradients = c
             .viscosity_reconstruction
             .then(|| self.velocity_gradients(&grid));
-        let supports = (c.wall_weight == WallWeight::Floor).then(|| self.vertical_supports(&grid));
+        let supports = c
+            .floor_holds_weight()
+            .then(|| self.vertical_supports(&grid));
         let down = c.gravity.normalize_or_zero();
         (0..self.len())
             .map(|i| {

@@ -261,7 +261,8 @@ pub enum WallWeight {
     Shared,
     /// Only the floor's sites take the water's hydrostatic head; the side walls push along
     /// their normal alone, and near them the water's own vertical pressure gradient counts
-    /// for the part of the neighbourhood the walls hold (docs/METHOD.md step 6).
+    /// for the part of the neighbourhood the walls hold (docs/METHOD.md, "Who holds the
+    /// weight").
     Floor,
 }
 

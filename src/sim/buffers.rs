@@ -6,7 +6,7 @@ use super::scene::{tail_cells, Grid, Scene};
 use super::sizes::{EMISSION_SLOTS, NEIGHBOUR_SLOTS, SCAN_BLOCK};
 use crate::particle::Kind;
 use crate::physics::Constants;
-use crate::scenario::{Coupling, InitialState, WallWeight};
+use crate::scenario::{Coupling, InitialState};
 use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
 use wgpu::BufferUsages as U;
@@ -200,7 +200,7 @@ fn scratch_bytes(moving: u64, constants: &Constants) -> u64 {
     } else {
         0
     };
-    let supports = u64::from(constants.wall_weight == WallWeight::Floor);
+    let supports = u64::from(constants.floor_holds_weight());
     16 * (2 + gradients + supports) * moving
 }
 

@@ -30,7 +30,7 @@ pub use stepper::{EachFrame, Ending, Frame, FramePlan, FrameSink, NoSink, Steppe
 use crate::gpu::Gpu;
 use crate::particle::Kind;
 use crate::physics::Constants;
-use crate::scenario::{Coupling, DensityWeight, InitialState, Physics, WallWeight};
+use crate::scenario::{Coupling, DensityWeight, InitialState, Physics};
 use buffers::{map_blocking, read_buffer, Buffers};
 use collision::Collision;
 use frame_stats::FrameStatsPass;
@@ -221,7 +221,8 @@ impl Simulation {
             velocity_gradient: constants
                 .viscosity_reconstruction
                 .then(|| VelocityGradient::new(&context)),
-            wall_support: (constants.wall_weight == WallWeight::Floor)
+            wall_support: constants
+                .floor_holds_weight()
                 .then(|| WallSupport::new(&context, &constants)),
             pressure_gradient: PressureGradient::new(&context, &constants),
             frame_stats: FrameStatsPass::new(&context),

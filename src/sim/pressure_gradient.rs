@@ -2,7 +2,7 @@
 
 use super::kernel::{Context, Kernel, Shader};
 use crate::physics::{Constants, INTERIOR_DETERMINANT};
-use crate::scenario::{GradientForm, WallWeight};
+use crate::scenario::GradientForm;
 
 pub struct PressureGradient {
     kernel: Kernel,
@@ -32,7 +32,7 @@ impl PressureGradient {
             ("INTERIOR_DETERMINANT", INTERIOR_DETERMINANT),
             (
                 "FLOOR_WEIGHT",
-                f64::from(u8::from(constants.wall_weight == WallWeight::Floor)),
+                f64::from(u8::from(constants.floor_holds_weight())),
             ),
         ];
         PressureGradient {

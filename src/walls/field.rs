@@ -81,7 +81,7 @@ pub fn exact(tank: &TankLattice, constants: &Constants, x: DVec3) -> WallSample 
     let l0 = constants.spacing;
     let (re_n, re_g) = (constants.re_density / l0, constants.re_gradient / l0);
     let g = constants.gravity;
-    let floor_only = constants.wall_weight == WallWeight::Floor;
+    let floor_only = constants.floor_holds_weight();
     let mut s = WallSample::default();
     tank.for_each_site_near(x, re_n.max(re_g), |site| {
         let offset = site - x;
