@@ -71,16 +71,7 @@ impl Reference {
                         closing: DVec3::ZERO,
                     };
                 }
-                // Pmin_i, or -P_i for the symmetric form.
-                let mut p_min = self.pressure[i];
-                match c.gradient {
-                    GradientForm::Minimum => {
-                        grid.for_each_neighbour(&self.position, i, c.re_gradient, |j, _, _| {
-                            p_min = p_min.min(self.pressure[j]);
-                        })
-                    }
-                    GradientForm::Symmetric => p_min = -p_min,
-                }
+                let p_min = self.pressure_floor(&grid, i);
                 let g_i = gradients.as_ref().map_or(DMat3::ZERO, |g| g[i]);
                 let (mut sum, mut concentration, mut moment, mut closing) =
                     (DVec3::ZERO, DVec3::ZERO, DMat3::ZERO, DVec3::ZERO);
@@ -131,6 +122,26 @@ impl Reference {
                 }
             })
             .collect()
+    }
+
+    /// Pmin_i of eq. 9 (the least pressure within re_g), or -P_i for the symmetric form.
+    fn pressure_floor(&self, grid: &super::neighbours::Grid, i: usize) -> f64 {
+        let p_i = self.pressure[i];
+        match self.constants.gradient {
+            GradientForm::Minimum => {
+                let mut p_min = p_i;
+                grid.for_each_neighbour(
+                    &self.position,
+                    i,
+                    self.constants.re_gradient,
+                    |j, _, _| {
+                        p_min = p_min.min(self.pressure[j]);
+                    },
+                );
+                p_min
+            }
+            GradientForm::Symmetric => -p_i,
+        }
     }
 
     /// The water's pressure around fluid particle i, for the walls that are fields
