@@ -153,7 +153,7 @@ mod tests {
     use super::*;
     use crate::output::names::FRAME_PATTERN;
     use crate::output::scratch::Scratch;
-    use crate::scenario::{Particles, Tank, WaterBlock, WheelShape, WheelSpec};
+    use crate::scenario::{BladeTip, Particles, Tank, WaterBlock, WheelShape, WheelSpec};
 
     fn names(dir: &Path) -> Vec<String> {
         let mut names: Vec<String> = fs::read_dir(dir)
@@ -286,6 +286,7 @@ mod tests {
                 axis: None,
                 centre: [0.3, 0.1, 0.1],
                 radius: 0.08,
+                tip: BladeTip::Site,
                 blades: 4,
                 blade_width: 10,
                 blade_thickness: 1,

@@ -1,7 +1,7 @@
 //! Particle generation: water blocks, the wheel, the inflow's pool and the tank's walls (as
 //! particles, or as fields), on a simple cubic lattice.
 
-use super::{Axis, Boundary, Packing, Scenario, WheelShape};
+use super::{Axis, BladeTip, Boundary, Packing, Scenario, WheelShape};
 use crate::particle::Kind;
 use crate::physics::Constants;
 use crate::walls::{TankLattice, WallField};
@@ -116,7 +116,8 @@ pub fn estimate_counts(s: &Scenario) -> (u64, u64) {
         .sum();
     let wheel = s.wheel.as_ref().map_or(0.0, |w| {
         (w.blades * w.blade_width) as f64
-            * (w.blade_thickness as f64 * (w.radius / l0 + 1.0) + w.lip.unsigned_abs() as f64)
+            * (w.blade_thickness as f64 * w.site_radii(l0).count() as f64
+                + w.lip.unsigned_abs() as f64)
     });
     let layers = s.tank.wall_layers as f64;
     let outer = (n[0] + 2.0 * layers) * (n[1] + layers) * (n[2] + 2.0 * layers);
@@ -354,8 +355,8 @@ fn plane_basis(axis: Axis) -> (DVec3, DVec3) {
 /// (with the axle, the blade's frame), the sites running from the axle to the tip.
 struct Blades {
     axis: DVec3,
-    /// Sites beyond the axle's along each blade.
-    radial_count: i64,
+    /// The radii of the sites along each blade (`WheelSpec::site_radii`).
+    radii: Vec<f64>,
     frames: Vec<(DVec3, DVec3)>,
 }
 
@@ -376,35 +377,46 @@ impl Blades {
             .collect();
         Blades {
             axis,
-            radial_count: (spec.radius / l0).round() as i64,
+            radii: spec.site_radii(l0).collect(),
             frames,
         }
+    }
+
+    /// The radius of the outermost sites, where the lips stand.
+    fn tip(&self) -> f64 {
+        self.radii.last().copied().unwrap_or(0.0)
     }
 }
 
 /// Rest offsets of the wheel's particles from its centre: one row of particles per blade
 /// (radially from the axle to the tip), `blade_width` along the axle and `blade_thickness`
-/// across; the rows meet at the axle, which is the axis of rotation (seed sec. 4).
+/// across. Under `tip = "site"` the rows meet at the axle, which is the axis of rotation
+/// (seed sec. 4), and a site already taken is kept once; under `"face"` a blade leaves out
+/// the sites that lie inside an earlier blade's solid.
 pub(super) fn wheel_particles(spec: &super::WheelSpec, l0: f64) -> Vec<DVec3> {
-    let Blades {
-        axis,
-        radial_count,
-        frames,
-    } = Blades::of(spec, l0);
+    let blades = Blades::of(spec, l0);
     let centred = |i: u32, count: u32| (i as f64 - 0.5 * (count as f64 - 1.0)) * l0;
+    let half_thickness = 0.5 * spec.blade_thickness as f64 * l0;
+    let reach = spec.reach(l0);
+    let margin = 1e-6 * l0;
     let mut offsets: Vec<DVec3> = Vec::new();
-    for (radial, across) in frames {
-        for k in 0..=radial_count {
+    for (b, &(radial, across)) in blades.frames.iter().enumerate() {
+        let taken = |p: DVec3, offsets: &[DVec3]| match spec.tip {
+            BladeTip::Site => offsets
+                .iter()
+                .any(|q| q.distance_squared(p) <= 0.25 * l0 * l0),
+            BladeTip::Face => blades.frames[..b].iter().any(|&(r, a)| {
+                (margin..reach - margin).contains(&r.dot(p))
+                    && a.dot(p).abs() < half_thickness - margin
+            }),
+        };
+        for &k in &blades.radii {
             for t in 0..spec.blade_thickness {
                 for w in 0..spec.blade_width {
-                    let p = radial * (k as f64 * l0)
+                    let p = radial * k
                         + across * centred(t, spec.blade_thickness)
-                        + axis * centred(w, spec.blade_width);
-                    // Blades overlap near the axle: keep one particle per site.
-                    if offsets
-                        .iter()
-                        .all(|q| q.distance_squared(p) > 0.25 * l0 * l0)
-                    {
+                        + blades.axis * centred(w, spec.blade_width);
+                    if !taken(p, &offsets) {
                         offsets.push(p);
                     }
                 }
@@ -416,9 +428,9 @@ pub(super) fn wheel_particles(spec: &super::WheelSpec, l0: f64) -> Vec<DVec3> {
         for j in 1..=spec.lip.unsigned_abs() {
             for w in 0..spec.blade_width {
                 offsets.push(
-                    radial * (radial_count as f64 * l0)
+                    radial * blades.tip()
                         + across * side * (face + j as f64 * l0)
-                        + axis * centred(w, spec.blade_width),
+                        + blades.axis * centred(w, spec.blade_width),
                 );
             }
         }
@@ -438,19 +450,19 @@ pub struct WheelBlock {
 
 /// The wheel's blocks: a blade, then its lip (if it has one), for every blade.
 pub fn wheel_blocks(spec: &super::WheelSpec, l0: f64) -> Vec<WheelBlock> {
-    let Blades {
-        axis,
-        radial_count,
-        frames,
-    } = Blades::of(spec, l0);
-    let tip = radial_count as f64 * l0;
+    let blades = Blades::of(spec, l0);
+    let (hub, tip) = (blades.radii.first().copied().unwrap_or(0.0), blades.tip());
     let thickness = spec.blade_thickness as f64 * l0;
-    let width = 0.5 * spec.blade_width as f64 * l0 * axis;
+    let width = 0.5 * spec.blade_width as f64 * l0 * blades.axis;
     let mut blocks = Vec::new();
-    for (radial, across) in frames {
+    for (radial, across) in blades.frames {
         blocks.push(WheelBlock {
-            centre: radial * 0.5 * tip,
-            half_edges: [radial * 0.5 * (tip + l0), across * 0.5 * thickness, width],
+            centre: radial * 0.5 * (tip + hub),
+            half_edges: [
+                radial * 0.5 * (tip - hub + l0),
+                across * 0.5 * thickness,
+                width,
+            ],
         });
         let lip = spec.lip.unsigned_abs() as f64 * l0;
         if lip > 0.0 {
@@ -467,7 +479,7 @@ pub fn wheel_blocks(spec: &super::WheelSpec, l0: f64) -> Vec<WheelBlock> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scenario::{Coupling, WheelSpec};
+    use crate::scenario::{BladeTip, Coupling, WheelSpec};
 
     fn spec(lip: i32) -> WheelSpec {
         WheelSpec {
@@ -475,6 +487,7 @@ mod tests {
             axis: None,
             centre: [0.0; 3],
             radius: 0.04,
+            tip: BladeTip::Site,
             blades: 4,
             blade_width: 3,
             blade_thickness: 1,
@@ -515,10 +528,15 @@ mod tests {
     #[test]
     fn the_wheel_blocks_hold_exactly_its_particles_cells() {
         let l0 = 0.01;
-        for (shape, thickness, lip) in [(WheelShape::Cross, 1, 2), (WheelShape::X, 3, -1)] {
+        for (shape, thickness, lip, tip) in [
+            (WheelShape::Cross, 1, 2, BladeTip::Site),
+            (WheelShape::X, 3, -1, BladeTip::Site),
+            (WheelShape::Cross, 2, 1, BladeTip::Face),
+        ] {
             let mut s = spec(lip);
             s.shape = shape;
             s.blade_thickness = thickness;
+            s.tip = tip;
             let particles = wheel_particles(&s, l0);
             let blocks = wheel_blocks(&s, l0);
             assert_eq!(blocks.len(), 8);
@@ -550,5 +568,40 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// Under `tip = "face"` the cross wheel is the same solid at every spacing: two bars
+    /// 2R long and t thick crossing at the axle. Its particles' mass is the solid's, and
+    /// their moment of inertia the solid's less each cell's own, m l0^2 / 6.
+    #[test]
+    fn a_wheel_whose_radius_is_its_face_has_the_same_mass_and_inertia_at_every_spacing() {
+        let (radius, thickness, width): (f64, f64, f64) = (0.04, 0.02, 0.03);
+        for l0 in [0.01f64, 0.005, 0.0025] {
+            let mut s = spec(0);
+            s.tip = BladeTip::Face;
+            s.blade_thickness = (thickness / l0).round() as u32;
+            s.blade_width = (width / l0).round() as u32;
+            let body = wheel_body(&s, l0);
+            let mass = body.particle_mass * body.rest.len() as f64;
+            let solid = s.density * width * (4.0 * radius * thickness - thickness * thickness);
+            assert!(
+                (mass / solid - 1.0).abs() < 1e-9,
+                "l0 {l0}: mass {mass}, solid {solid}"
+            );
+            let bar = s.density * width * 2.0 * radius * thickness;
+            let hub = s.density * width * thickness * thickness;
+            let solid_inertia = 2.0 * bar * (4.0 * radius * radius + thickness * thickness) / 12.0
+                - hub * 2.0 * thickness * thickness / 12.0;
+            let inertia = body.inertia + mass * l0 * l0 / 6.0;
+            assert!(
+                (inertia / solid_inertia - 1.0).abs() < 1e-9,
+                "l0 {l0}: inertia {inertia}, solid {solid_inertia}"
+            );
+        }
+        // The seed's wheel has a site on the axle and its outermost at the radius, so it
+        // reaches half a spacing further: a blade of 5 cells where the solid holds 4.
+        let site = wheel_particles(&spec(0), 0.01);
+        let tip = site.iter().map(|r| r.x).fold(0.0, f64::max);
+        assert!((tip - 0.04).abs() < 1e-12 && site.len() == 3 * (1 + 4 * 4));
     }
 }

@@ -621,7 +621,7 @@ fn check_wheel(w: &WheelSpec, l0: f64, tank_size: [f64; 3]) -> Result<(), Invali
                 0.5 * w.blade_width as f64 * l0,
                 0.5 * w.blade_width as f64 * l0,
             ),
-            _ => (w.radius + 0.5 * l0, w.radius + 0.5 * l0),
+            _ => (w.reach(l0), w.reach(l0)),
         };
         check(
             w.centre[a] - below >= -TOLERANCE && w.centre[a] + above <= tank_size[a] + TOLERANCE,

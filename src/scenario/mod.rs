@@ -132,6 +132,20 @@ pub enum WheelShape {
     X,
 }
 
+/// `wheel.tip`: what `wheel.radius` measures.
+#[derive(Debug, Clone, Copy, Default, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum BladeTip {
+    /// The radius is the outermost particles' centres: a row of particles on the axle and
+    /// `radius / l0` beyond it along each blade (seed sec. 4), so the solid reaches
+    /// radius + l0 / 2, a length that changes with the spacing.
+    #[default]
+    Site,
+    /// The radius is the blades' solid ends: `radius / l0` particles along each blade, the
+    /// first half a spacing from the axle, so the wheel is the same at every spacing.
+    Face,
+}
+
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
 pub enum Axis {
@@ -168,6 +182,10 @@ pub struct WheelSpec {
     pub centre: [f64; 3],
     /// Blade tip radius (m).
     pub radius: f64,
+    /// Where the radius ends: at the outermost particles' centres (the seed's wheel, whose
+    /// solid then reaches half a spacing further) or at the blades' solid ends.
+    #[serde(default)]
+    pub tip: BladeTip,
     #[serde(default = "default_blades")]
     pub blades: u32,
     /// Blade width along the axle, in particles.
@@ -205,6 +223,24 @@ pub struct WheelSpec {
 }
 
 impl WheelSpec {
+    /// The radii of the particles along each blade at spacing l0, from the axle out.
+    pub fn site_radii(&self, l0: f64) -> impl Iterator<Item = f64> {
+        let beyond = (self.radius / l0).round() as i64;
+        let (first, count) = match self.tip {
+            BladeTip::Site => (0.0, beyond + 1),
+            BladeTip::Face => (0.5 * l0, beyond),
+        };
+        (0..count).map(move |k| first + k as f64 * l0)
+    }
+
+    /// How far the blades' solid reaches from the axle at spacing l0.
+    pub fn reach(&self, l0: f64) -> f64 {
+        match self.tip {
+            BladeTip::Site => self.radius + 0.5 * l0,
+            BladeTip::Face => self.radius,
+        }
+    }
+
     pub fn axis(&self) -> Axis {
         self.axis.unwrap_or(match self.shape {
             WheelShape::Cross => Axis::Z,

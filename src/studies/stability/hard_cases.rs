@@ -7,8 +7,8 @@ use crate::gpu::Gpu;
 use crate::particle::Kind;
 use crate::physics::Constants;
 use crate::scenario::{
-    InitialState, Particles, Physics, Render, Scenario, Tank, Time, Video, WaterBlock, WheelShape,
-    WheelSpec,
+    BladeTip, InitialState, Particles, Physics, Render, Scenario, Tank, Time, Video, WaterBlock,
+    WheelShape, WheelSpec,
 };
 use std::ops::ControlFlow;
 
@@ -128,6 +128,7 @@ fn wheel(omega: f64) -> WheelSpec {
         axis: None,
         centre: [0.12, 0.11, 0.05],
         radius: WHEEL_RADIUS,
+        tip: BladeTip::Site,
         blades: 4,
         blade_width: 8,
         blade_thickness: 1,
