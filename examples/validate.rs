@@ -1,6 +1,6 @@
 //! Prints every measurement of the validation cases at the shipped resolutions, for
 //! docs/ACCURACY.md and docs/WHEEL.md: `cargo run --release --example validate --
-//! [dam-break] [dam-break-series] [hydrostatic] [hydrostatic-long] [wheel] [precision] [torque]
+//! [dam-break] [dam-break-series] [hydrostatic] [hydrostatic-long] [wheel] [wheel-fine] [precision] [torque]
 //! [--set KEY=VALUE]...` (every case but the series without names; the overrides apply to
 //! every case, e.g. `--set tank.boundary=particles` or `--set physics.gradient=symmetric`;
 //! `torque` runs both boundaries itself, so give it no `tank.boundary`).
@@ -58,23 +58,9 @@ fn main() -> anyhow::Result<()> {
                 };
                 print_hydrostatic(&gpu, window, &overrides)?;
             }
-            "wheel" => {
-                let c = wheel::convergence(&gpu, &wheel::SERIES, wheel::DURATION, &overrides)?;
-                for r in &c.runs {
-                    println!(
-                        "wheel, l0 = {:.5} m: RMS omega {:.3} rad/s; omega (t s: rad/s) {}",
-                        r.spacing,
-                        wheel::rms_omega(r),
-                        sampled(&r.omega, 5, 2)
-                    );
-                    println!("  {:?}", r.cost);
-                }
-                println!(
-                    "  RMS differences of successive resolutions {:?} rad/s",
-                    c.differences
-                );
-                println!("  observed order {:?}", c.observed_order);
-            }
+            "wheel" => print_wheel(&gpu, &wheel::SERIES, &overrides)?,
+            // The finest three and one finer (5 mm), whether the drift of omega stops.
+            "wheel-fine" => print_wheel(&gpu, &wheel::FINE_SERIES, &overrides)?,
             "torque" => print_static_torques(&gpu, &overrides)?,
             "precision" => {
                 for d in precision::run(&gpu, 30, &overrides)? {
@@ -89,11 +75,32 @@ fn main() -> anyhow::Result<()> {
             other => {
                 anyhow::bail!(
                     "unknown case {other}: dam-break, dam-break-series, hydrostatic, \
-                     hydrostatic-long, wheel, torque or precision"
+                     hydrostatic-long, wheel, wheel-fine, torque or precision"
                 )
             }
         }
     }
+    Ok(())
+}
+
+/// The wheel's self-convergence over `spacings`: omega(t) of each run, their differences
+/// and the observed orders.
+fn print_wheel(gpu: &Gpu, spacings: &[f64], overrides: &Overrides) -> anyhow::Result<()> {
+    let c = wheel::convergence(gpu, spacings, wheel::DURATION, overrides)?;
+    for r in &c.runs {
+        println!(
+            "wheel, l0 = {:.5} m: RMS omega {:.3} rad/s; omega (t s: rad/s) {}",
+            r.spacing,
+            wheel::rms_omega(r),
+            sampled(&r.omega, 5, 2)
+        );
+        println!("  {:?}", r.cost);
+    }
+    println!(
+        "  RMS differences of successive resolutions {:?} rad/s",
+        c.differences
+    );
+    println!("  observed order {:?}", c.observed_order);
     Ok(())
 }
 

@@ -20,6 +20,10 @@ pub const DURATION: f64 = 0.6;
 /// of spacings in every length of `scaled_cross`.
 pub const SERIES: [f64; 5] = [0.02, 0.04 / 3.0, 0.01, 0.008, 0.04 / 6.0];
 
+/// The finest three of `SERIES` and one finer (8 particles thick): where the drift of
+/// omega with resolution goes (`validate -- wheel-fine`, about 7 min here).
+pub const FINE_SERIES: [f64; 3] = [0.008, 0.04 / 6.0, 0.005];
+
 /// The blades' thickness (m): like every other length of the scene, the same at every
 /// spacing of the series (2 to 6 particles), so that the wheel's shape, mass and
 /// moment of inertia do not change with resolution (a blade of one particle, the scenario's
