@@ -410,10 +410,10 @@ pub(super) fn wheel_particles(spec: &super::WheelSpec, l0: f64) -> Vec<DVec3> {
                     && a.dot(p).abs() < half_thickness - margin
             }),
         };
-        for &k in &blades.radii {
+        for &along in &blades.radii {
             for t in 0..spec.blade_thickness {
                 for w in 0..spec.blade_width {
-                    let p = radial * k
+                    let p = radial * along
                         + across * centred(t, spec.blade_thickness)
                         + blades.axis * centred(w, spec.blade_width);
                     if !taken(p, &offsets) {
