@@ -225,10 +225,10 @@ pub struct WheelSpec {
 impl WheelSpec {
     /// The radii of the particles along each blade at spacing l0, from the axle out.
     pub fn site_radii(&self, l0: f64) -> impl Iterator<Item = f64> {
-        let beyond = (self.radius / l0).round() as i64;
+        let spacings = (self.radius / l0).round() as i64;
         let (first, count) = match self.tip {
-            BladeTip::Site => (0.0, beyond + 1),
-            BladeTip::Face => (0.5 * l0, beyond),
+            BladeTip::Site => (0.0, spacings + 1),
+            BladeTip::Face => (0.5 * l0, spacings),
         };
         (0..count).map(move |k| first + k as f64 * l0)
     }
