@@ -1,6 +1,7 @@
 //! Prints every measurement of the validation cases at the shipped resolutions, for
 //! docs/ACCURACY.md and docs/WHEEL.md: `cargo run --release --example validate --
-//! [dam-break] [dam-break-series] [hydrostatic] [hydrostatic-long] [wheel] [wheel-fine] [precision] [torque]
+//! [dam-break] [dam-break-series] [hydrostatic] [hydrostatic-long] [wheel] [wheel-fine]
+//! [wheel-without-gaps] [precision] [torque]
 //! [--set KEY=VALUE]...` (every case but the series without names; the overrides apply to
 //! every case, e.g. `--set tank.boundary=particles` or `--set physics.gradient=symmetric`;
 //! `torque` runs both boundaries itself, so give it no `tank.boundary`).
@@ -61,6 +62,13 @@ fn main() -> anyhow::Result<()> {
             "wheel" => print_wheel(&gpu, &wheel::SERIES, &overrides)?,
             // The finest three and one finer (5 mm), whether the drift of omega stops.
             "wheel-fine" => print_wheel(&gpu, &wheel::FINE_SERIES, &overrides)?,
+            // Both series in the scene without the gaps beside the blade.
+            "wheel-without-gaps" => {
+                let mut closed = wheel::without_gaps();
+                closed.extend_from_slice(&overrides);
+                print_wheel(&gpu, &wheel::SERIES, &closed)?;
+                print_wheel(&gpu, &wheel::FINE_SERIES, &closed)?;
+            }
             "torque" => print_static_torques(&gpu, &overrides)?,
             "precision" => {
                 for d in precision::run(&gpu, 30, &overrides)? {
@@ -75,7 +83,7 @@ fn main() -> anyhow::Result<()> {
             other => {
                 anyhow::bail!(
                     "unknown case {other}: dam-break, dam-break-series, hydrostatic, \
-                     hydrostatic-long, wheel, wheel-fine, torque or precision"
+                     hydrostatic-long, wheel, wheel-fine, wheel-without-gaps, torque or precision"
                 )
             }
         }

@@ -55,6 +55,20 @@ pub fn study_scene(spacing: f64) -> Vec<(String, String)> {
     overrides
 }
 
+/// Overrides that take the gaps away from `study_scene`: the tank and the falling block as
+/// deep as the blade is wide (0.08 m, as `cross`'s blades span its tank), the blades' solid
+/// ending at the radius. In the study's own scene a third of the block falls past the
+/// blade's edges through gaps 0.02 m wide, 1 to 3 particles at 20 to 6.67 mm, and that
+/// flow is what does not converge (docs/ACCURACY.md, "Wheel: self-convergence").
+pub fn without_gaps() -> Vec<(String, String)> {
+    vec![
+        set("tank.size", "[0.48, 0.40, 0.08]"),
+        set("water.0.max", "[0.40, 0.40, 0.08]"),
+        set("wheel.centre", "[0.24, 0.16, 0.04]"),
+        set("wheel.tip", "\"face\""),
+    ]
+}
+
 #[derive(Debug, Clone)]
 pub struct WheelRun {
     pub spacing: f64,
@@ -161,4 +175,40 @@ fn order(h: [f64; 3], ratio: f64) -> f64 {
         }
     }
     0.5 * (low + high)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::{load, wheel_blocks};
+
+    /// Without the gaps, at every spacing of both series, the blades span the tank's depth
+    /// and the falling block lies over the blade, its solid ending at 0.12 m from the axle.
+    #[test]
+    fn the_scene_without_gaps_has_blades_as_deep_as_the_tank() {
+        for &l0 in SERIES.iter().chain(&FINE_SERIES) {
+            let mut overrides = study_scene(l0);
+            overrides.extend(without_gaps());
+            let (scenario, _) = load("cross-drop", &overrides).unwrap();
+            let wheel = scenario.wheel.as_ref().unwrap();
+            let depth = scenario.tank.size[2];
+            assert!(
+                (wheel.blade_width as f64 * l0 - depth).abs() < 1e-9,
+                "l0 {l0}"
+            );
+            let block = &scenario.water[0];
+            assert!(
+                (block.max[2] - block.min[2] - depth).abs() < 1e-9,
+                "l0 {l0}"
+            );
+            let reach = wheel_blocks(wheel, l0)
+                .iter()
+                .map(|b| b.centre.x + b.half_edges[0].x.abs())
+                .fold(0.0, f64::max);
+            assert!(
+                (reach - 0.12).abs() < 1e-9,
+                "l0 {l0}: the blade reaches {reach}"
+            );
+        }
+    }
 }
