@@ -62,12 +62,16 @@ fn main() -> anyhow::Result<()> {
             "wheel" => print_wheel(&gpu, &wheel::SERIES, &overrides)?,
             // The finest three and one finer (5 mm), whether the drift of omega stops.
             "wheel-fine" => print_wheel(&gpu, &wheel::FINE_SERIES, &overrides)?,
-            // Both series in the scene without the gaps beside the blade.
+            // The series and 5 mm, in the scene without the gaps beside the blade.
             "wheel-without-gaps" => {
                 let mut closed = wheel::without_gaps();
                 closed.extend_from_slice(&overrides);
-                print_wheel(&gpu, &wheel::SERIES, &closed)?;
-                print_wheel(&gpu, &wheel::FINE_SERIES, &closed)?;
+                let spacings: Vec<f64> = wheel::SERIES
+                    .iter()
+                    .chain(wheel::FINE_SERIES.last())
+                    .copied()
+                    .collect();
+                print_wheel(&gpu, &spacings, &closed)?;
             }
             "torque" => print_static_torques(&gpu, &overrides)?,
             "precision" => {
