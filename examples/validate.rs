@@ -1,7 +1,7 @@
 //! Prints every measurement of the validation cases at the shipped resolutions, for
 //! docs/ACCURACY.md and docs/WHEEL.md: `cargo run --release --example validate --
-//! [dam-break] [dam-break-series] [hydrostatic] [hydrostatic-long] [wheel] [wheel-fine]
-//! [wheel-without-gaps] [precision] [torque]
+//! [dam-break] [dam-break-series] [hydrostatic] [hydrostatic-long] [wheel] [wheel-with-gaps]
+//! [precision] [torque]
 //! [--set KEY=VALUE]...` (every case but the series without names; the overrides apply to
 //! every case, e.g. `--set tank.boundary=particles` or `--set physics.gradient=symmetric`;
 //! `torque` runs both boundaries itself, so give it no `tank.boundary`).
@@ -59,19 +59,12 @@ fn main() -> anyhow::Result<()> {
                 };
                 print_hydrostatic(&gpu, window, &overrides)?;
             }
-            "wheel" => print_wheel(&gpu, &wheel::SERIES, &overrides)?,
-            // The finest three and one finer (5 mm), whether the drift of omega stops.
-            "wheel-fine" => print_wheel(&gpu, &wheel::FINE_SERIES, &overrides)?,
-            // The series and 5 mm, in the scene without the gaps beside the blade.
-            "wheel-without-gaps" => {
-                let mut closed = wheel::without_gaps();
-                closed.extend_from_slice(&overrides);
-                let spacings: Vec<f64> = wheel::SERIES
-                    .iter()
-                    .chain(wheel::FINE_SERIES.last())
-                    .copied()
-                    .collect();
-                print_wheel(&gpu, &spacings, &closed)?;
+            "wheel" => print_wheel(&gpu, &overrides)?,
+            // Stops 23 to 25's scene, with the gaps beside the blade that do not converge.
+            "wheel-with-gaps" => {
+                let mut gaps = wheel::with_gaps();
+                gaps.extend_from_slice(&overrides);
+                print_wheel(&gpu, &gaps)?;
             }
             "torque" => print_static_torques(&gpu, &overrides)?,
             "precision" => {
@@ -87,7 +80,7 @@ fn main() -> anyhow::Result<()> {
             other => {
                 anyhow::bail!(
                     "unknown case {other}: dam-break, dam-break-series, hydrostatic, \
-                     hydrostatic-long, wheel, wheel-fine, wheel-without-gaps, torque or precision"
+                     hydrostatic-long, wheel, wheel-with-gaps, torque or precision"
                 )
             }
         }
@@ -95,10 +88,10 @@ fn main() -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The wheel's self-convergence over `spacings`: omega(t) of each run, their differences
-/// and the observed orders.
-fn print_wheel(gpu: &Gpu, spacings: &[f64], overrides: &Overrides) -> anyhow::Result<()> {
-    let c = wheel::convergence(gpu, spacings, wheel::DURATION, overrides)?;
+/// The wheel's self-convergence over `wheel::SERIES`: omega(t) of each run, their
+/// differences and the observed orders.
+fn print_wheel(gpu: &Gpu, overrides: &Overrides) -> anyhow::Result<()> {
+    let c = wheel::convergence(gpu, &wheel::SERIES, wheel::DURATION, overrides)?;
     for r in &c.runs {
         println!(
             "wheel, l0 = {:.5} m: RMS omega {:.3} rad/s; omega (t s: rad/s) {}",

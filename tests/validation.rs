@@ -94,13 +94,13 @@ fn gpu_f32_follows_the_f64_reference_for_fifty_steps() {
 fn falling_block_turns_the_wheel_alike_at_two_coarse_resolutions() {
     let gpu = gpu();
     // Under the main job's (`cross`'s) coupling, the water's pressure on the blades as well
-    // as the collisions (`wheel::study_scene`).
-    let c = wheel::convergence(&gpu, &[0.02, 0.04 / 3.0], wheel::DURATION, &[]).unwrap();
+    // as the collisions, in a tank as deep as the blades are wide (`wheel::study_scene`).
+    let c = wheel::convergence(&gpu, &[0.04 / 3.0, 0.01], wheel::DURATION, &[]).unwrap();
     let [coarse, fine] = [&c.runs[0], &c.runs[1]].map(|r| r.omega.last().unwrap().1);
-    // Measured: omega ends at -11.17 and -11.00 rad/s (clockwise from +z: the block falls on
-    // the +x blade), RMS difference 0.032 of RMS omega (0.28 rad/s). The bounds catch a wheel
-    // that turns the wrong way, misses the impulse or depends on resolution three times more
-    // than now (the seed's collisions alone differ by 0.77 of RMS omega here).
+    // Measured: omega ends at -9.08 and -8.92 rad/s (clockwise from +z: the block falls on
+    // the +x blade), RMS difference 0.022 of RMS omega (0.166 rad/s). The bounds catch a
+    // wheel that turns the wrong way, misses the impulse or depends on resolution four
+    // times more than now (the 20 mm run, 2 particles a blade, differs by 0.11).
     assert!(
         coarse < -5.0 && fine < -5.0,
         "final omega {coarse}, {fine} rad/s"

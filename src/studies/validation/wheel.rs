@@ -1,10 +1,12 @@
 //! Self-convergence of the cross wheel: omega(t) of the same scene at successively finer
 //! spacing. The scene is `scenarios/cross-drop.toml` scaled so that every length is a
 //! multiple of 0.04 m, and so a whole number of spacings at
-//! l0 = 0.02, 0.04/3, 0.01, 0.008, 0.04/6, 0.005: tank 0.48 x 0.40 x 0.12, axle at
-//! (0.24, 0.16), blades 0.12 long, 0.08 wide and 0.04 thick, a block 0.12 x 0.08 x 0.12
-//! that falls 0.16 onto the blade on the +x side; under the pressure coupling
-//! (`study_scene`), since the seed's impulses alone do not converge.
+//! l0 = 0.02, 0.04/3, 0.01, 0.008, 0.04/6, 0.005: tank 0.48 x 0.40 x 0.08, axle at
+//! (0.24, 0.16), blades 0.12 long (their solid, `wheel.tip = "face"`), 0.08 wide (the tank's
+//! depth) and 0.04 thick, a block 0.12 x 0.08 x 0.08 that falls 0.16 onto the blade on the
+//! +x side; under the pressure coupling, since the seed's impulses alone do not converge
+//! (`study_scene`). `with_gaps` gives stop 23's scene, 0.12 deep, whose gaps beside the
+//! blade do not converge (docs/ACCURACY.md, "Wheel: self-convergence").
 
 use super::{set, Cost, Overrides, Run};
 use crate::gpu::Gpu;
@@ -15,23 +17,19 @@ pub const FRAME_INTERVAL: f64 = 0.01;
 /// Simulated time of one run (s): the fall (0.18 s) and the wheel's spin-up after impact.
 pub const DURATION: f64 = 0.6;
 
-/// The spacings of the self-convergence series (m): issue 11's four resolutions and a
-/// fifth, finer one (the coarsest's blades are only 2 particles thick), each a whole number
-/// of spacings in every length of `scaled_cross`.
-pub const SERIES: [f64; 5] = [0.02, 0.04 / 3.0, 0.01, 0.008, 0.04 / 6.0];
-
-/// The finest three of `SERIES` and one finer (8 particles thick): where the drift of
-/// omega with resolution goes (`validate -- wheel-fine`, about 7 min here).
-pub const FINE_SERIES: [f64; 3] = [0.008, 0.04 / 6.0, 0.005];
+/// The spacings of the self-convergence series (m), coarsest first: issue 11's four
+/// resolutions and two finer ones (the coarsest's blades are only 2 particles thick, the
+/// finest's 8), each a whole number of spacings in every length of `study_scene`.
+pub const SERIES: [f64; 6] = [0.02, 0.04 / 3.0, 0.01, 0.008, 0.04 / 6.0, 0.005];
 
 /// The blades' thickness (m): like every other length of the scene, the same at every
-/// spacing of the series (2 to 6 particles), so that the wheel's shape, mass and
+/// spacing of the series (2 to 8 particles), so that the wheel's shape, mass and
 /// moment of inertia do not change with resolution (a blade of one particle, the scenario's
 /// default, is l0 thick and weighs in proportion to l0).
 pub const BLADE_THICKNESS: f64 = 0.04;
 
-/// The overrides that turn `cross-drop.toml` into the scaled scene at spacing l0 (its own
-/// coupling, the seed's impulses; `precision.rs` uses it so).
+/// The overrides that turn `cross-drop.toml` into the scaled scene at spacing l0, 0.12 m
+/// deep, with its own coupling, the seed's impulses (`precision.rs` uses it so).
 pub fn scaled_cross(spacing: f64) -> Vec<(String, String)> {
     vec![
         set("particles.spacing", spacing),
@@ -48,24 +46,32 @@ pub fn scaled_cross(spacing: f64) -> Vec<(String, String)> {
 
 /// The series' scene: `scaled_cross` under the main job's (`cross`'s) coupling, the water's
 /// pressure on the blades as well as the collisions (`wheel.coupling = "impulse"` in the
-/// overrides gives the seed's, which does not converge; docs/ACCURACY.md).
+/// overrides gives the seed's, which does not converge), and, as in `cross`, no gaps
+/// between the blades and the tank's front and back walls: the tank and the falling block
+/// as deep as the blade is wide (0.08 m), the blades' solid ending at the radius.
 pub fn study_scene(spacing: f64) -> Vec<(String, String)> {
     let mut overrides = scaled_cross(spacing);
-    overrides.push(set("wheel.coupling", "\"impulse+pressure\""));
-    overrides
-}
-
-/// Overrides that take the gaps away from `study_scene`: the tank and the falling block as
-/// deep as the blade is wide (0.08 m, as `cross`'s blades span its tank), the blades' solid
-/// ending at the radius. In the study's own scene a third of the block falls past the
-/// blade's edges through gaps 0.02 m wide, 1 to 3 particles at 20 to 6.67 mm, and that
-/// flow is what does not converge (docs/ACCURACY.md, "Wheel: self-convergence").
-pub fn without_gaps() -> Vec<(String, String)> {
-    vec![
+    overrides.extend([
+        set("wheel.coupling", "\"impulse+pressure\""),
         set("tank.size", "[0.48, 0.40, 0.08]"),
         set("water.0.max", "[0.40, 0.40, 0.08]"),
         set("wheel.centre", "[0.24, 0.16, 0.04]"),
         set("wheel.tip", "\"face\""),
+    ]);
+    overrides
+}
+
+/// Overrides that put back into `study_scene` the gaps of stops 23 to 25's scene: tank and
+/// block 0.12 m deep, the blade 0.08 wide in the middle, its particles' centres at the
+/// radius. A third of the block falls past the blade's edges through gaps 0.02 m wide,
+/// 1 to 4 particles at 20 to 5 mm, and that flow is what does not converge
+/// (docs/ACCURACY.md, "Wheel: self-convergence").
+pub fn with_gaps() -> Vec<(String, String)> {
+    vec![
+        set("tank.size", "[0.48, 0.40, 0.12]"),
+        set("water.0.max", "[0.40, 0.40, 0.12]"),
+        set("wheel.centre", "[0.24, 0.16, 0.06]"),
+        set("wheel.tip", "\"site\""),
     ]
 }
 
@@ -182,14 +188,13 @@ mod tests {
     use super::*;
     use crate::scenario::{load, wheel_blocks};
 
-    /// Without the gaps, at every spacing of both series, the blades span the tank's depth
-    /// and the falling block lies over the blade, its solid ending at 0.12 m from the axle.
+    /// At every spacing of the series the blades span the tank's depth and the falling
+    /// block lies over the blade, its solid ending at 0.12 m from the axle; with the gaps,
+    /// the blade stands 0.02 m clear of the front and back walls.
     #[test]
-    fn the_scene_without_gaps_has_blades_as_deep_as_the_tank() {
-        for &l0 in SERIES.iter().chain(&FINE_SERIES) {
-            let mut overrides = study_scene(l0);
-            overrides.extend(without_gaps());
-            let (scenario, _) = load("cross-drop", &overrides).unwrap();
+    fn the_study_scene_has_blades_as_deep_as_the_tank() {
+        for &l0 in &SERIES {
+            let (scenario, _) = load("cross-drop", &study_scene(l0)).unwrap();
             let wheel = scenario.wheel.as_ref().unwrap();
             let depth = scenario.tank.size[2];
             assert!(
@@ -208,6 +213,16 @@ mod tests {
             assert!(
                 (reach - 0.12).abs() < 1e-9,
                 "l0 {l0}: the blade reaches {reach}"
+            );
+            let mut gaps = study_scene(l0);
+            gaps.extend(with_gaps());
+            let (scenario, _) = load("cross-drop", &gaps).unwrap();
+            let wheel = scenario.wheel.as_ref().unwrap();
+            let gap = 0.5 * (scenario.tank.size[2] - wheel.blade_width as f64 * l0);
+            assert!((gap - 0.02).abs() < 1e-9, "l0 {l0}: gap {gap}");
+            assert!(
+                (wheel.centre[2] - 0.5 * scenario.tank.size[2]).abs() < 1e-9,
+                "l0 {l0}"
             );
         }
     }
