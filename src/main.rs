@@ -7,6 +7,7 @@ use mps_wheel::run::{run, RunOptions};
 use mps_wheel::studies::bench::coupling::{
     coupling, to_markdown as to_markdown_coupling, CouplingOptions,
 };
+use mps_wheel::studies::bench::grid::Case;
 use mps_wheel::studies::bench::power::{
     power, replot, to_markdown as to_markdown_power, PowerOptions,
 };
@@ -170,6 +171,9 @@ enum Bench {
         full: bool,
         #[arg(long, default_value = "out/accuracy")]
         out: PathBuf,
+        /// Only this case's runs (dam-break, hydrostatic or wheel; repeatable; default: all).
+        #[arg(long = "case", value_name = "CASE", value_parser = parse_case)]
+        cases: Vec<Case>,
     },
     /// Largest stable Courant numbers, long runs, hard cases and detection (docs/STABILITY.md).
     Stability {
@@ -243,6 +247,13 @@ enum Bench {
         #[arg(long, default_value = "out/stability")]
         out: PathBuf,
     },
+}
+
+fn parse_case(text: &str) -> Result<Case, String> {
+    Case::named(text).ok_or_else(|| {
+        let names: Vec<&str> = Case::ALL.iter().map(|c| c.name()).collect();
+        format!("no case `{text}`: {}", names.join(", "))
+    })
 }
 
 fn parse_override(text: &str) -> Result<(String, String), String> {
@@ -334,9 +345,9 @@ fn speed_command(mut options: SpeedOptions) -> anyhow::Result<String> {
 }
 
 /// `bench accuracy`: the run count and where the CSV and chart went.
-fn accuracy_command(full: bool, out: PathBuf) -> anyhow::Result<String> {
+fn accuracy_command(full: bool, out: PathBuf, cases: Vec<Case>) -> anyhow::Result<String> {
     let folder = out.clone();
-    accuracy(&AccuracyOptions { full, out }).map(|records| {
+    accuracy(&AccuracyOptions { full, out, cases }).map(|records| {
         format!(
             "{} runs; accuracy.csv and accuracy.png in {}",
             records.len(),
@@ -497,7 +508,7 @@ fn bench_command(bench: Bench) -> anyhow::Result<String> {
             };
             scaling(&spacings, &options).map(|sizes| scaling_markdown(&sizes))
         }
-        Bench::Accuracy { full, out } => accuracy_command(full, out),
+        Bench::Accuracy { full, out, cases } => accuracy_command(full, out, cases),
         Bench::Stability { full, out } => stability_command(full, out),
         Bench::LongRun {
             scenario,

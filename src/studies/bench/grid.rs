@@ -2,7 +2,7 @@
 //! the method's settings that trade run time for error (`reduced` for a CPU-only machine in
 //! minutes, `full` for a real GPU).
 
-use crate::studies::validation::{dam_break, set};
+use crate::studies::validation::{dam_break, set, wheel};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Case {
@@ -20,6 +20,11 @@ impl Case {
             Case::Hydrostatic => "hydrostatic",
             Case::Wheel => "wheel",
         }
+    }
+
+    /// The case of this `name`.
+    pub fn named(name: &str) -> Option<Case> {
+        Case::ALL.into_iter().find(|c| c.name() == name)
     }
 
     /// The shipped scenario the case starts from.
@@ -190,9 +195,16 @@ fn case_points(case: Case, spacings: &[f64], all_variants_below: usize) -> Vec<P
     points
 }
 
-/// The runs of the benchmark, coarsest first within each case.
-pub fn grid(full: bool) -> Vec<Point> {
-    let wheel_full = [0.02, 0.04 / 3.0, 0.01, 0.008, 0.04 / 6.0, 0.005];
+/// The runs of the benchmark, coarsest first within each case, of `cases` only (every case
+/// when empty).
+pub fn grid(full: bool, cases: &[Case]) -> Vec<Point> {
+    let mut points = whole_grid(full);
+    points.retain(|p| cases.is_empty() || cases.contains(&p.case));
+    points
+}
+
+fn whole_grid(full: bool) -> Vec<Point> {
+    let wheel_full = wheel::SERIES;
     let hydrostatic_full = [0.04, 0.04 / 1.4, 0.02, 0.02 / 1.4, 0.01];
     if full {
         [
@@ -208,5 +220,26 @@ pub fn grid(full: bool) -> Vec<Point> {
             case_points(Case::Wheel, &wheel_full[..3], 2),
         ]
         .concat()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A case named alone runs exactly its points of the whole grid: the reduced grid's 35
+    /// wheel runs (every variant at 20 and 13.3 mm, the defaults three times at 20 mm and
+    /// once at 10 mm, the reference).
+    #[test]
+    fn a_case_named_alone_runs_its_points_of_the_whole_grid() {
+        let wheel = grid(false, &[Case::Wheel]);
+        let whole: Vec<Point> = grid(false, &[])
+            .into_iter()
+            .filter(|p| p.case == Case::Wheel)
+            .collect();
+        assert_eq!(wheel, whole);
+        assert_eq!(wheel.len(), 2 * VARIANTS.len() + 2 + 1);
+        assert_eq!(Case::named("wheel"), Some(Case::Wheel));
+        assert_eq!(Case::named("tank"), None);
     }
 }

@@ -22,6 +22,8 @@ pub struct AccuracyOptions {
     pub full: bool,
     /// Folder for accuracy.csv and accuracy.png (created if missing).
     pub out: PathBuf,
+    /// Only these cases' runs (every case when empty).
+    pub cases: Vec<Case>,
 }
 
 /// Run the grid, write the CSV and the chart, and return the records.
@@ -29,7 +31,7 @@ pub fn accuracy(options: &AccuracyOptions) -> anyhow::Result<Vec<Record>> {
     let gpu = Gpu::new()?;
     std::fs::create_dir_all(&options.out)
         .with_context(|| format!("creating {}", options.out.display()))?;
-    let points = grid(options.full);
+    let points = grid(options.full, &options.cases);
     let csv = options.out.join("accuracy.csv");
     let device = gpu.describe();
     let mut records = Vec::with_capacity(points.len());
@@ -232,7 +234,7 @@ mod tests {
     #[test]
     fn every_point_of_both_grids_loads_its_scenario() {
         for full in [false, true] {
-            for point in grid(full) {
+            for point in grid(full, &[]) {
                 let scenario =
                     resolved_scenario(&point).unwrap_or_else(|e| panic!("{point:?}: {e}"));
                 assert!((scenario.particles.spacing - point.spacing).abs() < 1e-12);
