@@ -2,7 +2,7 @@
 //! the fault has one) and a fix, never a panic. The binary-level checks (exit code, no
 //! backtrace) are in `cli.rs`.
 
-use mps_wheel::scenario::{load, GradientForm, Method, Physics, ScenarioError};
+use mps_wheel::scenario::{load, GradientForm, Physics, ScenarioError};
 use std::path::PathBuf;
 
 const GOOD: &str = r#"
@@ -208,7 +208,7 @@ fn broken() -> Vec<(&'static str, String, Option<usize>, &'static str)> {
         ),
         (
             "floor-weight-with-the-seeds-gradient",
-            format!("{GOOD}\n[physics]\nwall_weight = \"floor\"\n"),
+            format!("{GOOD}\n[physics]\nwall_weight = \"floor\"\nmethod = \"seed\"\n"),
             Some(19),
             "gradient = \"symmetric\"",
         ),
@@ -229,7 +229,7 @@ fn broken() -> Vec<(&'static str, String, Option<usize>, &'static str)> {
         ),
         (
             "reconstruction-without-viscosity",
-            format!("{GOOD}\n[physics]\nviscosity_reconstruction = true\n"),
+            format!("{GOOD}\n[physics]\nviscosity_reconstruction = true\nmethod = \"seed\"\n"),
             Some(19),
             "physics.artificial_viscosity",
         ),
@@ -347,7 +347,7 @@ fn overrides_reach_an_entry_of_an_array_of_tables_by_index() {
 }
 
 #[test]
-fn the_stabilized_method_sets_its_options_and_the_scenarios_own_win() {
+fn the_seed_method_sets_its_options_and_the_scenarios_own_win() {
     let path = write("method", GOOD);
     let load_with = |sets: &[(&str, &str)]| {
         let sets: Vec<_> = sets
@@ -356,24 +356,26 @@ fn the_stabilized_method_sets_its_options_and_the_scenarios_own_win() {
             .collect();
         load(path.to_str().unwrap(), &sets).unwrap().0.physics
     };
-    let seed = load_with(&[("physics.method", "seed")]);
+    assert_eq!(load_with(&[]), Physics::default());
     assert_eq!(
-        seed,
-        Physics {
-            method: Method::Seed,
-            ..Physics::default()
-        }
+        load_with(&[("physics.method", "stabilized")]),
+        Physics::default()
     );
-    let stabilized = load_with(&[("physics.method", "stabilized")]);
-    assert_eq!(stabilized.gradient, GradientForm::Symmetric);
-    assert_eq!(stabilized.artificial_viscosity, 0.2);
-    assert!(stabilized.hydrostatic_start);
+    let seed = load_with(&[("physics.method", "seed")]);
+    assert_eq!(seed, Physics::seed());
+    assert_eq!(seed.gradient, GradientForm::Minimum);
+    assert_eq!(seed.artificial_viscosity, 0.0);
+    assert!(!seed.hydrostatic_start);
+    let default = Physics::default();
+    assert_eq!(default.gradient, GradientForm::Symmetric);
+    assert_eq!(default.artificial_viscosity, 0.2);
+    assert!(default.hydrostatic_start);
     let own = load_with(&[
-        ("physics.method", "stabilized"),
+        ("physics.method", "seed"),
         ("physics.artificial_viscosity", "0.05"),
     ]);
     assert_eq!(own.artificial_viscosity, 0.05);
-    assert_eq!(own.gradient, GradientForm::Symmetric);
+    assert_eq!(own.gradient, GradientForm::Minimum);
     let e = load(
         path.to_str().unwrap(),
         &[("physics.method".to_string(), "best".to_string())],

@@ -11,9 +11,9 @@ use mps_wheel::studies::validation::{dam_break, hydrostatic, precision, wheel};
 fn dam_break_front_follows_the_experiment_at_ten_particles_across() {
     let gpu = gpu();
     let run = dam_break::run(&gpu, 10, &[]).unwrap();
-    // Measured 0.073 (the simulated front leads the experiment by up to 12% at T = 2.7, as
-    // MPS does without the gate's opening time). A front that does not move, runs away or is
-    // taken from splashes ends far above 0.10.
+    // Measured 0.031 under the default (the seed's scheme: 0.036; the simulated front
+    // leads the experiment late in the run, as MPS does without the gate's opening time). A
+    // front that does not move, runs away or is taken from splashes ends far above 0.10.
     assert!(
         run.rms_relative_error < 0.10,
         "RMS relative error {:.4}: {:?}",
@@ -31,9 +31,10 @@ fn dam_break_front_follows_the_experiment_at_ten_particles_across() {
 fn still_tank_carries_its_weight_at_four_centimetre_spacing() {
     let gpu = gpu();
     let h = hydrostatic::run(&gpu, 0.04, hydrostatic::Window::default(), &[]).unwrap();
-    // Measured: bottom pressure 3.3% below rho g h (the top layer, short of neighbours, carries
-    // no pressure: the profile starts about 0.6 l0 below the surface), slope 4.9% above
-    // rho g. 5% and 10% catch a wrong pressure scale (eq. 8), gradient (eq. 9) or wall.
+    // Measured under the default: bottom pressure within 0.01 % of rho g h, slope 5.2 %
+    // above rho g (the seed's scheme: -4.4 % and +0.2 %; at this spacing the surface layers,
+    // short of neighbours, are a third of the depth). 5 % and 10 % catch a wrong pressure
+    // scale (eq. 8), gradient (eq. 9) or wall.
     assert!(
         h.bottom_pressure_error.abs() < 0.05,
         "bottom pressure {:.1} Pa, {:+.4} of rho g h; bins {:?}",
@@ -43,9 +44,10 @@ fn still_tank_carries_its_weight_at_four_centimetre_spacing() {
     );
     let slope = h.slope / h.weight_gradient;
     assert!((slope - 1.0).abs() < 0.10, "dP/d(depth) = {slope:.4} rho g");
-    // The tank keeps moving (lattice collapse, DESIGN.md): measured mean |u| 0.09 m/s and a
-    // surface 0.22 l0 rough. The bounds catch a tank that boils harder or sloshes.
-    assert!(h.mean_speed < 0.15, "mean |u| {:.4} m/s", h.mean_speed);
+    // On the cubic lattice the tank keeps moving, less under the default: measured mean |u|
+    // 0.028 m/s (the seed's scheme: 0.083, which fails the bound) and a surface 0.18 l0
+    // rough. The bounds catch a tank that boils as the seed's does, or sloshes.
+    assert!(h.mean_speed < 0.05, "mean |u| {:.4} m/s", h.mean_speed);
     assert!(
         h.surface_roughness < 0.5 * h.spacing,
         "surface roughness {:.4} m",

@@ -337,7 +337,8 @@ fn viscosity_laplacian_of_a_quadratic_shear_is_two() {
     assert_eq!(laplacian[0], DVec3::ZERO);
 }
 
-/// A block of still water 10 l0 deep in a tank 6 x 12 x 6 l0, walls as `boundary`.
+/// A block of still water 10 l0 deep in a tank 6 x 12 x 6 l0, walls as `boundary`, under
+/// the seed's scheme (on its lattice, unsqueezed).
 fn still_block(boundary: Boundary) -> Scenario {
     Scenario {
         particles: Particles { spacing: L0 },
@@ -355,7 +356,7 @@ fn still_block(boundary: Boundary) -> Scenario {
         wheel: None,
         inflow: None,
         drain: None,
-        physics: Physics::default(),
+        physics: Physics::seed(),
         time: Time::default(),
         render: Default::default(),
         video: Default::default(),

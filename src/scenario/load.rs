@@ -195,16 +195,17 @@ pub fn parse(source: &Source) -> Result<Scenario, ScenarioError> {
     Ok(scenario)
 }
 
-/// `physics.method = "stabilized"`: the preset's options where `[physics]` does not give
-/// them. Any other value is left for the deserializer to accept ("seed") or refuse.
+/// `physics.method = "seed"`: the preset's options where `[physics]` does not give them.
+/// Any other value is left for the deserializer to accept ("stabilized", the defaults) or
+/// refuse.
 fn expand_method(table: &mut toml::Table) {
     let Some(toml::Value::Table(physics)) = table.get_mut("physics") else {
         return;
     };
-    if physics.get("method").and_then(toml::Value::as_str) != Some("stabilized") {
+    if physics.get("method").and_then(toml::Value::as_str) != Some("seed") {
         return;
     }
-    for (key, value) in super::STABILIZED {
+    for (key, value) in super::SEED {
         if !physics.contains_key(key) {
             let parsed = toml::from_str::<toml::Table>(&format!("v = {value}"))
                 .expect("the preset's values are TOML")
@@ -513,7 +514,8 @@ fn check_wall_weight(s: &Scenario) -> Result<(), Invalid> {
         "wall_weight = \"floor\" needs the symmetric gradient (its pair terms stay equal and \
          opposite)"
             .into(),
-        "add gradient = \"symmetric\" (or method = \"stabilized\"), or drop wall_weight",
+        "set gradient = \"symmetric\" (the default, which method = \"seed\" turns off), or drop \
+         wall_weight",
     )
 }
 
@@ -776,8 +778,8 @@ fn check_physics(p: &Physics) -> Result<(), Invalid> {
         "viscosity_reconstruction shapes the artificial viscosity, which is off \
          (artificial_viscosity = 0)"
             .into(),
-        "set physics.artificial_viscosity (e.g. 0.2, or method = \"stabilized\"), or drop \
-         viscosity_reconstruction",
+        "set physics.artificial_viscosity (e.g. 0.2, the default, which method = \"seed\" \
+         turns off), or drop viscosity_reconstruction",
     )
 }
 

@@ -273,17 +273,19 @@ pub enum DensityWeight {
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
 pub enum Method {
-    /// The seed's scheme: every option below at its default (off).
+    /// The seed's scheme: the options of `SEED` (`Physics::seed`).
     Seed,
-    /// Issue 11's stabilized scheme so far: `STABILIZED` (docs/ACCURACY.md).
+    /// The default, issue 11's stabilized scheme: the symmetric gradient, artificial
+    /// viscosity 0.2 and the hydrostatic start (`Physics::default`, docs/ACCURACY.md).
     Stabilized,
 }
 
-/// The options `method = "stabilized"` sets, as (key in `[physics]`, TOML value).
-pub const STABILIZED: [(&str, &str); 3] = [
-    ("gradient", "\"symmetric\""),
-    ("artificial_viscosity", "0.2"),
-    ("hydrostatic_start", "true"),
+/// The options `method = "seed"` sets, as (key in `[physics]`, TOML value): those where
+/// the default differs from the seed's scheme.
+pub const SEED: [(&str, &str); 3] = [
+    ("gradient", "\"minimum\""),
+    ("artificial_viscosity", "0.0"),
+    ("hydrostatic_start", "false"),
 ];
 
 /// What holds the water's weight where the walls are fields (`physics.wall_weight`).
@@ -368,6 +370,20 @@ pub struct Physics {
     pub wall_weight: WallWeight,
 }
 
+impl Physics {
+    /// The seed's scheme (`method = "seed"`): eq. 9 with Pmin, no artificial viscosity,
+    /// the water starting on its lattice unsqueezed.
+    pub fn seed() -> Physics {
+        Physics {
+            method: Method::Seed,
+            gradient: GradientForm::Minimum,
+            artificial_viscosity: 0.0,
+            hydrostatic_start: false,
+            ..Physics::default()
+        }
+    }
+}
+
 impl Default for Physics {
     fn default() -> Self {
         Physics {
@@ -380,12 +396,12 @@ impl Default for Physics {
             density_weight: DensityWeight::Smooth,
             collision_distance: 0.9,
             restitution: 0.2,
-            method: Method::Seed,
-            gradient: GradientForm::Minimum,
+            method: Method::Stabilized,
+            gradient: GradientForm::Symmetric,
             gradient_correction: false,
             shifting: 0.0,
-            hydrostatic_start: false,
-            artificial_viscosity: 0.0,
+            hydrostatic_start: true,
+            artificial_viscosity: 0.2,
             viscosity_reconstruction: false,
             packing: Packing::Cubic,
             wall_weight: WallWeight::Shared,

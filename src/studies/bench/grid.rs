@@ -2,6 +2,7 @@
 //! the method's settings that trade run time for error (`reduced` for a CPU-only machine in
 //! minutes, `full` for a real GPU).
 
+use crate::scenario::Method;
 use crate::studies::validation::{dam_break, set, wheel};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -36,6 +37,17 @@ impl Case {
         }
     }
 
+    /// The variant that is the shipped scenario's own method: the stabilized default for
+    /// the dam break and the still tank, the seed's for the wheel, whose scenarios keep it.
+    pub fn default_variant(self) -> Variant {
+        let (scenario, _) =
+            crate::scenario::load(self.scenario(), &[]).expect("shipped scenarios load (tested)");
+        match scenario.physics.method {
+            Method::Seed => SEED,
+            Method::Stabilized => STABILIZED,
+        }
+    }
+
     /// What its error measures.
     pub fn error_measure(self) -> &'static str {
         match self {
@@ -57,75 +69,91 @@ impl Variant {
     pub fn overrides(&self) -> Vec<(String, String)> {
         self.overrides.iter().map(|&(k, v)| set(k, v)).collect()
     }
-
-    pub fn is_default(&self) -> bool {
-        self.overrides.is_empty()
-    }
 }
 
-pub const DEFAULTS: Variant = Variant {
-    name: "defaults",
-    overrides: &[],
+/// The seed's scheme.
+pub const SEED: Variant = Variant {
+    name: "seed",
+    overrides: &[("physics.method", "seed")],
 };
 
-/// One setting changed at a time from the defaults (METHOD.md: re 2.1/3.1 l0, smooth
-/// weight, c = 12 m/s, Courant numbers 0.2 flow and 0.5 acoustic), one cheap combination,
-/// and issue 11's ingredients alone, as `physics.method = "stabilized"`, and that on the fcc
-/// lattice (which needs the walls as particles), there also with the artificial viscosity
-/// reconstructed, and with the floor holding the water's weight.
+/// Issue 11's stabilized scheme, the default.
+pub const STABILIZED: Variant = Variant {
+    name: "stabilized",
+    overrides: &[("physics.method", "stabilized")],
+};
+
+/// The seed's scheme; one setting of it changed at a time (METHOD.md: re 2.1/3.1 l0, smooth
+/// weight, c = 12 m/s, Courant numbers 0.2 flow and 0.5 acoustic) and one cheap
+/// combination; issue 11's ingredients added to it one at a time; the stabilized scheme,
+/// and that on the fcc lattice (which needs the walls as particles), there also with the
+/// artificial viscosity reconstructed, and with the floor holding the water's weight.
 pub const VARIANTS: [Variant; 16] = [
-    DEFAULTS,
+    SEED,
     Variant {
-        name: "re_density 2.1",
-        overrides: &[("physics.re_density", "2.1")],
+        name: "seed, re_density 2.1",
+        overrides: &[("physics.method", "seed"), ("physics.re_density", "2.1")],
     },
     Variant {
-        name: "standard weight",
-        overrides: &[("physics.density_weight", "standard")],
-    },
-    Variant {
-        name: "acoustic 0.25",
-        overrides: &[("time.courant_acoustic", "0.25")],
-    },
-    Variant {
-        name: "acoustic 1.0",
-        overrides: &[("time.courant_acoustic", "1.0")],
-    },
-    Variant {
-        name: "c 20",
-        overrides: &[("physics.sound_speed", "20.0")],
-    },
-    Variant {
-        name: "c 8",
-        overrides: &[("physics.sound_speed", "8.0")],
-    },
-    Variant {
-        name: "flow 0.1",
-        overrides: &[("time.courant_flow", "0.1")],
-    },
-    Variant {
-        name: "2.1/2.1 + acoustic 1.0",
+        name: "seed, standard weight",
         overrides: &[
+            ("physics.method", "seed"),
+            ("physics.density_weight", "standard"),
+        ],
+    },
+    Variant {
+        name: "seed, acoustic 0.25",
+        overrides: &[
+            ("physics.method", "seed"),
+            ("time.courant_acoustic", "0.25"),
+        ],
+    },
+    Variant {
+        name: "seed, acoustic 1.0",
+        overrides: &[("physics.method", "seed"), ("time.courant_acoustic", "1.0")],
+    },
+    Variant {
+        name: "seed, c 20",
+        overrides: &[("physics.method", "seed"), ("physics.sound_speed", "20.0")],
+    },
+    Variant {
+        name: "seed, c 8",
+        overrides: &[("physics.method", "seed"), ("physics.sound_speed", "8.0")],
+    },
+    Variant {
+        name: "seed, flow 0.1",
+        overrides: &[("physics.method", "seed"), ("time.courant_flow", "0.1")],
+    },
+    Variant {
+        name: "seed, 2.1/2.1 + acoustic 1.0",
+        overrides: &[
+            ("physics.method", "seed"),
             ("physics.re_density", "2.1"),
             ("time.courant_acoustic", "1.0"),
         ],
     },
     Variant {
-        name: "symmetric gradient",
-        overrides: &[("physics.gradient", "symmetric")],
+        name: "seed + symmetric gradient",
+        overrides: &[
+            ("physics.method", "seed"),
+            ("physics.gradient", "symmetric"),
+        ],
     },
     Variant {
-        name: "artificial viscosity 0.2",
-        overrides: &[("physics.artificial_viscosity", "0.2")],
+        name: "seed + artificial viscosity 0.2",
+        overrides: &[
+            ("physics.method", "seed"),
+            ("physics.artificial_viscosity", "0.2"),
+        ],
     },
     Variant {
-        name: "hydrostatic start",
-        overrides: &[("physics.hydrostatic_start", "true")],
+        name: "seed + hydrostatic start",
+        overrides: &[
+            ("physics.method", "seed"),
+            ("physics.hydrostatic_start", "true"),
+        ],
     },
-    Variant {
-        name: "stabilized",
-        overrides: &[("physics.method", "stabilized")],
-    },
+    STABILIZED,
     Variant {
         name: "stabilized, fcc",
         overrides: &[
@@ -163,6 +191,13 @@ pub struct Point {
     pub repeat: u32,
 }
 
+impl Point {
+    /// Whether the run has its case's default settings.
+    pub fn is_default(&self) -> bool {
+        self.variant == self.case.default_variant()
+    }
+}
+
 /// Dam-break resolutions as particles across the column (l0 = L / n; even n, see
 /// `dam_break::run`).
 fn columns(n: &[u32]) -> Vec<f64> {
@@ -171,19 +206,20 @@ fn columns(n: &[u32]) -> Vec<f64> {
         .collect()
 }
 
-/// Every variant at the resolutions before `all_variants_below`, the defaults alone at the
-/// others (the wheel's error is measured against its finest run with the defaults). The
-/// defaults at the coarsest resolution run three times, for a median of the timing.
+/// Every variant at the resolutions before `all_variants_below`, the case's default alone at
+/// the others (the wheel's error is measured against its finest run with the default). The
+/// default at the coarsest resolution runs three times, for a median of the timing.
 fn case_points(case: Case, spacings: &[f64], all_variants_below: usize) -> Vec<Point> {
+    let default = case.default_variant();
     let mut points = Vec::new();
     for (k, &spacing) in spacings.iter().enumerate() {
         let variants: &[Variant] = if k < all_variants_below {
             &VARIANTS
         } else {
-            &[DEFAULTS]
+            &[default]
         };
         for &variant in variants {
-            let repeats = if k == 0 && variant.is_default() { 3 } else { 1 };
+            let repeats = if k == 0 && variant == default { 3 } else { 1 };
             points.extend((0..repeats).map(|repeat| Point {
                 case,
                 spacing,
@@ -228,8 +264,8 @@ mod tests {
     use super::*;
 
     /// A case named alone runs exactly its points of the whole grid: the reduced grid's 35
-    /// wheel runs (every variant at 20 and 13.3 mm, the defaults three times at 20 mm and
-    /// once at 10 mm, the reference).
+    /// wheel runs (every variant at 20 and 13.3 mm, the seed's scheme, the wheel's default,
+    /// three times at 20 mm and once at 10 mm, the reference).
     #[test]
     fn a_case_named_alone_runs_its_points_of_the_whole_grid() {
         let wheel = grid(false, &[Case::Wheel]);
@@ -241,5 +277,8 @@ mod tests {
         assert_eq!(wheel.len(), 2 * VARIANTS.len() + 2 + 1);
         assert_eq!(Case::named("wheel"), Some(Case::Wheel));
         assert_eq!(Case::named("tank"), None);
+        assert!(wheel.iter().all(|p| p.is_default() == (p.variant == SEED)));
+        assert_eq!(Case::DamBreak.default_variant(), STABILIZED);
+        assert_eq!(Case::Hydrostatic.default_variant(), STABILIZED);
     }
 }

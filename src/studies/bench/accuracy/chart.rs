@@ -141,7 +141,7 @@ fn draw_panels(records: &[Record], root: &Area) -> Result<(), Box<dyn std::error
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::studies::bench::grid::{Point, DEFAULTS};
+    use crate::studies::bench::grid::Point;
     use crate::studies::validation::Cost;
 
     #[test]
@@ -174,7 +174,6 @@ mod tests {
                 })
             })
             .collect();
-        assert_eq!(records[0].point.variant, DEFAULTS);
         let path = std::env::temp_dir().join(format!("accuracy-chart-{}.png", std::process::id()));
         draw(&records, &path).unwrap();
         let image = image::open(&path).unwrap().to_rgb8();

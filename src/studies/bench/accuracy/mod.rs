@@ -155,7 +155,7 @@ fn record(point: Point, outcome: anyhow::Result<(Cost, f64, String)>) -> anyhow:
 fn score_wheel(runs: Vec<(Point, anyhow::Result<wheel::WheelRun>)>) -> anyhow::Result<Vec<Record>> {
     let finest = runs
         .iter()
-        .filter(|(p, r)| p.variant.is_default() && r.is_ok())
+        .filter(|(p, r)| p.is_default() && r.is_ok())
         .min_by(|a, b| a.0.spacing.total_cmp(&b.0.spacing))
         .map(|(p, r)| (p.spacing, r.as_ref().expect("filtered").clone()));
     let mut records = Vec::new();
@@ -175,9 +175,9 @@ fn score_wheel(runs: Vec<(Point, anyhow::Result<wheel::WheelRun>)>) -> anyhow::R
                 )
             }),
         )?;
-        let is_reference = finest.as_ref().is_some_and(|f| {
-            f.0 == point.spacing && point.variant.is_default() && point.repeat == 0
-        });
+        let is_reference = finest
+            .as_ref()
+            .is_some_and(|f| f.0 == point.spacing && point.is_default() && point.repeat == 0);
         if is_reference {
             record.error = None;
             record.status = "reference".into();
