@@ -14,7 +14,7 @@ use mps_wheel::studies::bench::power::{
 use mps_wheel::studies::bench::scaling::{scaling, to_markdown as scaling_markdown, SPACINGS};
 use mps_wheel::studies::bench::speed::{default_cases, speed, to_markdown, SpeedOptions};
 use mps_wheel::studies::bench::{accuracy, AccuracyOptions};
-use mps_wheel::studies::stability::limits::{find_limit, Courant, LimitCase, RunCache};
+use mps_wheel::studies::stability::limits::{find_limit, Bisection, Courant, LimitCase, RunCache};
 use mps_wheel::studies::stability::long_run::{from_output, long_run};
 use mps_wheel::studies::stability::{stability, StabilityOptions};
 use mps_wheel::sweep::{merge, parse_shard, parse_vary, sweep, Grid, Shard, SweepOptions, Vary};
@@ -231,6 +231,10 @@ enum Bench {
         coarsening: f64,
         #[arg(long, default_value_t = 12.0)]
         sound_speed: f64,
+        /// Simulated seconds per trial (longer for a fed scene, whose water arrives over
+        /// the run).
+        #[arg(long, default_value_t = 0.3)]
+        duration: f64,
     },
     /// One scenario at its default settings for many frames: max speed, density ratio,
     /// escaped particles and wheel energy per frame, as long-run-NAME.csv and .png.
@@ -267,9 +271,13 @@ fn limits_command(
     scenarios: &[String],
     coarsening: f64,
     sound_speed: f64,
+    duration: f64,
 ) -> anyhow::Result<String> {
     let gpu = Gpu::new()?;
-    let plan = mps_wheel::studies::stability::Plan::reduced();
+    let bisection = Bisection {
+        duration,
+        ..mps_wheel::studies::stability::Plan::reduced().bisection
+    };
     let mut cache = RunCache::default();
     let mut table = String::from(
         "| scenario | l0 (m) | fluid | c (m/s) | number | default | stable to | unstable at | margin |\n|---|---|---|---|---|---|---|---|---|\n",
@@ -282,13 +290,13 @@ fn limits_command(
                 sound_speed,
                 courant,
             };
-            let limit = find_limit(&gpu, &case, &plan.bisection, &mut cache)?;
+            let limit = find_limit(&gpu, &case, &bisection, &mut cache)?;
             let row = format!(
                 "| {scenario} | {} | {} | {sound_speed} | {} | {} | {:.3} | {} | {:.2} |\n",
                 limit.spacing,
                 limit.fluid,
                 courant.name(),
-                courant.default_value(),
+                limit.default,
                 limit.stable,
                 limit.unstable.map_or("none".into(), |u| format!("{u:.3}")),
                 limit.margin()
@@ -520,7 +528,8 @@ fn bench_command(bench: Bench) -> anyhow::Result<String> {
             scenarios,
             coarsening,
             sound_speed,
-        } => limits_command(&scenarios, coarsening, sound_speed),
+            duration,
+        } => limits_command(&scenarios, coarsening, sound_speed, duration),
         Bench::Coupling {
             frames,
             coarsening,

@@ -170,7 +170,7 @@ fn bisection_on_a_tiny_scene_finds_a_limit_above_the_default() {
         "the default is unstable: {:?}",
         limit.trials[0]
     );
-    assert!(limit.stable > case.courant.default_value(), "{limit:?}");
+    assert!(limit.stable > limit.default, "{limit:?}");
     // The ceiling (8) is far past any explicit scheme's limit: the search must find an edge.
     let unstable = limit.unstable.expect("no unstable value up to the ceiling");
     assert!(unstable > limit.stable, "{limit:?}");

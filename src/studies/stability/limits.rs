@@ -27,8 +27,8 @@ impl Courant {
         }
     }
 
-    pub fn default_value(self) -> f64 {
-        let time = Time::default();
+    /// The number's value in `time`.
+    pub fn value_in(self, time: &Time) -> f64 {
         match self {
             Courant::Flow => time.courant_flow,
             Courant::Acoustic => time.courant_acoustic,
@@ -86,6 +86,8 @@ pub struct Trial {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Limit {
     pub case: LimitCase,
+    /// The scenario's own value of the number, where the search starts.
+    pub default: f64,
     pub spacing: f64,
     pub fluid: u32,
     pub criteria: Criteria,
@@ -104,7 +106,7 @@ impl Limit {
 
     /// How far the default may be raised and stay stable (largest stable / default).
     pub fn margin(&self) -> f64 {
-        self.stable / self.case.courant.default_value()
+        self.stable / self.default
     }
 
     /// The trial at the largest stable value.
@@ -187,18 +189,19 @@ pub fn find_limit(
     let courant = case.courant;
     let mut search = Search::new(gpu, case, bisection, cache)?;
     let mut limit = search.limit();
-    let default_stable = search.trial(courant.default_value(), &mut limit)?;
+    let default = limit.default;
+    let default_stable = search.trial(default, &mut limit)?;
     limit.criteria.max_speed = 2.0 * limit.trials[0].outcome.max_speed;
     let (mut lo, mut hi) = if default_stable {
         if search.trial(courant.ceiling(), &mut limit)? {
             return Ok(limit);
         }
-        (courant.default_value(), courant.ceiling())
+        (default, courant.ceiling())
     } else {
-        (0.0, courant.default_value())
+        (0.0, default)
     };
     // Where even the default fails, give up below a sixteenth of it.
-    while hi > lo * (1.0 + bisection.tolerance) && hi > courant.default_value() / 16.0 {
+    while hi > lo * (1.0 + bisection.tolerance) && hi > default / 16.0 {
         let Some(mid) = search.between(lo, hi) else {
             break;
         };
@@ -251,6 +254,7 @@ impl<'a> Search<'a> {
         let fluid = self.initial.count(crate::particle::Kind::Fluid) as u32;
         Limit {
             case: self.case.clone(),
+            default: self.case.courant.value_in(&self.base.time),
             spacing: self.initial.spacing,
             fluid,
             criteria: Criteria::new(fluid),

@@ -42,7 +42,7 @@ fn limits_csv(limits: &[Limit]) -> Table {
         ("fluid", |l| l.fluid.to_string()),
         ("sound_speed_m_s", |l| number(l.case.sound_speed)),
         ("courant", |l| text(l.case.courant.name())),
-        ("default", |l| number(l.case.courant.default_value())),
+        ("default", |l| number(l.default)),
         ("default_stable", |l| l.default_trial().stable.to_string()),
         ("largest_stable", |l| number(l.stable)),
         ("smallest_unstable", |l| {
