@@ -371,16 +371,11 @@ pub struct Physics {
 }
 
 impl Physics {
-    /// The seed's scheme (`method = "seed"`): eq. 9 with Pmin, no artificial viscosity,
-    /// the water starting on its lattice unsqueezed.
+    /// The seed's scheme (`method = "seed"`, the options of `SEED`): eq. 9 with Pmin, no
+    /// artificial viscosity, the water starting on its lattice unsqueezed.
     pub fn seed() -> Physics {
-        Physics {
-            method: Method::Seed,
-            gradient: GradientForm::Minimum,
-            artificial_viscosity: 0.0,
-            hydrostatic_start: false,
-            ..Physics::default()
-        }
+        let options: String = SEED.iter().map(|(k, v)| format!("{k} = {v}\n")).collect();
+        toml::from_str(&format!("method = \"seed\"\n{options}")).expect("SEED is [physics] TOML")
     }
 }
 
