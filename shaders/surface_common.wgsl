@@ -87,6 +87,27 @@ fn vs_fluid_tile(
     return vec4<f32>(pixel.x / frame.size.x * 2.0 - 1.0, 1.0 - pixel.y / frame.size.y * 2.0, 0.0, 1.0);
 }
 
+// Samples on each side of the smoothing's narrow-range filter, at most: wider kernels space
+// them out.
+const SMOOTHING_TAPS: i32 = 6;
+
+// The smoothing kernel's radius (pixels) at depth z.
+fn smoothing_radius_at(z: f32) -> f32 {
+    return frame.smoothing_radius * frame.focal / max(z, 1e-6);
+}
+
+// The smoothing's taps on each side for a kernel of `radius` pixels.
+fn smoothing_taps(radius: f32) -> i32 {
+    return min(i32(ceil(radius)), SMOOTHING_TAPS);
+}
+
+// Pixels between the smoothing's taps at depth z. They leave a ripple of this period in the
+// smoothed depth, which a difference over the same distance does not see.
+fn tap_spacing(z: f32) -> f32 {
+    let radius = smoothing_radius_at(z);
+    return radius / f32(smoothing_taps(radius));
+}
+
 // Eye-frame position of the point at depth z (m, along the view) behind a pixel position.
 fn eye_position(at: vec2<f32>, z: f32) -> vec3<f32> {
     let ndc = vec2<f32>(at.x / frame.size.x * 2.0 - 1.0, 1.0 - at.y / frame.size.y * 2.0);

@@ -49,11 +49,13 @@ fn difference(pixel: vec2<i32>, step: vec2<i32>, centre: vec3<f32>, fallback: ve
     return fallback;
 }
 
-// Unit normal (eye frame) of the smoothed surface at a pixel of depth z.
+// Unit normal (eye frame) of the smoothed surface at a pixel of depth z, from differences
+// over the smoothing's tap spacing, blind to the ripple its taps leave.
 fn normal_at(pixel: vec2<i32>, z: f32) -> vec3<f32> {
     let centre = eye_position(vec2<f32>(pixel) + 0.5, z);
-    let dx = difference(pixel, vec2<i32>(1, 0), centre, vec3<f32>(1.0, 0.0, 0.0));
-    let dy = difference(pixel, vec2<i32>(0, 1), centre, vec3<f32>(0.0, -1.0, 0.0));
+    let h = max(i32(round(tap_spacing(z))), 1);
+    let dx = difference(pixel, vec2<i32>(h, 0), centre, vec3<f32>(1.0, 0.0, 0.0));
+    let dy = difference(pixel, vec2<i32>(0, h), centre, vec3<f32>(0.0, -1.0, 0.0));
     return normalize(cross(dy, dx));
 }
 

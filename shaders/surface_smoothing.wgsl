@@ -9,9 +9,6 @@
 
 @group(1) @binding(0) var depth_in: texture_2d<f32>;
 
-// Samples on each side, at most: wider kernels space them out.
-const MAX_TAPS: i32 = 6;
-
 // Widest hole filled (pixels).
 const HOLE: i32 = 3;
 
@@ -43,11 +40,11 @@ fn filled(pixel: vec2<i32>, step: vec2<i32>) -> f32 {
 
 fn narrow_range(pixel: vec2<i32>, step: vec2<i32>) -> f32 {
     let z = filled(pixel, step);
-    let radius = frame.smoothing_radius * frame.focal / max(z, 1e-6);
+    let radius = smoothing_radius_at(z);
     if z <= 0.0 || radius < 1.0 {
         return z;
     }
-    let taps = min(i32(ceil(radius)), MAX_TAPS);
+    let taps = smoothing_taps(radius);
     let spacing = radius / f32(taps);
     let two_sigma_squared = 2.0 * (0.5 * radius) * (0.5 * radius);
     var sum = z;
