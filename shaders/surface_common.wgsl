@@ -42,6 +42,8 @@ struct SurfaceFrame {
     // Depths (m) drawn white and black in the depth stages.
     depth_near: f32,
     depth_far: f32,
+    // Image pixels per side of a pixel of the smoothing's coarse targets: 1, 2 or 4.
+    coarse: f32,
 }
 
 @group(0) @binding(0) var<uniform> frame: SurfaceFrame;
@@ -87,25 +89,9 @@ fn vs_fluid_tile(
     return vec4<f32>(pixel.x / frame.size.x * 2.0 - 1.0, 1.0 - pixel.y / frame.size.y * 2.0, 0.0, 1.0);
 }
 
-// Samples on each side of the smoothing's narrow-range filter, at most: wider kernels space
-// them out.
-const SMOOTHING_TAPS: i32 = 6;
-
-// The smoothing kernel's radius (pixels) at depth z.
+// The smoothing kernel's radius at depth z, in pixels of the coarse targets it runs on.
 fn smoothing_radius_at(z: f32) -> f32 {
-    return frame.smoothing_radius * frame.focal / max(z, 1e-6);
-}
-
-// The smoothing's taps on each side for a kernel of `radius` pixels.
-fn smoothing_taps(radius: f32) -> i32 {
-    return min(i32(ceil(radius)), SMOOTHING_TAPS);
-}
-
-// Pixels between the smoothing's taps at depth z. They leave a ripple of this period in the
-// smoothed depth, which a difference over the same distance does not see.
-fn tap_spacing(z: f32) -> f32 {
-    let radius = smoothing_radius_at(z);
-    return radius / f32(smoothing_taps(radius));
+    return frame.smoothing_radius * frame.focal / (max(z, 1e-6) * frame.coarse);
 }
 
 // Eye-frame position of the point at depth z (m, along the view) behind a pixel position.

@@ -1,11 +1,11 @@
-// Surface style, pass 6: the water shaded from the smoothed depth's normals over the solids:
+// Surface style, pass 6: the water shaded from the smoothed surface's normals over the solids:
 // Fresnel (Schlick) reflection of a sky, refraction of the scene behind (offset along the
 // normal by the thickness), Beer-Lambert absorption by the thickness towards the water's
 // colour, a specular highlight, and white water. `stage` shows a pass's result instead.
 
 @group(1) @binding(0) var scene: texture_2d<f32>;
 @group(1) @binding(1) var depth: texture_2d<f32>;
-@group(1) @binding(2) var smoothed: texture_2d<f32>;
+@group(1) @binding(2) var surface: texture_2d<f32>;
 @group(1) @binding(3) var thickness: texture_2d<f32>;
 @group(1) @binding(4) var bilinear: sampler;
 
@@ -30,33 +30,38 @@ fn sky(direction: vec3<f32>) -> vec3<f32> {
     return mix(HORIZON, ZENITH, sqrt(height));
 }
 
-// The eye-frame difference to the neighbour along `step` on the side whose depth is nearer
-// the pixel's (a one-sided difference at edges), or `fallback` with neither in range.
-fn difference(pixel: vec2<i32>, step: vec2<i32>, centre: vec3<f32>, fallback: vec3<f32>) -> vec3<f32> {
-    let at = vec2<f32>(pixel) + 0.5;
-    let last = vec2<i32>(frame.size) - 1;
-    let forward = textureLoad(smoothed, min(pixel + step, last), 0).r;
-    let backward = textureLoad(smoothed, max(pixel - step, vec2<i32>(0)), 0).r;
-    let z = -centre.z;
-    let forward_ok = forward > 0.0 && abs(forward - z) < frame.depth_range;
-    let backward_ok = backward > 0.0 && abs(backward - z) < frame.depth_range;
-    if forward_ok && (!backward_ok || abs(forward - z) <= abs(backward - z)) {
-        return eye_position(at + vec2<f32>(step), forward) - centre;
+// The smoothed surface at an image pixel, from the coarse pixels about it
+// (`surface_normals.wgsl`): their normals and depths weighted bilinearly, each only where it
+// lies within `depth_range` of the pixel's own water, so that the image's edges stay its
+// own and do not mix sheets. Normal and depth, or depth 0 where there is no water: the
+// pixel has none and the coarse pixels about it are not all water (a hole they fill).
+fn surface_at(pixel: vec2<i32>) -> vec4<f32> {
+    let own = textureLoad(depth, pixel, 0).r;
+    let at = (vec2<f32>(pixel) + 0.5) / frame.coarse - 0.5;
+    let first = vec2<i32>(floor(at));
+    let t = at - floor(at);
+    let last = vec2<i32>(textureDimensions(surface)) - 1;
+    var sum = vec4<f32>(0.0);
+    var weights = 0.0;
+    var all_water = true;
+    for (var i = 0; i < 4; i++) {
+        let corner = vec2<i32>(i & 1, i >> 1);
+        let s = textureLoad(surface, clamp(first + corner, vec2<i32>(0), last), 0);
+        let w = mix(1.0 - t, t, vec2<f32>(corner));
+        all_water = all_water && s.w > 0.0;
+        if s.w > 0.0 && (own <= 0.0 || abs(s.w - own) < frame.depth_range) {
+            sum += w.x * w.y * s;
+            weights += w.x * w.y;
+        }
     }
-    if backward_ok {
-        return centre - eye_position(at - vec2<f32>(step), backward);
+    if own <= 0.0 && !all_water {
+        return vec4<f32>(0.0);
     }
-    return fallback;
-}
-
-// Unit normal (eye frame) of the smoothed surface at a pixel of depth z, from differences
-// over the smoothing's tap spacing, blind to the ripple its taps leave.
-fn normal_at(pixel: vec2<i32>, z: f32) -> vec3<f32> {
-    let centre = eye_position(vec2<f32>(pixel) + 0.5, z);
-    let h = max(i32(round(tap_spacing(z))), 1);
-    let dx = difference(pixel, vec2<i32>(h, 0), centre, vec3<f32>(1.0, 0.0, 0.0));
-    let dy = difference(pixel, vec2<i32>(0, h), centre, vec3<f32>(0.0, -1.0, 0.0));
-    return normalize(cross(dy, dx));
+    if weights <= 1e-6 {
+        // Water whose coarse pixels all hold a nearer sheet: facing the eye, unsmoothed.
+        return vec4<f32>(0.0, 0.0, 1.0, own);
+    }
+    return vec4<f32>(normalize(sum.xyz), sum.w / weights);
 }
 
 fn grey_depth(z: f32) -> vec3<f32> {
@@ -69,20 +74,20 @@ fn grey_depth(z: f32) -> vec3<f32> {
 // What `stage` asks for, as the bytes to store (sRGB-encoded here, so the image holds the
 // values themselves).
 fn stage_value(pixel: vec2<i32>, uv: vec2<f32>) -> vec3<f32> {
-    let z = textureLoad(smoothed, pixel, 0).r;
+    let smoothed = surface_at(pixel);
     switch frame.stage {
         case 1u: {
             return linear(grey_depth(textureLoad(depth, pixel, 0).r));
         }
         case 2u: {
-            return linear(grey_depth(z));
+            return linear(grey_depth(smoothed.w));
         }
         case 3u: {
             let t = textureSampleLevel(thickness, bilinear, uv, 0.0).r;
             return linear(vec3<f32>(1.0 - exp(-t / THICKNESS_SCALE)));
         }
         default: {
-            if z <= 0.0 {
+            if smoothed.w <= 0.0 {
                 return vec3<f32>(0.0);
             }
             let eye_to_world = transpose(mat3x3<f32>(
@@ -90,13 +95,14 @@ fn stage_value(pixel: vec2<i32>, uv: vec2<f32>) -> vec3<f32> {
                 frame.world_to_eye[1].xyz,
                 frame.world_to_eye[2].xyz,
             ));
-            return linear(eye_to_world * normal_at(pixel, z) * 0.5 + 0.5);
+            return linear(eye_to_world * smoothed.xyz * 0.5 + 0.5);
         }
     }
 }
 
-fn water(pixel: vec2<i32>, at: vec2<f32>, z: f32) -> vec3<f32> {
-    let n = normal_at(pixel, z);
+fn water(at: vec2<f32>, smoothed: vec4<f32>) -> vec3<f32> {
+    let n = smoothed.xyz;
+    let z = smoothed.w;
     let to_eye = normalize(-eye_position(at, z));
     let layer = textureSampleLevel(thickness, bilinear, at / frame.size, 0.0);
     // What lies behind, seen through the tilted surface, at most `MOST_BENT` away.
@@ -122,9 +128,9 @@ fn fs_main(@builtin(position) at: vec4<f32>) -> @location(0) vec4<f32> {
     if frame.stage != 0u {
         return vec4<f32>(stage_value(pixel, at.xy / frame.size), 1.0);
     }
-    let z = textureLoad(smoothed, pixel, 0).r;
-    if z <= 0.0 {
+    let smoothed = surface_at(pixel);
+    if smoothed.w <= 0.0 {
         return vec4<f32>(textureLoad(scene, pixel, 0).rgb, 1.0);
     }
-    return vec4<f32>(water(pixel, at.xy, z), 1.0);
+    return vec4<f32>(water(at.xy, smoothed), 1.0);
 }

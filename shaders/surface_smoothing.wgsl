@@ -3,17 +3,22 @@
 // Gaussian whose radius is `smoothing_radius` projected at the pixel's depth, that leaves
 // out samples farther than `depth_range` behind the pixel (another sheet of water, or no
 // water) and clamps nearer ones to `depth_range` in front (eq. 4), so edges stay sharp.
-// Run horizontally, then vertically. Either pass also fills a hole of up to `HOLE` pixels
-// between water on both sides (a ray that passed between the spheres, to no water or to
-// water farther than `depth_range` behind), so the surface has none.
+// Run horizontally, then vertically, on the coarse depth (`surface_coarse.wgsl`), with a tap
+// on every coarse pixel up to `SMOOTHING_TAPS` a side. Either pass also fills a hole of up
+// to `HOLE` image pixels between water on both sides (a ray that passed between the
+// spheres, to no water or to water farther than `depth_range` behind), so the surface has
+// none.
 
 @group(1) @binding(0) var depth_in: texture_2d<f32>;
 
-// Widest hole filled (pixels).
-const HOLE: i32 = 3;
+// Widest hole filled (image pixels).
+const HOLE: f32 = 3.0;
+// Taps on each side, at most: a kernel wider than this many coarse pixels spaces them out.
+const SMOOTHING_TAPS: i32 = 16;
 
 fn depth_at(pixel: vec2<i32>) -> f32 {
-    return textureLoad(depth_in, clamp(pixel, vec2<i32>(0), vec2<i32>(frame.size) - 1), 0).r;
+    let last = vec2<i32>(textureDimensions(depth_in)) - 1;
+    return textureLoad(depth_in, clamp(pixel, vec2<i32>(0), last), 0).r;
 }
 
 // Whether a depth is water in front of `behind` by more than the range.
@@ -26,7 +31,7 @@ fn filled(pixel: vec2<i32>, step: vec2<i32>) -> f32 {
     let z = depth_at(pixel);
     var before = 0.0;
     var after = 0.0;
-    for (var i = 1; i <= HOLE; i++) {
+    for (var i = 1; f32(i) <= ceil(HOLE / frame.coarse); i++) {
         let b = depth_at(pixel - i * step);
         let a = depth_at(pixel + i * step);
         before = select(before, b, before <= 0.0 && in_front(b, z));
@@ -44,7 +49,7 @@ fn narrow_range(pixel: vec2<i32>, step: vec2<i32>) -> f32 {
     if z <= 0.0 || radius < 1.0 {
         return z;
     }
-    let taps = smoothing_taps(radius);
+    let taps = min(i32(ceil(radius)), SMOOTHING_TAPS);
     let spacing = radius / f32(taps);
     let two_sigma_squared = 2.0 * (0.5 * radius) * (0.5 * radius);
     var sum = z;

@@ -377,25 +377,33 @@ fn surface_stages_of_the_splash() {
 
 /// Smoothing and shading only the tiles near the water (the default) gives the image that
 /// passes over the whole screen give, to the bit: the splash, with drops alone in the air
-/// whose tiles have no wet neighbour beyond them, in each stage that reads the smoothing.
+/// whose tiles have no wet neighbour beyond them, in each stage that reads the smoothing;
+/// at 320 x 180, smoothed on the image's pixels, and at 641 x 361 and 1282 x 721, smoothed
+/// on pixels of 2 x 2 and 4 x 4 (`SMOOTHING_PIXELS`), sizes that are not multiples of theirs.
 #[test]
 fn surface_near_the_water_only_is_the_whole_screens_image() {
     let mut scene = splash_scene();
     for (x, y) in [(0.02, 0.17), (0.21, 0.15), (0.26, 0.03)] {
         scene.push(particle(Vec3::new(x, y, 0.04), Vec3::ZERO, Kind::Fluid));
     }
-    for stage in [Stage::Final, Stage::SmoothedDepth, Stage::Normals] {
-        let [near, whole] = [true, false].map(|near_water_only| {
-            let mut render = surface_settings(stage);
-            render.surface.near_water_only = near_water_only;
-            draw_frame(&view_of(&render, [30.0, 20.0, 15.0]), &scene, None)
-        });
-        let differing = near
-            .pixels()
-            .zip(whole.pixels())
-            .filter(|(a, b)| a != b)
-            .count();
-        assert_eq!(differing, 0, "{stage:?}: {differing} pixels differ");
+    for size in [(320, 180), (641, 361), (1282, 721)] {
+        for stage in [Stage::Final, Stage::SmoothedDepth, Stage::Normals] {
+            let [near, whole] = [true, false].map(|near_water_only| {
+                let mut render = surface_settings(stage);
+                (render.width, render.height) = size;
+                render.surface.near_water_only = near_water_only;
+                draw_frame(&view_of(&render, [30.0, 20.0, 15.0]), &scene, None)
+            });
+            let differing = near
+                .pixels()
+                .zip(whole.pixels())
+                .filter(|(a, b)| a != b)
+                .count();
+            assert_eq!(
+                differing, 0,
+                "{size:?} {stage:?}: {differing} pixels differ"
+            );
+        }
     }
 }
 
@@ -403,39 +411,12 @@ fn surface_near_the_water_only_is_the_whole_screens_image() {
 /// stage writes the world normal n as (n + 1) / 2) is up over every interior pixel.
 #[test]
 fn surface_of_a_flat_still_pool_is_flat() {
-    let mut render = surface_settings(Stage::Normals);
-    render.camera.eye = Some([0.15, 0.6, 0.1]);
-    render.camera.target = Some([0.15, 0.0, 0.1]);
-    let view = view_of(&render, [30.0, 10.0, 20.0]);
-    let pool = lattice([0; 3], [30, 6, 20]).map(|p| particle(p, Vec3::ZERO, Kind::Fluid));
-    let image = draw_frame(&view, &pool.collect::<Vec<_>>(), None);
-    let normal = |x, y| {
-        let p = image.get_pixel(x, y);
-        Vec3::from_array([0, 1, 2].map(|c| f32::from(p[c]) / 255.0 * 2.0 - 1.0))
-    };
-    // The pool's top (y = 0.06 m) covers x in [0, 0.3], z in [0, 0.2]: its middle 60 %.
-    let mut worst: f32 = 1.0;
-    let mut sum = Vec3::ZERO;
-    let mut pixels = 0;
-    for y in 0..image.height() {
-        for x in 0..image.width() {
-            let ray = view.view_proj.inverse().project_point3(Vec3::new(
-                (x as f32 + 0.5) / image.width() as f32 * 2.0 - 1.0,
-                1.0 - (y as f32 + 0.5) / image.height() as f32 * 2.0,
-                0.5,
-            ));
-            let along = (ray - view.eye).normalize();
-            let top = view.eye + along * ((0.06 - view.eye.y) / along.y);
-            if (0.06..0.24).contains(&top.x) && (0.04..0.16).contains(&top.z) {
-                let n = normal(x, y);
-                worst = worst.min(n.normalize().y);
-                sum += n;
-                pixels += 1;
-            }
-        }
-    }
-    assert!(pixels > 3000, "{pixels} interior pixels");
-    let mean = sum / pixels as f32;
+    let (view, image) = pool_normals((320, 180), 6, 0.0);
+    let pixels = pool_top_pixels(&view, &image, 6);
+    assert!(pixels.len() > 3000, "{} interior pixels", pixels.len());
+    let normals = pixels.iter().map(|&(x, y)| normal_of(&image, x, y));
+    let worst = normals.clone().map(|n| n.normalize().y).fold(1.0, f32::min);
+    let mean = normals.sum::<Vec3>() / pixels.len() as f32;
     assert!(
         worst > 0.99,
         "a normal {:.1} degrees off up",
@@ -445,6 +426,82 @@ fn surface_of_a_flat_still_pool_is_flat() {
         mean.y > 0.99 && mean.x.abs() < 0.02 && mean.z.abs() < 0.02,
         "mean normal {mean}"
     );
+}
+
+/// Seen close, with the smoothing's kernel about 30 pixels wide as in `cross`'s frames, a
+/// sheet of water one particle thick whose particles are shaken off their lattice (by up to
+/// 0.45 l0 along each axis, as moving water's are) has normals that change smoothly from
+/// pixel to pixel: the mean change to the next pixel right and down (unit normals, as the
+/// stage stores them) is under one step of the image's 8 bits. The smoothing's sparse taps
+/// over the full image (until stop 28) left a ripple that the normals showed as hatching in
+/// thin water (docs/RENDERING.md): 1.4 steps here, against 0.3 since.
+#[test]
+fn surface_normals_of_a_thin_sheet_seen_close_have_no_ripple() {
+    let (view, image) = pool_normals((1280, 720), 1, 0.45);
+    let pixels = pool_top_pixels(&view, &image, 1);
+    assert!(pixels.len() > 50_000, "{} interior pixels", pixels.len());
+    let change: f32 = pixels
+        .iter()
+        .map(|&(x, y)| {
+            let n = normal_of(&image, x, y);
+            (normal_of(&image, x + 1, y) - n).length() + (normal_of(&image, x, y + 1) - n).length()
+        })
+        .sum::<f32>()
+        / (2 * pixels.len()) as f32;
+    let step = 2.0 / 255.0;
+    assert!(
+        change < step,
+        "mean change of the normal to the next pixel {:.4} ({:.1} steps of 8 bits)",
+        change,
+        change / step
+    );
+}
+
+/// The normals stage of a pool 30 x `layers` x 20 particles, each moved off its lattice
+/// site by up to `shaken` l0 along each axis (a fixed pseudo-random pattern), seen from
+/// above at `size`.
+fn pool_normals(size: (u32, u32), layers: i32, shaken: f32) -> (View, image::RgbaImage) {
+    let mut render = surface_settings(Stage::Normals);
+    (render.width, render.height) = size;
+    render.camera.eye = Some([0.15, 0.6, 0.1]);
+    render.camera.target = Some([0.15, 0.0, 0.1]);
+    let view = view_of(&render, [30.0, 10.0, 20.0]);
+    // A fixed hash of a particle's index and an axis, in [-1, 1).
+    let hash = |i: usize| (i as u32).wrapping_mul(2654435761) as f32 / 2.0f32.powi(31) - 1.0;
+    let offset = |i: usize| Vec3::new(hash(3 * i), hash(3 * i + 1), hash(3 * i + 2));
+    let pool = lattice([0; 3], [30, layers, 20]).enumerate().map(|(i, p)| {
+        let shift = offset(i) * shaken * SPACING as f32;
+        particle(p + shift, Vec3::ZERO, Kind::Fluid)
+    });
+    let image = draw_frame(&view, &pool.collect::<Vec<_>>(), None);
+    (view, image)
+}
+
+/// The normal a normals stage's pixel stores, (n + 1) / 2 as bytes.
+fn normal_of(image: &image::RgbaImage, x: u32, y: u32) -> Vec3 {
+    let p = image.get_pixel(x, y);
+    Vec3::from_array([0, 1, 2].map(|c| f32::from(p[c]) / 255.0 * 2.0 - 1.0))
+}
+
+/// The pixels that see the top of a pool of `layers` (`pool_normals`) within its middle
+/// 60 %: x in [0.06, 0.24] of [0, 0.3], z in [0.04, 0.16] of [0, 0.2].
+fn pool_top_pixels(view: &View, image: &image::RgbaImage, layers: i32) -> Vec<(u32, u32)> {
+    let (width, height) = image.dimensions();
+    let inverse = view.view_proj.inverse();
+    let top = layers as f32 * SPACING as f32;
+    (0..height)
+        .flat_map(|y| (0..width).map(move |x| (x, y)))
+        .filter(|&(x, y)| {
+            let ray = inverse.project_point3(Vec3::new(
+                (x as f32 + 0.5) / width as f32 * 2.0 - 1.0,
+                1.0 - (y as f32 + 0.5) / height as f32 * 2.0,
+                0.5,
+            ));
+            let along = (ray - view.eye).normalize();
+            let hit = view.eye + along * ((top - view.eye.y) / along.y);
+            (0.06..0.24).contains(&hit.x) && (0.04..0.16).contains(&hit.z)
+        })
+        .collect()
 }
 
 /// A lipped cross wheel (no water) at `angle` in the surface style: its particles' spheres

@@ -97,7 +97,7 @@ impl Cover {
         }
     }
 
-    fn draw(&self, pass: &mut wgpu::RenderPass) {
+    pub fn draw(&self, pass: &mut wgpu::RenderPass) {
         match self {
             Cover::Screen => pass.draw(0..3, 0..1),
             Cover::FluidTiles { tiles, .. } => pass.draw(0..6, 0..*tiles),
@@ -228,21 +228,4 @@ pub fn begin<'e>(
         occlusion_query_set: None,
         multiview_mask: None,
     })
-}
-
-/// A screen pass: `pipeline` (made for `cover`) with its two groups into `target`, loaded
-/// as `load` says.
-pub fn run_full_screen(
-    encoder: &mut wgpu::CommandEncoder,
-    label: &str,
-    (target, load): (&wgpu::TextureView, wgpu::LoadOp<wgpu::Color>),
-    pipeline: &wgpu::RenderPipeline,
-    groups: [&wgpu::BindGroup; 2],
-    cover: &Cover,
-) {
-    let mut pass = begin(encoder, label, attachment(target, load), None);
-    pass.set_pipeline(pipeline);
-    pass.set_bind_group(0, groups[0], &[]);
-    pass.set_bind_group(1, groups[1], &[]);
-    cover.draw(&mut pass);
 }

@@ -1,14 +1,17 @@
 //! The surface style: a screen-space fluid surface over the solids (`docs/RENDERING.md`).
-//! Six passes, each with its shader `shaders/surface_*.wgsl` (after `surface_common.wgsl`):
-//! the solids, the fluid's depth, its smoothing, its thickness, the thickness's blur, and
-//! the shading into the image; the smoothing and the shading draw only over the tiles of
-//! the image that hold water, found from its depth.
+//! Six passes, each with its shaders `shaders/surface_*.wgsl` (after `surface_common.wgsl`):
+//! the solids, the fluid's depth, its smoothing (on coarser targets, with the surface's
+//! normals), its thickness, the thickness's blur, and the shading into the image; the
+//! smoothing and the shading draw only over the tiles of the image that hold water, found
+//! from its depth.
 
 mod fluid;
 mod fluid_tiles;
 mod scene;
+mod screen;
 mod separable;
 mod shade;
+mod smoothing;
 mod targets;
 mod wheel;
 
@@ -50,7 +53,8 @@ struct Uniforms {
     tile: f32,
     depth_near: f32,
     depth_far: f32,
-    padding: [f32; 3],
+    coarse: f32,
+    padding: [f32; 2],
 }
 
 /// The surface style's passes, in the order a frame draws them (`FluidSurface::encode_until`
@@ -78,6 +82,30 @@ impl SurfacePass {
     ];
 }
 
+/// The smoothing's kernel spans at least this many of its pixels at the tank's distance:
+/// it runs on the coarsest pixels of 1, 2 or 4 image pixels a side that keep it so
+/// (`smoothing_scale`), with a tap on each (`surface_smoothing.wgsl`).
+const SMOOTHING_PIXELS: f32 = 6.0;
+
+/// Image pixels a side of the smoothing's pixels for `view`.
+fn smoothing_scale(view: &View) -> u32 {
+    let radius = view.surface.smoothing_radius * focal(view) / tank_distance(view);
+    [4, 2]
+        .into_iter()
+        .find(|&scale| radius / scale as f32 >= SMOOTHING_PIXELS)
+        .unwrap_or(1)
+}
+
+/// Pixels per unit of tan(angle) (`SurfaceFrame::focal`).
+fn focal(view: &View) -> f32 {
+    view.height as f32 * 0.5 / (view.fov_y * 0.5).tan()
+}
+
+/// From the eye to the tank's centre (m).
+fn tank_distance(view: &View) -> f32 {
+    view.eye.distance((view.tank_min + view.tank_max) * 0.5)
+}
+
 /// Floor tiles along the tank's shorter horizontal side.
 const TILES_ACROSS: f32 = 4.0;
 
@@ -92,17 +120,18 @@ fn stage_code(stage: Stage) -> u32 {
 }
 
 impl Uniforms {
-    fn new(view: &View) -> Uniforms {
+    /// For `view`, smoothed on pixels of `coarse` image pixels a side.
+    fn new(view: &View, coarse: u32) -> Uniforms {
         let tan_y = (view.fov_y * 0.5).tan();
         let aspect = view.width as f32 / view.height as f32;
-        let focal = view.height as f32 * 0.5 / tan_y;
+        let focal = focal(view);
         let tank = camera::Bounds {
             min: view.tank_min,
             max: view.tank_max,
         };
         let depths = (0..8).map(|i| -view.world_to_eye.transform_point3(tank.corner(i)).z);
         let (near, far) = depths.fold((f32::MAX, f32::MIN), |(n, f), z| (n.min(z), f.max(z)));
-        let distance = view.eye.distance((tank.min + tank.max) * 0.5);
+        let distance = tank_distance(view);
         let look = &view.surface;
         let size = view.tank_max - view.tank_min;
         Uniforms {
@@ -132,7 +161,8 @@ impl Uniforms {
             tile: size.x.min(size.z) / TILES_ACROSS,
             depth_near: near,
             depth_far: far,
-            padding: [0.0; 3],
+            coarse: coarse as f32,
+            padding: [0.0; 2],
         }
     }
 }
@@ -145,25 +175,29 @@ pub struct FluidSurface {
     fluid: fluid::Fluid,
     /// The tiles with water, to which the smoothing and the shading keep.
     fluid_tiles: Option<fluid_tiles::FluidTiles>,
-    smoothing: separable::Separable,
+    smoothing: smoothing::Smoothing,
     blur: separable::Separable,
     shade: shade::Shade,
+    /// `smoothing_scale` of the first view, which the targets are made for.
+    coarse: u32,
 }
 
 impl FluidSurface {
     pub fn new(device: &wgpu::Device, view: &View) -> FluidSurface {
+        let coarse = smoothing_scale(view);
         let uniforms = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("surface uniforms"),
-            contents: bytemuck::bytes_of(&Uniforms::new(view)),
+            contents: bytemuck::bytes_of(&Uniforms::new(view, coarse)),
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
-        let targets = SurfaceTargets::new(device, view.width, view.height);
+        let targets = SurfaceTargets::new(device, view.width, view.height, coarse);
         let t = &targets;
         let fluid_tiles = view
             .surface
             .near_water_only
             .then(|| fluid_tiles::FluidTiles::new(device, &t.depth, [view.width, view.height]));
         let smoothed = fluid_tiles.as_ref().map_or(Cover::Screen, |f| f.cover());
+        let image_pixels = [view.width as f32, view.height as f32];
         // A stage shows the screen, water or not.
         let shaded = match view.surface.stage {
             Stage::Final => smoothed.clone(),
@@ -172,24 +206,27 @@ impl FluidSurface {
         FluidSurface {
             scene: scene::Scene::new(device, view, &uniforms),
             fluid: fluid::Fluid::new(device, &uniforms),
-            smoothing: separable::Separable::new(
+            smoothing: smoothing::Smoothing::new(
                 device,
                 &uniforms,
-                separable::Filter::NarrowRange,
-                [&t.depth, &t.depth_across, &t.smoothed],
-                smoothed,
+                t,
+                (smoothed, image_pixels.map(|p| p / coarse as f32)),
             ),
             blur: separable::Separable::new(
                 device,
                 &uniforms,
                 separable::Filter::Thickness,
                 [&t.thickness, &t.thickness_across, &t.thickness],
-                Cover::Screen,
+                (
+                    Cover::Screen,
+                    image_pixels.map(|p| (p / THICKNESS_SCALE as f32).ceil()),
+                ),
             ),
             shade: shade::Shade::new(device, &uniforms, t, shaded),
             fluid_tiles,
             targets,
             uniforms,
+            coarse,
         }
     }
 
@@ -200,7 +237,8 @@ impl FluidSurface {
 
     /// Look from `view`'s camera from the next submission on.
     pub fn set_view(&self, queue: &wgpu::Queue, view: &View) {
-        queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&Uniforms::new(view)));
+        let uniforms = Uniforms::new(view, self.coarse);
+        queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
         self.scene.set_view(queue, view);
     }
 

@@ -2,6 +2,7 @@
 //! the next: the narrow-range filter of the fluid depth (`shaders/surface_smoothing.wgsl`)
 //! and the thickness's blur (`shaders/surface_blur.wgsl`).
 
+use super::screen::{Screen, ScreenPass};
 use super::targets::{FLUID_DEPTH_FORMAT, THICKNESS_FORMAT};
 use crate::render::passes::{self, Cover};
 
@@ -34,67 +35,43 @@ impl Filter {
     }
 }
 
-/// One direction: its pipeline, groups and target.
-struct Direction {
-    pipeline: wgpu::RenderPipeline,
-    uniforms: wgpu::BindGroup,
-    input: wgpu::BindGroup,
-    output: wgpu::TextureView,
-}
-
-pub struct Separable {
-    label: &'static str,
-    directions: [Direction; 2],
-    cover: Cover,
-}
+/// The horizontal pass, then the vertical.
+pub struct Separable([ScreenPass; 2]);
 
 impl Separable {
-    /// `textures`: the input, the horizontal pass's result, the output; the filter is
-    /// drawn over `cover` and leaves zero elsewhere.
+    /// `textures`: the input, the horizontal pass's result, the output, all of
+    /// `viewport` pixels (`ScreenPass`); the filter is drawn over `cover` and leaves zero
+    /// elsewhere.
     pub fn new(
         device: &wgpu::Device,
         uniforms: &wgpu::Buffer,
         filter: Filter,
         textures: [&wgpu::TextureView; 3],
-        cover: Cover,
+        (cover, viewport): (Cover, [f32; 2]),
     ) -> Separable {
         let label = filter.label();
         let module = passes::shader(device, label, filter.source());
-        let direction = |entry, input: &wgpu::TextureView, output: &wgpu::TextureView| {
-            let pipeline =
-                passes::full_screen(device, label, &module, entry, filter.format(), &cover);
-            Direction {
-                uniforms: passes::screen_group(device, &pipeline, uniforms, &cover),
-                input: passes::bind_group(
-                    device,
-                    &pipeline,
-                    1,
-                    &[wgpu::BindingResource::TextureView(input)],
-                ),
-                output: output.clone(),
-                pipeline,
-            }
+        let direction = |entry, input, output| {
+            let screen = Screen {
+                label,
+                module: &module,
+                entry,
+                format: filter.format(),
+                inputs: &[wgpu::BindingResource::TextureView(input)],
+                output,
+                viewport,
+            };
+            ScreenPass::new(device, uniforms, screen, cover.clone())
         };
-        Separable {
-            label,
-            directions: [
-                direction("fs_horizontal", textures[0], textures[1]),
-                direction("fs_vertical", textures[1], textures[2]),
-            ],
-            cover,
-        }
+        Separable([
+            direction("fs_horizontal", textures[0], textures[1]),
+            direction("fs_vertical", textures[1], textures[2]),
+        ])
     }
 
     pub fn encode(&self, encoder: &mut wgpu::CommandEncoder) {
-        for d in &self.directions {
-            passes::run_full_screen(
-                encoder,
-                self.label,
-                (&d.output, wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT)),
-                &d.pipeline,
-                [&d.uniforms, &d.input],
-                &self.cover,
-            );
+        for pass in &self.0 {
+            pass.encode(encoder, false);
         }
     }
 }

@@ -1,16 +1,12 @@
 //! Pass 6: the water shaded over the solids into the image (`shaders/surface_shade.wgsl`).
 
+use super::screen::{Screen, ScreenPass};
 use super::targets::SurfaceTargets;
 use crate::render::passes::{self, Cover};
 use crate::render::targets::COLOUR_FORMAT;
 
-pub struct Shade {
-    pipeline: wgpu::RenderPipeline,
-    uniforms: wgpu::BindGroup,
-    inputs: wgpu::BindGroup,
-    /// Over the tiles with water only, the rest of the image is the scene, copied.
-    cover: Cover,
-}
+/// Over the tiles with water only, the rest of the image is the scene, copied.
+pub struct Shade(ScreenPass);
 
 impl Shade {
     /// Shading over `cover`: the tiles with water for the final image, the screen for
@@ -27,8 +23,6 @@ impl Shade {
             label,
             include_str!("../../../shaders/surface_shade.wgsl"),
         );
-        let pipeline =
-            passes::full_screen(device, label, &module, "fs_main", COLOUR_FORMAT, &cover);
         let bilinear = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("surface bilinear"),
             mag_filter: wgpu::FilterMode::Linear,
@@ -36,44 +30,34 @@ impl Shade {
             ..Default::default()
         });
         use wgpu::BindingResource::{Sampler, TextureView};
-        let inputs = passes::bind_group(
-            device,
-            &pipeline,
-            1,
-            &[
+        let size = t.image.size();
+        let screen = Screen {
+            label,
+            module: &module,
+            entry: "fs_main",
+            format: COLOUR_FORMAT,
+            inputs: &[
                 TextureView(&t.scene),
                 TextureView(&t.depth),
-                TextureView(&t.smoothed),
+                TextureView(&t.surface),
                 TextureView(&t.thickness),
                 Sampler(&bilinear),
             ],
-        );
-        Shade {
-            uniforms: passes::screen_group(device, &pipeline, uniforms, &cover),
-            inputs,
-            pipeline,
-            cover,
-        }
+            output: &t.image_view,
+            viewport: [size.width as f32, size.height as f32],
+        };
+        Shade(ScreenPass::new(device, uniforms, screen, cover))
     }
 
     pub fn encode(&self, encoder: &mut wgpu::CommandEncoder, t: &SurfaceTargets) {
-        let load = if matches!(self.cover, Cover::FluidTiles { .. }) {
+        let keep = self.0.covers_tiles();
+        if keep {
             encoder.copy_texture_to_texture(
                 t.scene.texture().as_image_copy(),
                 t.image.as_image_copy(),
                 t.image.size(),
             );
-            wgpu::LoadOp::Load
-        } else {
-            wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT)
-        };
-        passes::run_full_screen(
-            encoder,
-            "surface shading",
-            (&t.image_view, load),
-            &self.pipeline,
-            [&self.uniforms, &self.inputs],
-            &self.cover,
-        );
+        }
+        self.0.encode(encoder, keep);
     }
 }
