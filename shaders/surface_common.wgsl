@@ -44,6 +44,9 @@ struct SurfaceFrame {
     depth_far: f32,
     // Image pixels per side of a pixel of the smoothing's coarse targets: 1, 2 or 4.
     coarse: f32,
+    // (a, b) of the projection's depth: a depth buffer's value d lies at eye-frame
+    // z = -b / (d + a).
+    solid_depth: vec2<f32>,
 }
 
 @group(0) @binding(0) var<uniform> frame: SurfaceFrame;

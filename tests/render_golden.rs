@@ -407,6 +407,42 @@ fn surface_near_the_water_only_is_the_whole_screens_image() {
     }
 }
 
+/// The water's thickness stops at the solids: where a block of the wheel stands between the
+/// eye and a slab of water, the thickness stage shows none of the water hidden behind it
+/// (under a tenth of its grey scale), and beside the block the slab's own (over half of
+/// it). Until stop 28 every sphere's chord was added, hidden or not, and the block's
+/// pixels showed the slab's thickness.
+#[test]
+fn surface_thickness_stops_at_the_solids() {
+    let l0 = SPACING as f32;
+    let mut render = surface_settings(Stage::Thickness);
+    (render.width, render.height) = (640, 360);
+    let view = view_of(&render, [30.0, 20.0, 15.0]);
+    let mut scene: Vec<Particle> = lattice([0; 3], [30, 10, 15])
+        .map(|p| particle(p, Vec3::ZERO, Kind::Fluid))
+        .collect();
+    // A block 9 l0 wide on the line from the slab's middle to the eye, clear of the water.
+    let middle = Vec3::new(0.15, 0.05, 0.075);
+    let block = middle + (view.eye - middle).normalize() * 0.2;
+    for (i, j, k) in cube(9) {
+        let p = block + Vec3::new(i, j, k) * l0;
+        scene.push(particle(p, Vec3::ZERO, Kind::Wheel));
+    }
+    let image = draw_frame(&view, &scene, None);
+    let grey_at = |p: Vec3| {
+        let ndc = view.view_proj.project_point3(p);
+        let x = ((ndc.x * 0.5 + 0.5) * image.width() as f32) as u32;
+        let y = ((0.5 - ndc.y * 0.5) * image.height() as f32) as u32;
+        f32::from(image.get_pixel(x, y)[0]) / 255.0
+    };
+    let behind_the_block = grey_at(block);
+    let beside_it = grey_at(Vec3::new(0.04, 0.05, 0.15));
+    assert!(
+        behind_the_block < 0.1 && beside_it > 0.5,
+        "thickness grey behind the block {behind_the_block:.2}, beside it {beside_it:.2}"
+    );
+}
+
 /// A still, flat pool seen from straight above: its smoothed surface's normal (the normals
 /// stage writes the world normal n as (n + 1) / 2) is up over every interior pixel.
 #[test]

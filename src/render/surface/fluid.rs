@@ -1,6 +1,7 @@
 //! Passes 2 and 4: the fluid's spheres as eye-frame depth, nearest first and hidden behind
-//! the solids (`shaders/surface_depth.wgsl`), and as added thickness at a quarter of the resolution
-//! (`shaders/surface_thickness.wgsl`).
+//! the solids (`shaders/surface_depth.wgsl`), and as added thickness up to the solids at a
+//! quarter of the resolution (`shaders/surface_thickness.wgsl`), drawn first, while the
+//! scene's depth holds the solids only.
 
 use super::targets::{SurfaceTargets, FLUID_DEPTH_FORMAT, THICKNESS_FORMAT};
 use crate::render::passes::{self, Drawing};
@@ -12,6 +13,8 @@ pub struct Fluid {
     depth_uniforms: wgpu::BindGroup,
     thickness: wgpu::RenderPipeline,
     thickness_uniforms: wgpu::BindGroup,
+    /// The scene's depth, which the thickness reads.
+    solids: wgpu::BindGroup,
 }
 
 /// An impostor pipeline of the fluid's spheres.
@@ -41,7 +44,7 @@ fn impostors(
 }
 
 impl Fluid {
-    pub fn new(device: &wgpu::Device, uniforms: &wgpu::Buffer) -> Fluid {
+    pub fn new(device: &wgpu::Device, uniforms: &wgpu::Buffer, t: &SurfaceTargets) -> Fluid {
         let depth = impostors(
             device,
             "fluid depth",
@@ -68,10 +71,12 @@ impl Fluid {
             },
             None,
         );
+        let scene_depth = wgpu::BindingResource::TextureView(&t.scene_depth);
         Fluid {
             depth_uniforms: passes::uniforms_group(device, &depth, uniforms),
             depth,
             thickness_uniforms: passes::uniforms_group(device, &thickness, uniforms),
+            solids: passes::bind_group(device, &thickness, 1, &[scene_depth]),
             thickness,
         }
     }
@@ -108,6 +113,7 @@ impl Fluid {
         let mut pass = passes::begin(encoder, "fluid thickness", colour, None);
         pass.set_pipeline(&self.thickness);
         pass.set_bind_group(0, &self.thickness_uniforms, &[]);
+        pass.set_bind_group(1, &self.solids, &[]);
         draw_quads(&mut pass, fluid);
     }
 }

@@ -1,9 +1,9 @@
 //! The surface style: a screen-space fluid surface over the solids (`docs/RENDERING.md`).
 //! Six passes, each with its shaders `shaders/surface_*.wgsl` (after `surface_common.wgsl`):
-//! the solids, the fluid's depth, its smoothing (on coarser targets, with the surface's
-//! normals), its thickness, the thickness's blur, and the shading into the image; the
-//! smoothing and the shading draw only over the tiles of the image that hold water, found
-//! from its depth.
+//! the solids, the fluid's thickness up to them and its blur, the fluid's depth, its
+//! smoothing (on coarser targets, with the surface's normals), and the shading into the
+//! image; the smoothing and the shading draw only over the tiles of the image that hold
+//! water, found from its depth.
 
 mod fluid;
 mod fluid_tiles;
@@ -54,7 +54,7 @@ struct Uniforms {
     depth_near: f32,
     depth_far: f32,
     coarse: f32,
-    padding: [f32; 2],
+    solid_depth: [f32; 2],
 }
 
 /// The surface style's passes, in the order a frame draws them (`FluidSurface::encode_until`
@@ -62,22 +62,22 @@ struct Uniforms {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub enum SurfacePass {
     Scene,
+    Thickness,
+    Blur,
     Depth,
     Tiles,
     Smoothing,
-    Thickness,
-    Blur,
     Shading,
 }
 
 impl SurfacePass {
     pub const ALL: [SurfacePass; 7] = [
         SurfacePass::Scene,
+        SurfacePass::Thickness,
+        SurfacePass::Blur,
         SurfacePass::Depth,
         SurfacePass::Tiles,
         SurfacePass::Smoothing,
-        SurfacePass::Thickness,
-        SurfacePass::Blur,
         SurfacePass::Shading,
     ];
 }
@@ -104,6 +104,13 @@ fn focal(view: &View) -> f32 {
 /// From the eye to the tank's centre (m).
 fn tank_distance(view: &View) -> f32 {
     view.eye.distance((view.tank_min + view.tank_max) * 0.5)
+}
+
+/// `SurfaceFrame::solid_depth`: (a, b) of the projection's depth, ndc = -(a z + b) / z for
+/// an eye-frame z, so that z = -b / (ndc + a).
+fn solid_depth(view: &View) -> [f32; 2] {
+    let projection = view.view_proj * view.world_to_eye.inverse();
+    [projection.z_axis.z, projection.w_axis.z]
 }
 
 /// Floor tiles along the tank's shorter horizontal side.
@@ -162,7 +169,7 @@ impl Uniforms {
             depth_near: near,
             depth_far: far,
             coarse: coarse as f32,
-            padding: [0.0; 2],
+            solid_depth: solid_depth(view),
         }
     }
 }
@@ -205,7 +212,7 @@ impl FluidSurface {
         };
         FluidSurface {
             scene: scene::Scene::new(device, view, &uniforms),
-            fluid: fluid::Fluid::new(device, &uniforms),
+            fluid: fluid::Fluid::new(device, &uniforms, t),
             smoothing: smoothing::Smoothing::new(
                 device,
                 &uniforms,

@@ -13,7 +13,7 @@ pub const THICKNESS_SCALE: u32 = 4;
 
 pub struct SurfaceTargets {
     /// The solids over the background (copied into the image where there is no water),
-    /// and their depth.
+    /// and their depth (which the thickness reads, and the fluid's depth is then drawn into).
     pub scene: wgpu::TextureView,
     pub scene_depth: wgpu::TextureView,
     /// The fluid's depth.
@@ -74,7 +74,7 @@ impl SurfaceTargets {
                 COLOUR_FORMAT,
                 read | wgpu::TextureUsages::COPY_SRC,
             )),
-            scene_depth: view(texture("surface scene depth", full, DEPTH_FORMAT, drawn)),
+            scene_depth: view(texture("surface scene depth", full, DEPTH_FORMAT, read)),
             depth: view(texture("fluid depth", full, FLUID_DEPTH_FORMAT, read)),
             coarse_depth: view(texture(
                 "fluid depth coarse",
