@@ -42,7 +42,7 @@ struct SurfaceFrame {
     // Depths (m) drawn white and black in the depth stages.
     depth_near: f32,
     depth_far: f32,
-    // Image pixels per side of a pixel of the smoothing's coarse targets: 1, 2 or 4.
+    // Image pixels per side of a pixel of the smoothing's coarse targets: 1, 2, 4 or 8.
     coarse: f32,
     // (a, b) of the projection's depth: a depth buffer's value d lies at eye-frame
     // z = -b / (d + a).
@@ -91,6 +91,10 @@ fn vs_fluid_tile(
     let pixel = min(vec2<f32>((vec2<u32>(tile & 0xffffu, tile >> 16u) + corner) * TILE), frame.size);
     return vec4<f32>(pixel.x / frame.size.x * 2.0 - 1.0, 1.0 - pixel.y / frame.size.y * 2.0, 0.0, 1.0);
 }
+
+// Widest hole in the fluid's depth that the smoothing and the shading fill (image pixels):
+// rays that passed between the spheres.
+const HOLE: i32 = 3;
 
 // The smoothing kernel's radius at depth z, in pixels of the coarse targets it runs on.
 fn smoothing_radius_at(z: f32) -> f32 {

@@ -30,31 +30,52 @@ fn sky(direction: vec3<f32>) -> vec3<f32> {
     return mix(HORIZON, ZENITH, sqrt(height));
 }
 
+// Whether an image pixel without water of its own lies in a hole of the fluid's depth:
+// water within `HOLE` pixels on both sides of it, along x or along y (a ray that passed
+// between the spheres).
+fn in_hole(pixel: vec2<i32>) -> bool {
+    let last = vec2<i32>(frame.size) - 1;
+    for (var axis = 0; axis < 2; axis++) {
+        let step = vec2<i32>(1 - axis, axis);
+        var before = false;
+        var after = false;
+        for (var i = 1; i <= HOLE; i++) {
+            before = before || textureLoad(depth, max(pixel - i * step, vec2<i32>(0)), 0).r > 0.0;
+            after = after || textureLoad(depth, min(pixel + i * step, last), 0).r > 0.0;
+        }
+        if before && after {
+            return true;
+        }
+    }
+    return false;
+}
+
 // The smoothed surface at an image pixel, from the coarse pixels about it
 // (`surface_normals.wgsl`): their normals and depths weighted bilinearly, each only where it
 // lies within `depth_range` of the pixel's own water, so that the image's edges stay its
 // own and do not mix sheets. Normal and depth, or depth 0 where there is no water: the
-// pixel has none and the coarse pixels about it are not all water (a hole they fill).
+// pixel has none and is in no hole (`in_hole`).
 fn surface_at(pixel: vec2<i32>) -> vec4<f32> {
     let own = textureLoad(depth, pixel, 0).r;
     let at = (vec2<f32>(pixel) + 0.5) / frame.coarse - 0.5;
     let first = vec2<i32>(floor(at));
     let t = at - floor(at);
     let last = vec2<i32>(textureDimensions(surface)) - 1;
+    if own <= 0.0 && !in_hole(pixel) {
+        return vec4<f32>(0.0);
+    }
     var sum = vec4<f32>(0.0);
     var weights = 0.0;
-    var all_water = true;
     for (var i = 0; i < 4; i++) {
         let corner = vec2<i32>(i & 1, i >> 1);
         let s = textureLoad(surface, clamp(first + corner, vec2<i32>(0), last), 0);
         let w = mix(1.0 - t, t, vec2<f32>(corner));
-        all_water = all_water && s.w > 0.0;
         if s.w > 0.0 && (own <= 0.0 || abs(s.w - own) < frame.depth_range) {
             sum += w.x * w.y * s;
             weights += w.x * w.y;
         }
     }
-    if own <= 0.0 && !all_water {
+    if weights <= 1e-6 && own <= 0.0 {
         return vec4<f32>(0.0);
     }
     if weights <= 1e-6 {

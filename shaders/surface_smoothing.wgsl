@@ -11,8 +11,6 @@
 
 @group(1) @binding(0) var depth_in: texture_2d<f32>;
 
-// Widest hole filled (image pixels).
-const HOLE: f32 = 3.0;
 // Taps on each side, at most: a kernel wider than this many coarse pixels spaces them out.
 const SMOOTHING_TAPS: i32 = 16;
 
@@ -31,7 +29,7 @@ fn filled(pixel: vec2<i32>, step: vec2<i32>) -> f32 {
     let z = depth_at(pixel);
     var before = 0.0;
     var after = 0.0;
-    for (var i = 1; f32(i) <= ceil(HOLE / frame.coarse); i++) {
+    for (var i = 1; f32(i) <= ceil(f32(HOLE) / frame.coarse); i++) {
         let b = depth_at(pixel - i * step);
         let a = depth_at(pixel + i * step);
         before = select(before, b, before <= 0.0 && in_front(b, z));

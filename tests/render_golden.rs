@@ -378,15 +378,16 @@ fn surface_stages_of_the_splash() {
 /// Smoothing and shading only the tiles near the water (the default) gives the image that
 /// passes over the whole screen give, to the bit: the splash, with drops alone in the air
 /// whose tiles have no wet neighbour beyond them, in each stage that reads the smoothing;
-/// at 320 x 180, smoothed on the image's pixels, and at 641 x 361 and 1282 x 721, smoothed
-/// on pixels of 2 x 2 and 4 x 4 (`SMOOTHING_PIXELS`), sizes that are not multiples of theirs.
+/// at 320 x 180, smoothed on the image's pixels, and at 641 x 361, 1282 x 721 and
+/// 2564 x 1442, smoothed on pixels of 2 x 2, 4 x 4 and 8 x 8 (`SMOOTHING_PIXELS`), sizes that
+/// are not multiples of theirs.
 #[test]
 fn surface_near_the_water_only_is_the_whole_screens_image() {
     let mut scene = splash_scene();
     for (x, y) in [(0.02, 0.17), (0.21, 0.15), (0.26, 0.03)] {
         scene.push(particle(Vec3::new(x, y, 0.04), Vec3::ZERO, Kind::Fluid));
     }
-    for size in [(320, 180), (641, 361), (1282, 721)] {
+    for size in [(320, 180), (641, 361), (1282, 721), (2564, 1442)] {
         for stage in [Stage::Final, Stage::SmoothedDepth, Stage::Normals] {
             let [near, whole] = [true, false].map(|near_water_only| {
                 let mut render = surface_settings(stage);
@@ -440,6 +441,36 @@ fn surface_thickness_stops_at_the_solids() {
     assert!(
         behind_the_block < 0.1 && beside_it > 0.5,
         "thickness grey behind the block {behind_the_block:.2}, beside it {beside_it:.2}"
+    );
+}
+
+/// The water's outline is the fluid depth's own, whatever pixels the smoothing runs on: a
+/// few drops seen at 1282 x 721 (smoothed on pixels of 4 x 4) cover the same pixels in the
+/// smoothed-depth stage as in the depth stage. (Taking a pixel without water of its own as
+/// water wherever the four coarse pixels about it held some, as the first version of stop
+/// 28's shading did, grew each outline by up to a coarse pixel.)
+#[test]
+fn surface_outline_is_the_fluid_depths_own_on_coarse_pixels() {
+    let drops: Vec<Particle> = [(0.1, 0.1, 0.07), (0.15, 0.12, 0.08), (0.2, 0.08, 0.075)]
+        .into_iter()
+        .map(|(x, y, z)| particle(Vec3::new(x, y, z), Vec3::ZERO, Kind::Fluid))
+        .collect();
+    let [depth, smoothed] = [Stage::Depth, Stage::SmoothedDepth].map(|stage| {
+        let mut render = surface_settings(stage);
+        (render.width, render.height) = (1282, 721);
+        draw_frame(&view_of(&render, [30.0, 20.0, 15.0]), &drops, None)
+    });
+    let water = |p: &image::Rgba<u8>| p[0] > 0;
+    let drawn = depth.pixels().filter(|p| water(p)).count();
+    let differing = depth
+        .pixels()
+        .zip(smoothed.pixels())
+        .filter(|(a, b)| water(a) != water(b))
+        .count();
+    assert!(drawn > 1000, "{drawn} pixels of water");
+    assert_eq!(
+        differing, 0,
+        "{differing} of {drawn} pixels differ in being water"
     );
 }
 

@@ -83,14 +83,14 @@ impl SurfacePass {
 }
 
 /// The smoothing's kernel spans at least this many of its pixels at the tank's distance:
-/// it runs on the coarsest pixels of 1, 2 or 4 image pixels a side that keep it so
+/// it runs on the coarsest pixels of 1, 2, 4 or 8 image pixels a side that keep it so
 /// (`smoothing_scale`), with a tap on each (`surface_smoothing.wgsl`).
 const SMOOTHING_PIXELS: f32 = 6.0;
 
 /// Image pixels a side of the smoothing's pixels for `view`.
 fn smoothing_scale(view: &View) -> u32 {
     let radius = view.surface.smoothing_radius * focal(view) / tank_distance(view);
-    [4, 2]
+    [8, 4, 2]
         .into_iter()
         .find(|&scale| radius / scale as f32 >= SMOOTHING_PIXELS)
         .unwrap_or(1)
