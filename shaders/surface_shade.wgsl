@@ -61,7 +61,11 @@ fn surface_at(pixel: vec2<i32>) -> vec4<f32> {
     let first = vec2<i32>(floor(at));
     let t = at - floor(at);
     let last = vec2<i32>(textureDimensions(surface)) - 1;
-    if own <= 0.0 && !in_hole(pixel) {
+    // A hole lies in smoothed water: the coarse pixel holding the pixel (which the
+    // smoothing's own filling closes over small holes) is looked at first, as most dry
+    // pixels of a wet tile lie far from the water.
+    let holding = textureLoad(surface, min(pixel / i32(frame.coarse), last), 0).w;
+    if own <= 0.0 && (holding <= 0.0 || !in_hole(pixel)) {
         return vec4<f32>(0.0);
     }
     var sum = vec4<f32>(0.0);
