@@ -79,12 +79,10 @@ fn surface_at(pixel: vec2<i32>) -> vec4<f32> {
             weights += w.x * w.y;
         }
     }
-    if weights <= 1e-6 && own <= 0.0 {
-        return vec4<f32>(0.0);
-    }
     if weights <= 1e-6 {
-        // Water whose coarse pixels all hold a nearer sheet: facing the eye, unsmoothed.
-        return vec4<f32>(0.0, 0.0, 1.0, own);
+        // Water whose coarse pixels all hold a nearer sheet: facing the eye, unsmoothed (or,
+        // in a hole, none).
+        return select(vec4<f32>(0.0), vec4<f32>(0.0, 0.0, 1.0, own), own > 0.0);
     }
     return vec4<f32>(normalize(sum.xyz), sum.w / weights);
 }

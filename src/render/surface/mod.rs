@@ -224,10 +224,7 @@ impl FluidSurface {
                 &uniforms,
                 separable::Filter::Thickness,
                 [&t.thickness, &t.thickness_across, &t.thickness],
-                (
-                    Cover::Screen,
-                    image_pixels.map(|p| (p / THICKNESS_SCALE as f32).ceil()),
-                ),
+                (Cover::Screen, None),
             ),
             shade: shade::Shade::new(device, &uniforms, t, shaded),
             fluid_tiles,

@@ -11,9 +11,7 @@ pub struct ScreenPass {
     inputs: wgpu::BindGroup,
     output: wgpu::TextureView,
     cover: Cover,
-    /// The viewport (pixels of the output) that the image maps to: the image's size over
-    /// the smoothing's scale in the coarse passes, so that their pixels are whole blocks of
-    /// the image's even where its size is not a multiple of the scale.
+    /// The viewport (pixels of the output) that the image maps to.
     viewport: [f32; 2],
 }
 
@@ -25,7 +23,10 @@ pub struct Screen<'a> {
     pub format: wgpu::TextureFormat,
     pub inputs: &'a [wgpu::BindingResource<'a>],
     pub output: &'a wgpu::TextureView,
-    pub viewport: [f32; 2],
+    /// Where the image maps to in the output: all of it (`None`), or in the coarse passes
+    /// the image's size over the smoothing's scale, so that their pixels are whole blocks of
+    /// the image's even where its size is not a multiple of the scale.
+    pub viewport: Option<[f32; 2]>,
 }
 
 impl ScreenPass {
@@ -36,6 +37,10 @@ impl ScreenPass {
         cover: Cover,
     ) -> ScreenPass {
         let pipeline = passes::full_screen(device, s.label, s.module, s.entry, s.format, &cover);
+        let size = s.output.texture().size();
+        let viewport = s
+            .viewport
+            .unwrap_or([size.width as f32, size.height as f32]);
         ScreenPass {
             label: s.label,
             uniforms: passes::screen_group(device, &pipeline, uniforms, &cover),
@@ -43,7 +48,7 @@ impl ScreenPass {
             output: s.output.clone(),
             pipeline,
             cover,
-            viewport: s.viewport,
+            viewport,
         }
     }
 

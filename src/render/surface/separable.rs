@@ -39,15 +39,15 @@ impl Filter {
 pub struct Separable([ScreenPass; 2]);
 
 impl Separable {
-    /// `textures`: the input, the horizontal pass's result, the output, all of
-    /// `viewport` pixels (`ScreenPass`); the filter is drawn over `cover` and leaves zero
+    /// `textures`: the input, the horizontal pass's result, the output, the image mapped to
+    /// `viewport` of them (`Screen`); the filter is drawn over `cover` and leaves zero
     /// elsewhere.
     pub fn new(
         device: &wgpu::Device,
         uniforms: &wgpu::Buffer,
         filter: Filter,
         textures: [&wgpu::TextureView; 3],
-        (cover, viewport): (Cover, [f32; 2]),
+        (cover, viewport): (Cover, Option<[f32; 2]>),
     ) -> Separable {
         let label = filter.label();
         let module = passes::shader(device, label, filter.source());

@@ -30,7 +30,6 @@ impl Shade {
             ..Default::default()
         });
         use wgpu::BindingResource::{Sampler, TextureView};
-        let size = t.image.size();
         let screen = Screen {
             label,
             module: &module,
@@ -44,7 +43,7 @@ impl Shade {
                 Sampler(&bilinear),
             ],
             output: &t.image_view,
-            viewport: [size.width as f32, size.height as f32],
+            viewport: None,
         };
         Shade(ScreenPass::new(device, uniforms, screen, cover))
     }

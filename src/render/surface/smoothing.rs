@@ -14,7 +14,7 @@ pub struct Smoothing {
 }
 
 impl Smoothing {
-    /// Over `cover`, on targets of `viewport` pixels (`ScreenPass`).
+    /// Over `cover`, the image mapped to `viewport` pixels of the coarse targets (`Screen`).
     pub fn new(
         device: &wgpu::Device,
         uniforms: &wgpu::Buffer,
@@ -30,7 +30,7 @@ impl Smoothing {
                 format,
                 inputs: &[wgpu::BindingResource::TextureView(input)],
                 output,
-                viewport,
+                viewport: Some(viewport),
             };
             ScreenPass::new(device, uniforms, screen, cover.clone())
         };
@@ -47,7 +47,7 @@ impl Smoothing {
                 uniforms,
                 Filter::NarrowRange,
                 [&t.coarse_depth, &t.depth_across, &t.smoothed],
-                (cover.clone(), viewport),
+                (cover.clone(), Some(viewport)),
             ),
             normals: pass(
                 "surface normals",
