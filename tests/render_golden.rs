@@ -377,23 +377,39 @@ fn surface_stages_of_the_splash() {
 
 /// Smoothing and shading only the tiles near the water (the default) gives the image that
 /// passes over the whole screen give, to the bit: the splash, with drops alone in the air
-/// whose tiles have no wet neighbour beyond them, in each stage that reads the smoothing;
-/// at 320 x 180, smoothed on the image's pixels, and at 641 x 361, 1282 x 721 and
-/// 2564 x 1442, smoothed on pixels of 2 x 2, 4 x 4 and 8 x 8 (`SMOOTHING_PIXELS`), sizes that
-/// are not multiples of theirs.
+/// whose tiles have no wet neighbour beyond them and one across the image's left edge (the
+/// tiles are found from the spheres' quads), in each stage that reads the smoothing; at
+/// 320 x 180, smoothed on the image's pixels, and at 641 x 361, 1282 x 721 and 2564 x 1442,
+/// smoothed on pixels of 2 x 2, 4 x 4 and 8 x 8 (`SMOOTHING_PIXELS`), sizes that are not
+/// multiples of theirs. And seen from inside the tank, a sphere so close beside the eye that
+/// its quad reaches behind it.
 #[test]
 fn surface_near_the_water_only_is_the_whole_screens_image() {
-    let mut scene = splash_scene();
+    let mut splash = splash_scene();
     for (x, y) in [(0.02, 0.17), (0.21, 0.15), (0.26, 0.03)] {
-        scene.push(particle(Vec3::new(x, y, 0.04), Vec3::ZERO, Kind::Fluid));
+        splash.push(particle(Vec3::new(x, y, 0.04), Vec3::ZERO, Kind::Fluid));
     }
-    for size in [(320, 180), (641, 361), (1282, 721), (2564, 1442)] {
+    let outside = [(320, 180), (641, 361), (1282, 721), (2564, 1442)].map(|size| (size, None));
+    let inside = [(320, 180), (1282, 721)].map(|size| (size, Some([0.04, 0.17, 0.14])));
+    for (size, eye) in outside.into_iter().chain(inside) {
         for stage in [Stage::Final, Stage::SmoothedDepth, Stage::Normals] {
             let [near, whole] = [true, false].map(|near_water_only| {
                 let mut render = surface_settings(stage);
                 (render.width, render.height) = size;
                 render.surface.near_water_only = near_water_only;
-                draw_frame(&view_of(&render, [30.0, 20.0, 15.0]), &scene, None)
+                render.camera.eye = eye;
+                let view = view_of(&render, [30.0, 20.0, 15.0]);
+                // Inside, the sphere beside the eye alone: its quad's tiles are the only wet.
+                let mut scene = match eye {
+                    None => splash.clone(),
+                    Some(_) => vec![particle(beside_the_eye(&view), Vec3::ZERO, Kind::Fluid)],
+                };
+                scene.push(particle(
+                    across_the_left_edge(&view),
+                    Vec3::ZERO,
+                    Kind::Fluid,
+                ));
+                draw_frame(&view, &scene, None)
             });
             let differing = near
                 .pixels()
@@ -402,10 +418,25 @@ fn surface_near_the_water_only_is_the_whole_screens_image() {
                 .count();
             assert_eq!(
                 differing, 0,
-                "{size:?} {stage:?}: {differing} pixels differ"
+                "{size:?}, eye {eye:?}, {stage:?}: {differing} pixels differ"
             );
         }
     }
+}
+
+/// On the image's left edge, at the depth of the tank's middle.
+fn across_the_left_edge(view: &View) -> Vec3 {
+    let depth = view.view_proj.project_point3(view.target).z;
+    let ndc = Vec3::new(-1.0, 0.3, depth);
+    view.view_proj.inverse().project_point3(ndc)
+}
+
+/// 1.2 sphere radii from the eye, 30 degrees to the right of the view's axis.
+fn beside_the_eye(view: &View) -> Vec3 {
+    let forward = (view.target - view.eye).normalize();
+    let right = forward.cross(Vec3::Y).normalize();
+    let (sin, cos) = 30f32.to_radians().sin_cos();
+    view.eye + 1.2 * view.surface.particle_radius * (cos * forward + sin * right)
 }
 
 /// The water's thickness stops at the solids: where a block of the wheel stands between the

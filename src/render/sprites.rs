@@ -10,7 +10,7 @@ use wgpu::util::DeviceExt;
 const FOAM: [f32; 3] = [0.92, 0.95, 0.98];
 
 /// One `vec4<f32>` per particle.
-const STRIDE: wgpu::BufferAddress = 16;
+pub const STRIDE: wgpu::BufferAddress = 16;
 
 /// `Frame` in the shader.
 #[repr(C)]

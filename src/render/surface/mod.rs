@@ -199,10 +199,9 @@ impl FluidSurface {
         });
         let targets = SurfaceTargets::new(device, view.width, view.height, coarse);
         let t = &targets;
-        let fluid_tiles = view
-            .surface
-            .near_water_only
-            .then(|| fluid_tiles::FluidTiles::new(device, &t.depth, [view.width, view.height]));
+        let fluid_tiles = view.surface.near_water_only.then(|| {
+            fluid_tiles::FluidTiles::new(device, &uniforms, &t.depth, [view.width, view.height])
+        });
         let smoothed = fluid_tiles.as_ref().map_or(Cover::Screen, |f| f.cover());
         let image_pixels = [view.width as f32, view.height as f32];
         // A stage shows the screen, water or not.
@@ -276,7 +275,7 @@ impl FluidSurface {
                 SurfacePass::Depth => self.fluid.encode_depth(encoder, t, dynamic),
                 SurfacePass::Tiles => {
                     if let Some(tiles) = &self.fluid_tiles {
-                        tiles.encode(encoder);
+                        tiles.encode(encoder, dynamic);
                     }
                 }
                 SurfacePass::Smoothing => self.smoothing.encode(encoder),
