@@ -11,13 +11,13 @@
 // them the smoothed depth is zero and the image the scene, as passes over the whole screen
 // would leave them.
 
-// The moving particles, as the fluid's passes draw them.
-@group(1) @binding(0) var<storage, read> position: array<vec4<f32>>;
 // One mark per tile, zeroed before.
-@group(1) @binding(1) var<storage, read_write> covered: array<atomic<u32>>;
+@group(1) @binding(0) var<storage, read_write> covered: array<atomic<u32>>;
+// The moving particles, as the fluid's passes draw them.
+@group(1) @binding(1) var<storage, read> position: array<vec4<f32>>;
 // `WetTiles` in `surface_common.wgsl`, its count atomic here and zeroed before.
-@group(1) @binding(2) var<storage, read_write> wet: Listing;
-@group(1) @binding(3) var depth: texture_2d<f32>;
+@group(2) @binding(0) var<storage, read_write> wet: Listing;
+@group(2) @binding(1) var depth: texture_2d<f32>;
 
 struct Listing {
     count: atomic<u32>,

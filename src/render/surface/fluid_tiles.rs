@@ -2,7 +2,7 @@
 //! only where the fluid's spheres are (`shaders/surface_tiles.wgsl`), so that the smoothing
 //! and the shading draw only there.
 
-use crate::render::passes::{self, Cover, TILE};
+use crate::render::passes::{self, bind_group_of, Cover, TILE};
 use crate::render::sprites::STRIDE;
 use crate::render::ParticleBuffers;
 use std::sync::Mutex;
@@ -15,9 +15,10 @@ pub struct FluidTiles {
     covered: wgpu::Buffer,
     mark: wgpu::ComputePipeline,
     list: wgpu::ComputePipeline,
-    /// Each pipeline's frame constants, and the listing's buffers.
+    /// Each pipeline's frame constants and marks, and the listing's buffers.
     mark_uniforms: wgpu::BindGroup,
     list_uniforms: wgpu::BindGroup,
+    list_marks: wgpu::BindGroup,
     list_buffers: wgpu::BindGroup,
     /// The marking's particles (a buffer and how many of it), made for the first frame and
     /// kept while they stay the same.
@@ -37,27 +38,6 @@ fn pipeline(
         entry_point: Some(entry),
         compilation_options: Default::default(),
         cache: None,
-    })
-}
-
-/// Group `group` of `pipeline` with `resources` at the bindings given.
-fn group_of(
-    device: &wgpu::Device,
-    pipeline: &wgpu::ComputePipeline,
-    group: u32,
-    resources: &[(u32, wgpu::BindingResource)],
-) -> wgpu::BindGroup {
-    let entries: Vec<wgpu::BindGroupEntry> = resources
-        .iter()
-        .map(|(binding, resource)| wgpu::BindGroupEntry {
-            binding: *binding,
-            resource: resource.clone(),
-        })
-        .collect();
-    device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: None,
-        layout: &pipeline.get_bind_group_layout(group),
-        entries: &entries,
     })
 }
 
@@ -89,18 +69,20 @@ impl FluidTiles {
         );
         let mark = pipeline(device, &module, "mark_covered_tiles");
         let list = pipeline(device, &module, "list_wet_tiles");
-        let frame = || [(0, uniforms.as_entire_binding())];
+        let group =
+            |pipeline: &wgpu::ComputePipeline, index, resources: &[wgpu::BindingResource]| {
+                bind_group_of(device, &pipeline.get_bind_group_layout(index), resources)
+            };
         FluidTiles {
-            mark_uniforms: group_of(device, &mark, 0, &frame()),
-            list_uniforms: group_of(device, &list, 0, &frame()),
-            list_buffers: group_of(
-                device,
+            mark_uniforms: group(&mark, 0, &[uniforms.as_entire_binding()]),
+            list_uniforms: group(&list, 0, &[uniforms.as_entire_binding()]),
+            list_marks: group(&list, 1, &[covered.as_entire_binding()]),
+            list_buffers: group(
                 &list,
-                1,
+                2,
                 &[
-                    (1, covered.as_entire_binding()),
-                    (2, listed.as_entire_binding()),
-                    (3, wgpu::BindingResource::TextureView(depth)),
+                    listed.as_entire_binding(),
+                    wgpu::BindingResource::TextureView(depth),
                 ],
             ),
             device: device.clone(),
@@ -146,25 +128,25 @@ impl FluidTiles {
         pass.dispatch_workgroups(fluid.count.div_ceil(64), 1, 1);
         pass.set_pipeline(&self.list);
         pass.set_bind_group(0, &self.list_uniforms, &[]);
-        pass.set_bind_group(1, &self.list_buffers, &[]);
+        pass.set_bind_group(1, &self.list_marks, &[]);
+        pass.set_bind_group(2, &self.list_buffers, &[]);
         // 8 x 8 tiles a workgroup (`list_wet_tiles`).
         pass.dispatch_workgroups(self.tiles[0].div_ceil(8), self.tiles[1].div_ceil(8), 1);
     }
 
-    /// The marking's group 1: `fluid`'s positions and the marks.
+    /// The marking's group 1: the marks and `fluid`'s positions.
     fn mark_group(&self, fluid: ParticleBuffers) -> wgpu::BindGroup {
         let particles = wgpu::BufferBinding {
             buffer: fluid.position,
             offset: 0,
             size: wgpu::BufferSize::new(STRIDE * u64::from(fluid.count)),
         };
-        group_of(
+        bind_group_of(
             &self.device,
-            &self.mark,
-            1,
+            &self.mark.get_bind_group_layout(1),
             &[
-                (0, wgpu::BindingResource::Buffer(particles)),
-                (1, self.covered.as_entire_binding()),
+                self.covered.as_entire_binding(),
+                wgpu::BindingResource::Buffer(particles),
             ],
         )
     }
