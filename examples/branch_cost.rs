@@ -8,13 +8,13 @@
 //! `cargo run --release --example branch_cost`.
 
 use mps_wheel::gpu::Gpu;
-use std::time::Instant;
+use mps_wheel::studies::bench::drawing::{batch_ms, median};
 
 const WIDTH: u32 = 1280;
 const HEIGHT: u32 = 720;
 const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 
-/// `BODY` under `if CONDITION`, in a fragment and a compute shader; `flag` is 0.
+/// The heavy body under `if condition`, in a fragment and a compute shader; `flag` is 0.
 fn shaders(condition: &str) -> String {
     let body = "c = pow(c + vec3<f32>(0.01), vec3<f32>(x * 0.001 + 1.0));\n".repeat(40);
     format!(
@@ -40,24 +40,10 @@ fn shade(at: f32) -> vec3<f32> {{
     )
 }
 
-/// Milliseconds per run of `record`, the median of 5 batches of 10 in one submission.
-fn time(gpu: &Gpu, record: &dyn Fn(&mut wgpu::CommandEncoder)) -> f64 {
-    let mut ms: Vec<f64> = (0..5)
-        .map(|_| {
-            let started = Instant::now();
-            let mut encoder = gpu.device.create_command_encoder(&Default::default());
-            for _ in 0..10 {
-                record(&mut encoder);
-            }
-            gpu.queue.submit([encoder.finish()]);
-            gpu.device
-                .poll(wgpu::PollType::wait_indefinitely())
-                .expect("the GPU stopped answering");
-            started.elapsed().as_secs_f64() * 100.0
-        })
-        .collect();
-    ms.sort_by(f64::total_cmp);
-    ms[2]
+/// Milliseconds per run of `record`: the median of 5 batches of 10 in one submission (the
+/// batch timer of `bench speed`'s profiles).
+fn time(gpu: &Gpu, mut record: impl FnMut(&mut wgpu::CommandEncoder)) -> f64 {
+    median((0..5).map(|_| batch_ms(gpu, 10, &mut record)).collect())
 }
 
 /// The fill's and the compute pass's pipelines of `shaders(condition)`.
@@ -135,7 +121,7 @@ fn measure(gpu: &Gpu, condition: &str, target: &wgpu::TextureView) -> (f64, f64)
         std::slice::from_ref(&flag_entry),
     );
     let compute_group = group(compute.get_bind_group_layout(0), &[flag_entry, out_entry]);
-    let fill = time(gpu, &|encoder| {
+    let fill = time(gpu, |encoder| {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: None,
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -156,7 +142,7 @@ fn measure(gpu: &Gpu, condition: &str, target: &wgpu::TextureView) -> (f64, f64)
         pass.set_bind_group(0, &draw_group, &[]);
         pass.draw(0..3, 0..1);
     });
-    let threads = time(gpu, &|encoder| {
+    let threads = time(gpu, |encoder| {
         let mut pass = encoder.begin_compute_pass(&Default::default());
         pass.set_pipeline(&compute);
         pass.set_bind_group(0, &compute_group, &[]);
