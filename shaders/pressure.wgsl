@@ -33,6 +33,36 @@ fn list_at_wheel(j: u32, i: u32) {
     }
 }
 
+// Fluid particle i joins the list of each wheel particle within re_gradient: those of its
+// own list (after the search, so that the atomics run for its listed neighbours rather
+// than for every candidate: lavapipe runs a branch's body for every candidate), or, when
+// its list overflowed, those a search finds.
+fn list_at_wheels(i: u32, r: vec3<f32>, listed: u32) {
+    if listed < NEIGHBOUR_SLOTS {
+        for (var k = 1u; k <= listed; k++) {
+            let j = neighbours[i * NEIGHBOUR_SLOTS + k];
+            if (j & WALL_BIT) == 0u && kind_of(position[j]) == WHEEL {
+                list_at_wheel(j, i);
+            }
+        }
+        return;
+    }
+    let box = search_box(r, scene.re_gradient);
+    let gradient2 = scene.re_gradient * scene.re_gradient;
+    for (var z = box.lo.z; z <= box.hi.z; z++) {
+        for (var y = box.lo.y; y <= box.hi.y; y++) {
+            let moving = row_span(box, y, z, 0u);
+            for (var j = moving.x; j < moving.y; j++) {
+                let q = position[j];
+                let x = q.xyz - r;
+                let r2 = dot(x, x);
+                if kind_of(q) == WHEEL && r2 < gradient2 && r2 > 0.0 {
+                    list_at_wheel(j, i);
+                }
+            }
+        }
+    }
+}
 
 @compute @workgroup_size(PARTICLE_WORKGROUP)
 fn moving_pressure(@builtin(global_invocation_id) gid: vec3<u32>) {
@@ -66,9 +96,6 @@ fn moving_pressure(@builtin(global_invocation_id) gid: vec3<u32>) {
                         if listed < NEIGHBOUR_SLOTS {
                             neighbours[list + listed] = j;
                         }
-                        if !WHEEL_DENSITY && kind_of(q) == WHEEL {
-                            list_at_wheel(j, i);
-                        }
                     }
                 }
             }
@@ -97,6 +124,9 @@ fn moving_pressure(@builtin(global_invocation_id) gid: vec3<u32>) {
     if fluid {
         // More than NEIGHBOUR_SLOTS - 1 neighbours: step 6 searches the grid instead.
         neighbours[list] = listed;
+        if !WHEEL_DENSITY {
+            list_at_wheels(i, p.xyz, listed);
+        }
     }
     if !WALL_PARTICLES {
         n += wall_sums(p.xyz, false).density;
