@@ -5,10 +5,10 @@
 // The walls add their share: wall particles, which the fluid particles mark while summing
 // so that only those get a pressure (`wall_pressure.wgsl`), or the walls' field n_w.
 // While summing, each fluid particle also lists its neighbours within the gradient's radius
-// for step 6 (`neighbours`: a count, then the indices; walls flagged by WALL_BIT), and
-// under the pressure coupling adds itself to the list of each wheel particle within that
-// radius (counted in `near_fluid`, listed in the wheel particle's slots of `neighbours`),
-// so that the wheel's pressure need not search.
+// for step 6 (`neighbours`: a count, then the indices; walls flagged by WALL_BIT). After
+// the search, under the pressure coupling, it adds itself to the list of each wheel
+// particle within that radius (counted in `near_fluid`, listed in the wheel particle's
+// slots of `neighbours`), so that the wheel's pressure need not search.
 
 @group(1) @binding(0) var<storage, read> position: array<vec4<f32>>;
 @group(1) @binding(1) var<storage, read_write> velocity: array<vec4<f32>>;
