@@ -34,7 +34,8 @@ struct Scene {
     wheel_friction: f32,
     wheel_load: f32,
     wheel_load_coefficient: f32,
-    _pad: f32,
+    // The cells' side along x: `cell_size`, or a part of it where the water is dense.
+    cell_size_x: f32,
     // The inflow's lattice: layer particle k at origin + (k % columns) across + (k / columns)
     // along; inflow_layer = 0 without an inflow.
     inflow_origin: vec3<f32>,
@@ -123,8 +124,12 @@ fn kind_of(p: vec4<f32>) -> u32 {
 
 // The cell of a point, clamped to the grid: particles beyond it sit in its boundary cells,
 // which the clamped search boxes visit.
+fn cell_extent() -> vec3<f32> {
+    return vec3<f32>(scene.cell_size_x, scene.cell_size, scene.cell_size);
+}
+
 fn cell_of(p: vec3<f32>) -> vec3<i32> {
-    let c = vec3<i32>(floor((p - scene.grid_origin) / scene.cell_size));
+    let c = vec3<i32>(floor((p - scene.grid_origin) / cell_extent()));
     return clamp(c, vec3<i32>(0), vec3<i32>(scene.grid) - vec3<i32>(1));
 }
 
@@ -150,12 +155,12 @@ fn search_box_at_grid(r: vec3<f32>, radius: f32) -> SearchBox {
 
 fn search_box_within(r: vec3<f32>, reach: f32) -> SearchBox {
     let last = vec3<i32>(scene.grid) - vec3<i32>(1);
-    let lo = vec3<i32>(floor((r - reach - scene.grid_origin) / scene.cell_size));
-    let hi = vec3<i32>(floor((r + reach - scene.grid_origin) / scene.cell_size));
+    let lo = vec3<i32>(floor((r - reach - scene.grid_origin) / cell_extent()));
+    let hi = vec3<i32>(floor((r + reach - scene.grid_origin) / cell_extent()));
     return SearchBox(clamp(lo, vec3<i32>(0), last), clamp(hi, vec3<i32>(0), last), r, reach);
 }
 
-// How far r lies from the slab of cells with index c along an axis of n cells: a boundary
+// How far r lies from the slab of cells with index c along y or z, of n cells: a boundary
 // slab reaches to infinity beyond the grid, since it holds the particles out there.
 fn slab_distance(r: f32, origin: f32, c: i32, n: u32) -> f32 {
     let size = scene.cell_size;
@@ -181,8 +186,8 @@ fn row_span(b: SearchBox, y: i32, z: i32, table: u32) -> vec2<u32> {
         return vec2<u32>(0u);
     }
     let chord = sqrt(left);
-    let x0 = clamp(i32(floor((b.centre.x - chord - scene.grid_origin.x) / scene.cell_size)), b.lo.x, b.hi.x);
-    let x1 = clamp(i32(floor((b.centre.x + chord - scene.grid_origin.x) / scene.cell_size)), b.lo.x, b.hi.x);
+    let x0 = clamp(i32(floor((b.centre.x - chord - scene.grid_origin.x) / scene.cell_size_x)), b.lo.x, b.hi.x);
+    let x1 = clamp(i32(floor((b.centre.x + chord - scene.grid_origin.x) / scene.cell_size_x)), b.lo.x, b.hi.x);
     let row = u32((z * i32(scene.grid.y) + y) * i32(scene.grid.x));
     let base = select(0u, scene.wall_table, table == 1u);
     return vec2<u32>(cell_start[base + row + u32(x0)], cell_start[base + row + u32(x1) + 1u]);

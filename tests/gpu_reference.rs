@@ -11,7 +11,7 @@ use mps_wheel::gpu::Gpu;
 use mps_wheel::particle::Kind;
 use mps_wheel::reference::Reference;
 use mps_wheel::scenario::{Boundary, GradientForm, InitialState, Physics, Scenario, WallWeight};
-use mps_wheel::sim::{Frame, NoSink, Pass, Simulation, Snapshot, Stepper};
+use mps_wheel::sim::{Frame, NoSink, Pass, Simulation, Snapshot, Stepper, X_SPLIT};
 
 const DT: f64 = 4e-4;
 
@@ -413,6 +413,23 @@ fn a_short_simulation_tracks_the_reference_with(boundary: Boundary) {
         "99 % of the positions agree to {bulk} l0 after 20 steps"
     );
     assert!(angle < 1e-4, "wheel angles differ by {angle} rad");
+}
+
+/// Dense water is searched on a grid split along x (`Grid::fitted`): the water of the test
+/// above, with the walls as fields, fills its cells well past `SPLIT_OCCUPANCY`, so that
+/// test compares the split grid's steps with the reference.
+#[test]
+fn dense_water_is_searched_on_a_grid_split_along_x() {
+    let gpu = gpu();
+    let (initial, scenario) = random_scene(6, true, Boundary::Fields);
+    let (stepper, _) = one_frame(&gpu, &initial, &scenario, 1);
+    assert_eq!(stepper.sim.grid.split, X_SPLIT);
+    let (initial, scenario) = random_scene(6, true, Boundary::Particles);
+    let (stepper, _) = one_frame(&gpu, &initial, &scenario, 1);
+    assert_eq!(
+        stepper.sim.grid.split, 1,
+        "wall particles keep the domain's grid"
+    );
 }
 
 #[test]

@@ -249,7 +249,7 @@ impl Buffers {
         constants: &Constants,
     ) -> Buffers {
         let moving = MovingArrays::new(initial);
-        let cells = grid.cell_count() as u64;
+        let cells = grid.most_cells(initial.wall_field.is_some()) as u64;
         let n = moving.id.len() as u64;
         let moving_table = cells as u32 + tail_cells(n as u32) + 1;
         let walls = WallTable::new(initial, grid, moving_table);

@@ -24,7 +24,7 @@ mod wheel_pressure;
 pub use buffers::{FrameStats, WheelState};
 pub use checkpoint::{Checkpoint, CheckpointError};
 pub use health::{Bounds, Trouble};
-pub use scene::{Grid, Scene, CELL_FRACTION, SEARCH_MARGIN};
+pub use scene::{Grid, Scene, CELL_FRACTION, SEARCH_MARGIN, SPLIT_OCCUPANCY, X_SPLIT};
 pub use stepper::{EachFrame, Ending, Frame, FramePlan, FrameSink, NoSink, Stepper};
 
 use crate::gpu::Gpu;
@@ -189,7 +189,8 @@ impl Simulation {
         let grid = Grid::new(initial, &constants);
         let walls = initial.count(Kind::Wall);
         let moving = initial.position.len() - walls;
-        check_capacity(gpu, moving as u64, walls as u64, grid.cell_count() as u64)?;
+        let cells = grid.most_cells(initial.wall_field.is_some());
+        check_capacity(gpu, moving as u64, walls as u64, cells as u64)?;
         let scene = Scene::new(initial, &constants, &grid, moving as u32, walls as u32);
         let device = &gpu.device;
         let buffers = Buffers::new(device, initial, &scene, &grid, &constants);
@@ -266,9 +267,10 @@ impl Simulation {
         if let Some(outlet) = self.inflow.as_ref().map(|f| f.outlet()) {
             (lo, hi) = (lo.min(outlet.0), hi.max(outlet.1));
         }
+        let active = self.buffers.dynamic_count - stats.inactive;
         let grid = self
             .domain_grid
-            .covering(lo, hi, travel + self.grid.cell_size);
+            .fitted(lo, hi, travel + self.grid.cell_size, active);
         if grid == self.grid {
             return;
         }

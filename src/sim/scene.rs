@@ -15,6 +15,18 @@ pub const SEARCH_MARGIN: f64 = 0.25;
 /// cells close to its sphere (fewer candidates than 27 cells of the full radius).
 pub const CELL_FRACTION: f64 = 0.5;
 
+/// Where the water is dense, a frame's cells are this many times thinner along x: each row
+/// of a search then trims its chord of the sphere more finely (for an interior particle 328
+/// candidates instead of 374 for the number density, 36 instead of 47 for the collisions),
+/// for twice the cells (docs/PERFORMANCE.md, "Stop 31").
+pub const X_SPLIT: u32 = 2;
+
+/// Active particles per cell of side `CELL_FRACTION` re from which a frame's grid is split
+/// along x. In sparser water the grid's work per cell costs more than the candidates save:
+/// `cross` (0.15 to 0.27 a cell) runs 22 % slower split, the dam break (0.29 once spread,
+/// 2 at the start) and `x` (about 0.5) 5 to 9 % faster (docs/PERFORMANCE.md, "Stop 31").
+pub const SPLIT_OCCUPANCY: f64 = 0.4;
+
 /// Mirrors `struct Scene` in `shaders/common.wgsl`.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
@@ -50,7 +62,8 @@ pub struct Scene {
     pub wheel_friction: f32,
     pub wheel_load: f32,
     pub wheel_load_coefficient: f32,
-    pub _pad: f32,
+    /// The cells' side along x (`Grid::size`); `cell_size` is the side along y and z.
+    pub cell_size_x: f32,
     /// The inflow's lattice (`InflowBody`); `inflow_layer` 0 without an inflow.
     pub inflow_origin: [f32; 3],
     pub inflow_columns: u32,
@@ -89,7 +102,10 @@ pub fn tail_cells(dynamic: u32) -> u32 {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Grid {
     pub origin: DVec3,
+    /// The cells' side along y and z, and along x times `split`.
     pub cell_size: f64,
+    /// 1, or `X_SPLIT` where the frame's water is dense (`Grid::covering`).
+    pub split: u32,
     pub dims: [u32; 3],
 }
 
@@ -101,47 +117,77 @@ impl Grid {
         Grid {
             origin: initial.domain_min,
             cell_size,
+            split: 1,
             dims,
         }
+    }
+
+    /// The cells' sides.
+    pub fn size(&self) -> DVec3 {
+        DVec3::new(
+            self.cell_size / f64::from(self.split),
+            self.cell_size,
+            self.cell_size,
+        )
     }
 
     pub fn cell_count(&self) -> u32 {
         self.dims.iter().product()
     }
 
-    /// The cells of this grid that cover [lo, hi] grown by `margin` (at least one cell):
-    /// the grid of a frame, on the lattice of the domain's grid (this one).
-    pub fn covering(&self, lo: DVec3, hi: DVec3, margin: f64) -> Grid {
+    /// The most cells a frame's grid over this domain's grid holds: split where the grid is
+    /// fitted (walls as fields), the domain's own with wall particles.
+    pub fn most_cells(&self, walls_are_fields: bool) -> u32 {
+        self.cell_count() * if walls_are_fields { X_SPLIT } else { 1 }
+    }
+
+    /// The cells of this grid, each split in `split` along x, that cover [lo, hi] grown by
+    /// `margin` (at least one cell): the grid of a frame, on the lattice of the domain's
+    /// grid (this one, unsplit).
+    pub fn covering(&self, lo: DVec3, hi: DVec3, margin: f64, split: u32) -> Grid {
+        let lattice = Grid {
+            split,
+            dims: [self.dims[0] * split, self.dims[1], self.dims[2]],
+            ..*self
+        };
         if !lo.cmple(hi).all() {
             return Grid {
                 dims: [1; 3],
-                ..*self
+                ..lattice
             };
         }
-        let last = DVec3::new(
-            self.dims[0] as f64,
-            self.dims[1] as f64,
-            self.dims[2] as f64,
-        ) - 1.0;
-        let first = ((lo - margin - self.origin) / self.cell_size)
+        let last = DVec3::from(lattice.dims.map(f64::from)) - 1.0;
+        let size = lattice.size();
+        let first = ((lo - margin - self.origin) / size)
             .floor()
             .clamp(DVec3::ZERO, last);
-        let end = ((hi + margin - self.origin) / self.cell_size)
+        let end = ((hi + margin - self.origin) / size)
             .floor()
             .clamp(first, last);
         let dims = end - first + 1.0;
         Grid {
-            origin: self.origin + first * self.cell_size,
-            cell_size: self.cell_size,
+            origin: self.origin + first * size,
             dims: [dims.x as u32, dims.y as u32, dims.z as u32],
+            ..lattice
+        }
+    }
+
+    /// The frame's grid over [lo, hi] grown by `margin` for `active` particles: split along
+    /// x where they hold at least `SPLIT_OCCUPANCY` a cell of the unsplit grid.
+    pub fn fitted(&self, lo: DVec3, hi: DVec3, margin: f64, active: u32) -> Grid {
+        let unsplit = self.covering(lo, hi, margin, 1);
+        let dense = f64::from(active) >= SPLIT_OCCUPANCY * f64::from(unsplit.cell_count());
+        if dense {
+            self.covering(lo, hi, margin, X_SPLIT)
+        } else {
+            unsplit
         }
     }
 
     /// The linear cell index of a point (x fastest), as `cell_count.wgsl` computes it in f32.
     pub fn cell_of(&self, p: DVec3) -> Option<u32> {
         let origin = self.origin.as_vec3();
-        let size = self.cell_size as f32;
-        let c = ((p.as_vec3() - origin) / size).floor();
+        let c = ((p.as_vec3() - origin) / self.size().as_vec3()).floor();
         let inside = (0..3).all(|a| c[a] >= 0.0 && (c[a] as u32) < self.dims[a]);
         inside.then(|| {
             let [nx, ny, _] = self.dims;
@@ -156,6 +202,7 @@ impl Scene {
         self.grid_origin = grid.origin.as_vec3().to_array();
         self.grid = grid.dims;
         self.cell_count = grid.cell_count();
+        self.cell_size_x = grid.size().x as f32;
     }
 
     pub fn new(
@@ -201,7 +248,7 @@ impl Scene {
             wheel_friction: wheel.map_or(0.0, |w| w.friction_torque as f32),
             wheel_load: wheel.map_or(0.0, |w| w.load_torque as f32),
             wheel_load_coefficient: wheel.map_or(0.0, |w| w.load_coefficient as f32),
-            _pad: 0.0,
+            cell_size_x: grid.size().x as f32,
             inflow_origin: inflow.map_or([0.0; 3], |f| v(f.origin)),
             inflow_columns: inflow.map_or(1, |f| f.columns),
             inflow_across: inflow.map_or([0.0; 3], |f| v(f.across)),
@@ -222,8 +269,63 @@ impl Scene {
             inverse_spacing: (1.0 / constants.spacing) as f32,
             grid_origin: v(grid.origin),
             tail_cells: tail_cells(dynamic_count),
-            wall_table: grid.cell_count() + tail_cells(dynamic_count) + 1,
+            wall_table: grid.most_cells(field.is_some()) + tail_cells(dynamic_count) + 1,
             _pad4: [0; 3],
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn domain() -> Grid {
+        Grid {
+            origin: DVec3::new(-0.03, -0.03, -0.03),
+            cell_size: 0.031,
+            split: 1,
+            dims: [20, 12, 8],
+        }
+    }
+
+    #[test]
+    fn a_split_grid_refines_the_unsplit_cells_along_x() {
+        // Over the whole domain: the same rows, each x cell in X_SPLIT.
+        let (lo, hi) = (DVec3::splat(-1.0), DVec3::splat(1.0));
+        let unsplit = domain().covering(lo, hi, 0.0, 1);
+        let split = domain().covering(lo, hi, 0.0, X_SPLIT);
+        assert_eq!(unsplit, domain());
+        assert_eq!(split.origin, unsplit.origin);
+        let [nx, ny, nz] = unsplit.dims;
+        assert_eq!(split.dims, [nx * X_SPLIT, ny, nz]);
+        for k in 0..500 {
+            let t = DVec3::new(k as f64 / 499.0, (k % 7) as f64 / 6.5, (k % 5) as f64 / 4.5);
+            let p = domain().origin + t * DVec3::new(0.62, 0.372, 0.248) * 0.999;
+            let (a, b) = (unsplit.cell_of(p).unwrap(), split.cell_of(p).unwrap());
+            assert_eq!(a / nx, b / (nx * X_SPLIT), "row of {p}");
+            assert_eq!(a % nx, (b % (nx * X_SPLIT)) / X_SPLIT, "x cell of {p}");
+        }
+        // Fitted to a box: on that lattice, and covering the box.
+        let (lo, hi) = (DVec3::new(0.05, 0.0, 0.01), DVec3::new(0.3, 0.1, 0.12));
+        let fitted = domain().covering(lo, hi, 0.02, X_SPLIT);
+        let cells = (fitted.origin - domain().origin) / fitted.size();
+        assert!(
+            (cells - cells.round()).abs().max_element() < 1e-9,
+            "{cells}"
+        );
+        let end = fitted.origin + fitted.size() * DVec3::from(fitted.dims.map(f64::from));
+        assert!(fitted.origin.cmple(lo - 0.02).all() && end.cmpge(hi + 0.02).all());
+    }
+
+    #[test]
+    fn only_dense_water_gets_the_split_grid() {
+        let (lo, hi) = (DVec3::ZERO, DVec3::splat(0.1));
+        let cells = domain().covering(lo, hi, 0.0, 1).cell_count();
+        let at = |occupancy: f64| {
+            let active = (occupancy * f64::from(cells)).ceil() as u32;
+            domain().fitted(lo, hi, 0.0, active).split
+        };
+        assert_eq!(at(SPLIT_OCCUPANCY * 0.9), 1);
+        assert_eq!(at(SPLIT_OCCUPANCY), X_SPLIT);
     }
 }
