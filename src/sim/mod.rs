@@ -24,7 +24,7 @@ mod wheel_pressure;
 pub use buffers::{FrameStats, WheelState};
 pub use checkpoint::{Checkpoint, CheckpointError};
 pub use health::{Bounds, Trouble};
-pub use scene::{Grid, Scene, CELL_FRACTION, SEARCH_MARGIN, SPLIT_OCCUPANCY, X_SPLIT};
+pub use scene::{Grid, Scene, CELL_FRACTION, SEARCH_MARGIN, X_SPLIT};
 pub use stepper::{EachFrame, Ending, Frame, FramePlan, FrameSink, NoSink, Stepper};
 
 use crate::gpu::Gpu;

@@ -104,7 +104,7 @@ pub struct Grid {
     pub origin: DVec3,
     /// The cells' side along y and z, and along x times `split`.
     pub cell_size: f64,
-    /// 1, or `X_SPLIT` where the frame's water is dense (`Grid::covering`).
+    /// 1, or `X_SPLIT` where the frame's water is dense (`Grid::fitted`).
     pub split: u32,
     pub dims: [u32; 3],
 }
