@@ -12,6 +12,7 @@ use mps_wheel::studies::validation::static_torque::{static_torque, Blade};
 use mps_wheel::studies::validation::{dam_break, hydrostatic, precision, wheel, Overrides};
 
 fn main() -> anyhow::Result<()> {
+    mps_wheel::gpu::spread_software_threads();
     let gpu = Gpu::new()?;
     let args: Vec<String> = std::env::args().skip(1).collect();
     let mut cases = Vec::new();

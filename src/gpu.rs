@@ -23,6 +23,25 @@ pub enum GpuError {
 /// GPU per process on a machine with several: docs/SWEEPS.md).
 pub const ADAPTER_VARIABLE: &str = "MPS_WHEEL_ADAPTER";
 
+/// The environment variable that sets how many threads Mesa's CPU drivers (llvmpipe, and
+/// lavapipe on it) run each dispatch and draw on; by default one per core.
+pub const SOFTWARE_THREADS_VARIABLE: &str = "LP_NUM_THREADS";
+
+/// Give Mesa's CPU driver two threads per core where the user has not set a count. On the
+/// 2-core machine that ran the steps of `cross` 7 % faster and those of the dam break 15 %,
+/// with the same files to the byte (docs/PERFORMANCE.md, "Stop 32"); a GPU's driver does
+/// not read it. Call it first in `main`, before any thread starts.
+pub fn spread_software_threads() {
+    if std::env::var_os(SOFTWARE_THREADS_VARIABLE).is_none() {
+        let threads = 2 * cores();
+        std::env::set_var(SOFTWARE_THREADS_VARIABLE, threads.to_string());
+    }
+}
+
+fn cores() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
 /// The adapter `ADAPTER_VARIABLE` names, or the highest-performance one.
 fn choose_adapter(
     instance: &wgpu::Instance,
@@ -98,8 +117,18 @@ impl Gpu {
         })
     }
 
-    /// "NAME (BACKEND)", for summaries and benchmark records.
+    /// "NAME (BACKEND)", for summaries and benchmark records; a CPU driver's with the
+    /// threads it runs on, which change its speed (`spread_software_threads`).
     pub fn describe(&self) -> String {
-        format!("{} ({:?})", self.info.name, self.info.backend)
+        let name = format!("{} ({:?})", self.info.name, self.info.backend);
+        if self.info.device_type != wgpu::DeviceType::Cpu {
+            return name;
+        }
+        let threads = std::env::var(SOFTWARE_THREADS_VARIABLE)
+            .ok()
+            .and_then(|n| n.trim().parse().ok())
+            .unwrap_or_else(cores);
+        let plural = if threads == 1 { "" } else { "s" };
+        format!("{name} on {threads} thread{plural}")
     }
 }

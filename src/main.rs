@@ -558,6 +558,7 @@ fn bench_command(bench: Bench) -> anyhow::Result<String> {
 }
 
 fn main() -> ExitCode {
+    mps_wheel::gpu::spread_software_threads();
     let cli = Cli::parse();
     let options = RunOptions {
         scenario: cli.scenario,

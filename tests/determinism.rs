@@ -3,7 +3,8 @@
 
 mod common;
 
-use common::tiny_options;
+use common::{tiny_options, TINY};
+use mps_wheel::gpu::SOFTWARE_THREADS_VARIABLE;
 use mps_wheel::run::run;
 use std::path::{Path, PathBuf};
 
@@ -60,6 +61,53 @@ fn frames_drawn_while_the_next_one_steps_are_the_same() {
     options.checkpoint_every = Some(1);
     run(&options).unwrap_or_else(|e| panic!("{e:#}"));
     let (a, b) = (files(&waiting), files(&in_turn));
+    assert_eq!(a.len(), 4 + 2);
+    for (x, y) in a.iter().zip(&b) {
+        let (bx, by) = (std::fs::read(x).unwrap(), std::fs::read(y).unwrap());
+        assert!(bx == by, "{} and {} differ", x.display(), y.display());
+    }
+    std::fs::remove_dir_all(&base).ok();
+}
+
+/// `render` as a user runs it, with the CPU driver on `threads` threads (a GPU's driver
+/// ignores the count); what it prints.
+fn render_tiny_on(out: &Path, threads: &str) -> String {
+    let output = std::process::Command::new(env!("CARGO_BIN_EXE_render"))
+        .args([
+            "--scenario",
+            TINY,
+            "--frames",
+            "4",
+            "--no-video",
+            "--force",
+            "--out",
+        ])
+        .arg(out)
+        .env(SOFTWARE_THREADS_VARIABLE, threads)
+        .output()
+        .unwrap();
+    let printed = String::from_utf8_lossy(&output.stdout).into_owned();
+    assert!(
+        output.status.success(),
+        "{printed}{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    printed
+}
+
+/// lavapipe runs `render` on two threads a core unless told otherwise
+/// (`spread_software_threads`), which is only sound because the threads change no result:
+/// one thread and four give the same frames and logs, and the run says which it used.
+#[test]
+fn the_cpu_driver_s_thread_count_changes_no_result() {
+    let base = std::env::temp_dir().join(format!("mps-wheel-threads-{}", std::process::id()));
+    let (one, four) = (base.join("one"), base.join("four"));
+    let printed = [render_tiny_on(&one, "1"), render_tiny_on(&four, "4")];
+    if printed[0].contains(" thread") {
+        assert!(printed[0].contains(" on 1 thread\n"), "{}", printed[0]);
+        assert!(printed[1].contains(" on 4 threads\n"), "{}", printed[1]);
+    }
+    let (a, b) = (files(&one), files(&four));
     assert_eq!(a.len(), 4 + 2);
     for (x, y) in a.iter().zip(&b) {
         let (bx, by) = (std::fs::read(x).unwrap(), std::fs::read(y).unwrap());

@@ -65,6 +65,8 @@ pub struct Summary {
     /// largest buffer can hold.
     pub device_bytes: u64,
     pub most_particles: u64,
+    /// The device, as `Gpu::describe` names it.
+    pub device: String,
 }
 
 impl std::fmt::Display for Summary {
@@ -94,6 +96,7 @@ impl std::fmt::Display for Summary {
             self.fluid_steps_per_second, self.particle_steps_per_second
         )?;
         let held = self.fluid + self.pool + self.walls + self.wheel;
+        writeln!(f, "device: {}", self.device)?;
         writeln!(
             f,
             "device memory: {:.1} MB, {:.0} bytes per particle held; the device's largest \
@@ -411,5 +414,6 @@ pub fn run(options: &RunOptions) -> anyhow::Result<Summary> {
         video_note,
         device_bytes: sim.buffers.bytes(),
         most_particles: crate::sim::most_particles(&scene.gpu),
+        device: scene.gpu.describe(),
     })
 }
