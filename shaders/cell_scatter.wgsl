@@ -1,9 +1,10 @@
-// Neighbour grid, part 3: each particle counted in part 1 takes a slot in its cell. The order
-// inside a cell depends on atomic timing here; cell_sort makes it deterministic.
+// Neighbour grid, part 3: each particle counted in part 1 takes a slot in its cell, and counts
+// the cell's count back down, so that every count is zero again for the next step's part 1.
+// The order inside a cell depends on atomic timing here; cell_sort makes it deterministic.
 
 @group(1) @binding(0) var<storage, read> particle_cell: array<u32>;
 @group(1) @binding(1) var<storage, read_write> cell_counts: array<atomic<u32>>;
-@group(1) @binding(2) var<storage, read_write> sorted_index: array<u32>;
+@group(1) @binding(2) var<storage, read_write> cell_slots: array<u32>;
 
 @compute @workgroup_size(PARTICLE_WORKGROUP)
 fn scatter(@builtin(global_invocation_id) gid: vec3<u32>) {
@@ -12,5 +13,5 @@ fn scatter(@builtin(global_invocation_id) gid: vec3<u32>) {
         return;
     }
     let cell = particle_cell[i];
-    sorted_index[cell_start[cell] + atomicAdd(&cell_counts[cell], 1u)] = i;
+    cell_slots[cell_start[cell] + atomicSub(&cell_counts[cell], 1u) - 1u] = i;
 }

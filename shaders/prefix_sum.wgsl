@@ -1,8 +1,8 @@
 // Neighbour grid, part 2: exclusive prefix sum of the cell counts into the cell starts, in
 // blocks of SCAN_BLOCK (scan_blocks), then the block totals (scan_block_sums, one
-// workgroup), then adding each block's offset (add_block_offsets), which also zeroes the
-// counts for the scatter. A short table is scanned by one workgroup alone (scan_whole):
-// one dispatch instead of three.
+// workgroup), then adding each block's offset (add_block_offsets). A short table is scanned
+// by one workgroup alone (scan_whole): one dispatch instead of three. The counts are left as
+// they are: the scatter counts them down to zero.
 
 struct ScanParams {
     length: u32,
@@ -11,7 +11,7 @@ struct ScanParams {
 
 
 @group(1) @binding(0) var<uniform> scan_params: ScanParams;
-@group(1) @binding(1) var<storage, read_write> cell_counts: array<u32>;
+@group(1) @binding(1) var<storage, read> cell_counts: array<u32>;
 @group(1) @binding(2) var<storage, read_write> cell_start: array<u32>;
 @group(1) @binding(3) var<storage, read_write> block_sums: array<u32>;
 
@@ -89,7 +89,6 @@ fn add_block_offsets(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
     if i < scan_params.length {
         cell_start[i] += block_sums[i / SCAN_BLOCK];
-        cell_counts[i] = 0u;
     }
 }
 
@@ -106,9 +105,7 @@ fn scan_whole(@builtin(local_invocation_id) lid: vec3<u32>) {
     }
     var start = scan_pairs(lid.x, total, 0u).x;
     for (var i = first; i < last; i++) {
-        let count = cell_counts[i];
         cell_start[i] = start;
-        start += count;
-        cell_counts[i] = 0u;
+        start += cell_counts[i];
     }
 }

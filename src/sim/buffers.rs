@@ -122,6 +122,9 @@ pub struct Buffers {
     pub cell_counts: wgpu::Buffer,
     pub block_sums: wgpu::Buffer,
     pub particle_cell: wgpu::Buffer,
+    /// The counted slots as the scatter fills each cell, in the order of its atomics.
+    pub cell_slots: wgpu::Buffer,
+    /// The same slots with each cell's in index order.
     pub sorted_index: wgpu::Buffer,
     /// xyz, w = kind code.
     pub position: wgpu::Buffer,
@@ -219,6 +222,7 @@ impl Buffers {
         cell_counts,
         block_sums,
         particle_cell,
+        cell_slots,
         sorted_index,
         position,
         velocity,
@@ -284,6 +288,7 @@ impl Buffers {
             cell_counts: zero("cell counts", 4 * moving_table as u64),
             block_sums: zero("block sums", 4 * block_count as u64),
             particle_cell: zero("particle cell", 4 * n),
+            cell_slots: zero("cell slots", 4 * n),
             sorted_index: zero("sorted index", 4 * n),
             position: vertices("position", &moving.position),
             velocity: vertices("velocity", &moving.velocity),

@@ -1,5 +1,5 @@
 //! The neighbour grid of the moving particles, rebuilt every step by a stable counting sort:
-//! count per cell, prefix sum, scatter, sort inside each cell, gather into cell order.
+//! count per cell, prefix sum, scatter, rank inside each cell, gather into cell order.
 //! Shaders `cell_count`, `prefix_sum`, `cell_scatter`, `cell_sort`, `reorder`. Only the slots
 //! that may hold active particles are sorted (`Flow::sorted`); the inactive ones after them
 //! stay where they are.
@@ -85,7 +85,7 @@ impl NeighbourGrid {
                 .dispatch_groups(pass, blocks * (SCAN_BLOCK / REDUCTION_WORKGROUP));
         }
         self.scatter.dispatch(pass, active);
-        self.sort_cells.dispatch(pass, cells);
+        self.sort_cells.dispatch(pass, active);
         self.reorder.dispatch(pass, active);
     }
 
