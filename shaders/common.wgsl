@@ -97,6 +97,8 @@ struct WheelState {
 // Per fluid particle, the neighbours within re_gradient that step 5 lists for step 6: a
 // count, then the indices (NEIGHBOUR_SLOTS in all, generated), walls flagged by WALL_BIT.
 const WALL_BIT: u32 = 0x80000000u;
+// A list holds at most LISTED_MOST neighbours (generated; src/sim/sizes.rs says why); a longer
+// count means it overflowed, and the pass reading it searches the grid instead.
 
 // Number density weight: eq. 3 (re/r + r/re - 2) when true, re/r - 1 otherwise.
 override SMOOTH_WEIGHT: bool = true;

@@ -38,7 +38,7 @@ fn list_at_wheel(j: u32, i: u32) {
 // than for every candidate: lavapipe runs a branch's body for every candidate), or, when
 // its list overflowed, those a search finds.
 fn list_at_wheels(i: u32, r: vec3<f32>, listed: u32) {
-    if listed < NEIGHBOUR_SLOTS {
+    if listed <= LISTED_MOST {
         for (var k = 1u; k <= listed; k++) {
             let j = neighbours[i * NEIGHBOUR_SLOTS + k];
             if (j & WALL_BIT) == 0u && kind_of(position[j]) == WHEEL {
@@ -91,13 +91,12 @@ fn moving_pressure(@builtin(global_invocation_id) gid: vec3<u32>) {
                 let r2 = dot(x, x);
                 if r2 < reach2 && r2 > 0.0 {
                     n += density_weight(sqrt(r2));
-                    if fluid && r2 < gradient2 {
-                        listed++;
-                        if listed < NEIGHBOUR_SLOTS {
-                            neighbours[list + listed] = j;
-                        }
-                    }
                 }
+                // Stored whether listed or not (LISTED_MOST): lavapipe pays more for a store
+                // under a branch than for one without. A wheel particle that sums its number
+                // density (WHEEL_DENSITY) lists nothing, and its own slots are not read then.
+                neighbours[list + min(listed + 1u, LISTED_MOST + 1u)] = j;
+                listed += u32(fluid && r2 < gradient2 && r2 > 0.0);
             }
             if !WALL_PARTICLES {
                 continue;
@@ -112,7 +111,7 @@ fn moving_pressure(@builtin(global_invocation_id) gid: vec3<u32>) {
                         atomicStore(&near_fluid[j], 1u);
                         if r2 < gradient2 {
                             listed++;
-                            if listed < NEIGHBOUR_SLOTS {
+                            if listed <= LISTED_MOST {
                                 neighbours[list + listed] = j | WALL_BIT;
                             }
                         }
@@ -122,7 +121,7 @@ fn moving_pressure(@builtin(global_invocation_id) gid: vec3<u32>) {
         }
     }
     if fluid {
-        // More than NEIGHBOUR_SLOTS - 1 neighbours: step 6 searches the grid instead.
+        // More than LISTED_MOST neighbours: step 6 searches the grid instead.
         neighbours[list] = listed;
         if !WHEEL_DENSITY {
             list_at_wheels(i, p.xyz, listed);

@@ -174,7 +174,7 @@ fn correct(@builtin(global_invocation_id) gid: vec3<u32>) {
     var sums = GradientSums(vec3<f32>(0.0), vec3<f32>(0.0), u.w, 0.0, vec3<f32>(0.0), 0.0, mat3x3<f32>(), vec3<f32>(0.0), 0.0, 0.0);
     let list = i * NEIGHBOUR_SLOTS;
     let listed = neighbours[list];
-    if listed < NEIGHBOUR_SLOTS {
+    if listed <= LISTED_MOST {
         for (var k = 1u; k <= listed; k++) {
             let j = neighbours[list + k];
             if (j & WALL_BIT) != 0u {

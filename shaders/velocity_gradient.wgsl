@@ -54,7 +54,7 @@ fn fluid_velocity_gradient(i: u32, p: vec3<f32>) -> mat3x3<f32> {
     var sums = VelocitySums(mat3x3<f32>(), mat3x3<f32>());
     let list = i * NEIGHBOUR_SLOTS;
     let listed = neighbours[list];
-    if listed < NEIGHBOUR_SLOTS {
+    if listed <= LISTED_MOST {
         for (var k = 1u; k <= listed; k++) {
             let j = neighbours[list + k];
             if (j & WALL_BIT) == 0u {

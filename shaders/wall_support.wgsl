@@ -29,7 +29,7 @@ fn moving_vertical_moment(i: u32, p: vec3<f32>) -> f32 {
     var moment = 0.0;
     let list = i * NEIGHBOUR_SLOTS;
     let listed = neighbours[list];
-    if listed < NEIGHBOUR_SLOTS {
+    if listed <= LISTED_MOST {
         for (var k = 1u; k <= listed; k++) {
             moment += vertical_moment(p, neighbours[list + k]);
         }

@@ -9,9 +9,10 @@ use common::{gpu, random_scene, random_scene_in, random_state, BOUNDARIES};
 use glam::DVec3;
 use mps_wheel::gpu::Gpu;
 use mps_wheel::particle::Kind;
+use mps_wheel::physics::Constants;
 use mps_wheel::reference::Reference;
 use mps_wheel::scenario::{Boundary, GradientForm, InitialState, Physics, Scenario, WallWeight};
-use mps_wheel::sim::{Frame, NoSink, Pass, Simulation, Snapshot, Stepper, X_SPLIT};
+use mps_wheel::sim::{Frame, NoSink, Pass, Simulation, Snapshot, Stepper, LISTED_MOST, X_SPLIT};
 
 const DT: f64 = 4e-4;
 
@@ -175,6 +176,44 @@ fn pressure_gradient_matches_the_reference() {
             dr < 1e-5 && du < 1e-5,
             "position {dr} l0, velocity {du} m/s"
         );
+    }
+}
+
+/// How many particles (moving, or walls as particles) lie within re_gradient of each fluid
+/// particle: the length of the list step 5 writes for it.
+fn list_lengths(initial: &InitialState, physics: &Physics) -> Vec<usize> {
+    let re = Constants::new(physics, initial.spacing).re_gradient;
+    let at = |i: usize| DVec3::from(initial.position[i]);
+    (0..initial.position.len())
+        .filter(|&i| initial.kind[i] == Kind::Fluid)
+        .map(|i| {
+            (0..initial.position.len())
+                .filter(|&j| j != i && (at(j) - at(i)).length() < re)
+                .count()
+        })
+        .collect()
+}
+
+/// The neighbour list of steps 5 and 6 at its limit: re_gradient 2.25 l0 instead of 2.1
+/// takes in the lattice's shell at sqrt(5) l0, so that lists run from under to over
+/// LISTED_MOST entries, each read or searched as its count says. The gradient pass agrees
+/// with the reference for all of them; a full list whose last slot had taken a later
+/// candidate's store would not.
+#[test]
+fn full_and_overflowing_neighbour_lists_match_the_reference() {
+    for boundary in BOUNDARIES {
+        let (initial, mut physics) = random_state(5, false, boundary);
+        physics.re_gradient = 2.25;
+        let lengths = list_lengths(&initial, &physics);
+        let most = LISTED_MOST as usize;
+        for length in [most, most + 1, most + 2] {
+            assert!(
+                lengths.contains(&length),
+                "{boundary:?}: no list of {length} to test"
+            );
+        }
+        let reference = corrected_reference(&initial, &physics);
+        assert_gradient_pass_matches(boundary, &initial, &physics, &reference);
     }
 }
 

@@ -8,7 +8,8 @@
 
 use super::buffers::Buffers;
 use super::sizes::{
-    NEIGHBOUR_SLOTS, PARTICLE_WORKGROUP, REDUCTION_WORKGROUP, SCAN_BLOCK, TAIL_BLOCK, WHEEL_SLOTS,
+    LISTED_MOST, NEIGHBOUR_SLOTS, PARTICLE_WORKGROUP, REDUCTION_WORKGROUP, SCAN_BLOCK, TAIL_BLOCK,
+    WHEEL_SLOTS,
 };
 use crate::particle::Kind;
 use crate::walls::SAMPLES_PER_SPACING;
@@ -37,6 +38,7 @@ pub fn prelude() -> String {
          const REDUCTION_WORKGROUP: u32 = {REDUCTION_WORKGROUP}u;\n\
          const SCAN_BLOCK: u32 = {SCAN_BLOCK}u;\n\
          const NEIGHBOUR_SLOTS: u32 = {NEIGHBOUR_SLOTS}u;\n\
+         const LISTED_MOST: u32 = {LISTED_MOST}u;\n\
          const TAIL_BLOCK: u32 = {TAIL_BLOCK}u;\n\
          const WHEEL_SLOTS: u32 = {WHEEL_SLOTS}u;\n\
          const WALL_FIELD_SAMPLES: f32 = {SAMPLES_PER_SPACING:?};\n{kinds}\n"

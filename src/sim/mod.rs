@@ -25,6 +25,7 @@ pub use buffers::{FrameStats, WheelState};
 pub use checkpoint::{Checkpoint, CheckpointError};
 pub use health::{Bounds, Trouble};
 pub use scene::{Grid, Scene, CELL_FRACTION, SEARCH_MARGIN, X_SPLIT};
+pub use sizes::LISTED_MOST;
 pub use stepper::{EachFrame, Ending, Frame, FramePlan, FrameSink, NoSink, Stepper};
 
 use crate::gpu::Gpu;
