@@ -177,7 +177,7 @@ fn correct(@builtin(global_invocation_id) gid: vec3<u32>) {
     if listed <= LISTED_MOST {
         for (var k = 1u; k <= listed; k++) {
             let j = neighbours[list + k];
-            if (j & WALL_BIT) != 0u {
+            if WALL_PARTICLES && (j & WALL_BIT) != 0u {
                 let w = j & ~WALL_BIT;
                 add_neighbour(&sums, wall_position[w].xyz - p.xyz, wall_state[w].y, 0.0);
             } else {

@@ -57,7 +57,7 @@ fn fluid_velocity_gradient(i: u32, p: vec3<f32>) -> mat3x3<f32> {
     if listed <= LISTED_MOST {
         for (var k = 1u; k <= listed; k++) {
             let j = neighbours[list + k];
-            if (j & WALL_BIT) == 0u {
+            if !WALL_PARTICLES || (j & WALL_BIT) == 0u {
                 add_fluid(&sums, p, u, j);
             }
         }
