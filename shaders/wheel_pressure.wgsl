@@ -41,21 +41,20 @@ fn add_fluid(sums: ptr<function, WheelSums>, r: vec3<f32>, j: u32) {
     }
 }
 
-// The fluid of particle i's list in increasing index, the order of a search's rows.
+// The fluid of particle i's list in increasing index, the order of a search's rows: each
+// the smallest of the list past the one before (no array to sort into: lavapipe pays for
+// stores under a branch, not for the loads).
 fn add_listed(sums: ptr<function, WheelSums>, r: vec3<f32>, i: u32, count: u32) {
     let list = i * NEIGHBOUR_SLOTS;
-    var listed: array<u32, WHEEL_SLOTS>;
+    var last = 0u;
     for (var k = 0u; k < count; k++) {
-        let j = neighbours[list + k];
-        var slot = k;
-        while slot > 0u && listed[slot - 1u] > j {
-            listed[slot] = listed[slot - 1u];
-            slot--;
+        var next = 0xffffffffu;
+        for (var m = 0u; m < count; m++) {
+            let j = neighbours[list + m];
+            next = select(next, min(next, j), k == 0u || j > last);
         }
-        listed[slot] = j;
-    }
-    for (var k = 0u; k < count; k++) {
-        add_fluid(sums, r, listed[k]);
+        add_fluid(sums, r, next);
+        last = next;
     }
 }
 
