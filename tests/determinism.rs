@@ -23,18 +23,23 @@ fn files(dir: &Path) -> Vec<PathBuf> {
     frames
 }
 
+/// The two tiny runs' four frames and two logs are the same, byte for byte.
+fn assert_same_files(first: &Path, second: &Path) {
+    let (a, b) = (files(first), files(second));
+    assert_eq!(a.len(), 4 + 2);
+    for (x, y) in a.iter().zip(&b) {
+        let (bx, by) = (std::fs::read(x).unwrap(), std::fs::read(y).unwrap());
+        assert!(bx == by, "{} and {} differ", x.display(), y.display());
+    }
+}
+
 #[test]
 fn two_runs_give_identical_frames_and_logs() {
     let base = std::env::temp_dir().join(format!("mps-wheel-determinism-{}", std::process::id()));
     let (first, second) = (base.join("a"), base.join("b"));
     render_tiny(&first);
     render_tiny(&second);
-    let (a, b) = (files(&first), files(&second));
-    assert_eq!(a.len(), 4 + 2);
-    for (x, y) in a.iter().zip(&b) {
-        let (bx, by) = (std::fs::read(x).unwrap(), std::fs::read(y).unwrap());
-        assert!(bx == by, "{} and {} differ", x.display(), y.display());
-    }
+    assert_same_files(&first, &second);
     // The wheel turned, so the frames are not trivially equal stills.
     let wheel = std::fs::read_to_string(first.join("wheel.csv")).unwrap();
     let last: Vec<f64> = wheel
@@ -60,12 +65,7 @@ fn frames_drawn_while_the_next_one_steps_are_the_same() {
     let mut options = tiny_options(&in_turn, 4);
     options.checkpoint_every = Some(1);
     run(&options).unwrap_or_else(|e| panic!("{e:#}"));
-    let (a, b) = (files(&waiting), files(&in_turn));
-    assert_eq!(a.len(), 4 + 2);
-    for (x, y) in a.iter().zip(&b) {
-        let (bx, by) = (std::fs::read(x).unwrap(), std::fs::read(y).unwrap());
-        assert!(bx == by, "{} and {} differ", x.display(), y.display());
-    }
+    assert_same_files(&waiting, &in_turn);
     std::fs::remove_dir_all(&base).ok();
 }
 
@@ -107,11 +107,6 @@ fn the_cpu_driver_s_thread_count_changes_no_result() {
         assert!(printed[0].contains(" on 1 thread\n"), "{}", printed[0]);
         assert!(printed[1].contains(" on 4 threads\n"), "{}", printed[1]);
     }
-    let (a, b) = (files(&one), files(&four));
-    assert_eq!(a.len(), 4 + 2);
-    for (x, y) in a.iter().zip(&b) {
-        let (bx, by) = (std::fs::read(x).unwrap(), std::fs::read(y).unwrap());
-        assert!(bx == by, "{} and {} differ", x.display(), y.display());
-    }
+    assert_same_files(&one, &four);
     std::fs::remove_dir_all(&base).ok();
 }
