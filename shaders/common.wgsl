@@ -96,6 +96,11 @@ struct WheelState {
 
 // Per fluid particle, the neighbours within re_gradient that step 5 lists for step 6: a
 // count, then the indices (NEIGHBOUR_SLOTS in all, generated), walls flagged by WALL_BIT.
+// Slot k of every particle's list lies together, so that neighbouring threads reading or
+// writing the same slot touch neighbouring words.
+fn list_slot(i: u32, k: u32) -> u32 {
+    return k * scene.dynamic_count + i;
+}
 const WALL_BIT: u32 = 0x80000000u;
 // A list holds at most LISTED_MOST neighbours (generated; src/sim/sizes.rs says why); a longer
 // count means it overflowed, and the pass reading it searches the grid instead.

@@ -29,7 +29,7 @@ override WHEEL_DENSITY: bool = true;
 fn list_at_wheel(j: u32, i: u32) {
     let slot = atomicAdd(&near_fluid[scene.wall_count + j], 1u);
     if slot < WHEEL_SLOTS {
-        neighbours[j * NEIGHBOUR_SLOTS + slot] = i;
+        neighbours[list_slot(j, slot)] = i;
     }
 }
 
@@ -40,7 +40,7 @@ fn list_at_wheel(j: u32, i: u32) {
 fn list_at_wheels(i: u32, r: vec3<f32>, listed: u32) {
     if listed <= LISTED_MOST {
         for (var k = 1u; k <= listed; k++) {
-            let j = neighbours[i * NEIGHBOUR_SLOTS + k];
+            let j = neighbours[list_slot(i, k)];
             if (j & WALL_BIT) == 0u && kind_of(position[j]) == WHEEL {
                 list_at_wheel(j, i);
             }
@@ -79,7 +79,6 @@ fn moving_pressure(@builtin(global_invocation_id) gid: vec3<u32>) {
     let box = search_box(p.xyz, scene.re_density);
     let reach2 = scene.re_density * scene.re_density;
     let gradient2 = scene.re_gradient * scene.re_gradient;
-    let list = i * NEIGHBOUR_SLOTS;
     var listed = 0u;
     var n = 0.0;
     for (var z = box.lo.z; z <= box.hi.z; z++) {
@@ -95,7 +94,7 @@ fn moving_pressure(@builtin(global_invocation_id) gid: vec3<u32>) {
                 // Stored whether listed or not (LISTED_MOST): lavapipe pays more for a store
                 // under a branch than for one without. A wheel particle that sums its number
                 // density (WHEEL_DENSITY) lists nothing, and its own slots are not read then.
-                neighbours[list + min(listed + 1u, LISTED_MOST + 1u)] = j;
+                neighbours[list_slot(i, min(listed + 1u, LISTED_MOST + 1u))] = j;
                 listed += u32(fluid && r2 < gradient2 && r2 > 0.0);
             }
             if !WALL_PARTICLES {
@@ -112,7 +111,7 @@ fn moving_pressure(@builtin(global_invocation_id) gid: vec3<u32>) {
                         if r2 < gradient2 {
                             listed++;
                             if listed <= LISTED_MOST {
-                                neighbours[list + listed] = j | WALL_BIT;
+                                neighbours[list_slot(i, listed)] = j | WALL_BIT;
                             }
                         }
                     }
@@ -122,7 +121,7 @@ fn moving_pressure(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
     if fluid {
         // More than LISTED_MOST neighbours: step 6 searches the grid instead.
-        neighbours[list] = listed;
+        neighbours[list_slot(i, 0u)] = listed;
         if !WHEEL_DENSITY {
             list_at_wheels(i, p.xyz, listed);
         }

@@ -172,11 +172,10 @@ fn correct(@builtin(global_invocation_id) gid: vec3<u32>) {
         g_i = velocity_gradient_at(i);
     }
     var sums = GradientSums(vec3<f32>(0.0), vec3<f32>(0.0), u.w, 0.0, vec3<f32>(0.0), 0.0, mat3x3<f32>(), vec3<f32>(0.0), 0.0, 0.0);
-    let list = i * NEIGHBOUR_SLOTS;
-    let listed = neighbours[list];
+    let listed = neighbours[list_slot(i, 0u)];
     if listed <= LISTED_MOST {
         for (var k = 1u; k <= listed; k++) {
-            let j = neighbours[list + k];
+            let j = neighbours[list_slot(i, k)];
             if WALL_PARTICLES && (j & WALL_BIT) != 0u {
                 let w = j & ~WALL_BIT;
                 add_neighbour(&sums, wall_position[w].xyz - p.xyz, wall_state[w].y, 0.0);

@@ -52,11 +52,10 @@ fn velocity_gradient_of(@builtin(global_invocation_id) gid: vec3<u32>) {
 fn fluid_velocity_gradient(i: u32, p: vec3<f32>) -> mat3x3<f32> {
     let u = velocity[i].xyz;
     var sums = VelocitySums(mat3x3<f32>(), mat3x3<f32>());
-    let list = i * NEIGHBOUR_SLOTS;
-    let listed = neighbours[list];
+    let listed = neighbours[list_slot(i, 0u)];
     if listed <= LISTED_MOST {
         for (var k = 1u; k <= listed; k++) {
-            let j = neighbours[list + k];
+            let j = neighbours[list_slot(i, k)];
             if !WALL_PARTICLES || (j & WALL_BIT) == 0u {
                 add_fluid(&sums, p, u, j);
             }

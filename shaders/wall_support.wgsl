@@ -27,11 +27,10 @@ fn vertical_moment(p: vec3<f32>, j: u32) -> f32 {
 
 fn moving_vertical_moment(i: u32, p: vec3<f32>) -> f32 {
     var moment = 0.0;
-    let list = i * NEIGHBOUR_SLOTS;
-    let listed = neighbours[list];
+    let listed = neighbours[list_slot(i, 0u)];
     if listed <= LISTED_MOST {
         for (var k = 1u; k <= listed; k++) {
-            moment += vertical_moment(p, neighbours[list + k]);
+            moment += vertical_moment(p, neighbours[list_slot(i, k)]);
         }
         return moment;
     }

@@ -45,12 +45,11 @@ fn add_fluid(sums: ptr<function, WheelSums>, r: vec3<f32>, j: u32) {
 // the smallest of the list past the one before (no array to sort into: lavapipe pays for
 // stores under a branch, not for the loads).
 fn add_listed(sums: ptr<function, WheelSums>, r: vec3<f32>, i: u32, count: u32) {
-    let list = i * NEIGHBOUR_SLOTS;
     var last = 0u;
     for (var k = 0u; k < count; k++) {
         var next = 0xffffffffu;
         for (var m = 0u; m < count; m++) {
-            let j = neighbours[list + m];
+            let j = neighbours[list_slot(i, m)];
             next = select(next, min(next, j), k == 0u || j > last);
         }
         add_fluid(sums, r, next);
