@@ -28,21 +28,27 @@ fn collision_impulse(ri: vec3<f32>, ui: vec3<f32>, mi: f32, rj: vec3<f32>, uj: v
     return -(1.0 + scene.restitution) * mj / (mi + mj) * approach * normal;
 }
 
-// The wall sites within the collision distance (at most two along each axis), as wall
-// particles at rest of the fluid's mass (walls/mod.rs `for_each_site_near`).
+// The wall sites within the collision distance (the cubes of at most two sites along each
+// axis), as wall particles at rest of the fluid's mass (scenario/packing.rs
+// `for_each_site_near`).
 fn wall_collisions(r: vec3<f32>, u: vec3<f32>) -> vec3<f32> {
     let x = r * scene.inverse_spacing;
     let reach = scene.collision_distance * scene.inverse_spacing;
-    let lo = ceil(x - reach - 0.5);
-    let hi = floor(x + reach - 0.5);
+    let side = scene.lattice_side;
+    let first = scene.lattice_first;
+    let spread = select(0.0, 0.5, scene.lattice_sites > 1u);
+    let lo = ceil((x - reach) / side - first - spread);
+    let hi = floor((x + reach) / side - first);
     var du = vec3<f32>(0.0);
     for (var k = lo.z; k <= hi.z; k += 1.0) {
         for (var j = lo.y; j <= hi.y; j += 1.0) {
             for (var i = lo.x; i <= hi.x; i += 1.0) {
-                let site = vec3<f32>(i, j, k);
-                if is_wall_site(site) {
-                    let centre = (site + 0.5) / scene.inverse_spacing;
-                    du += collision_impulse(r, u, scene.fluid_mass, centre, vec3<f32>(0.0), scene.fluid_mass);
+                for (var b = 0u; b < scene.lattice_sites; b++) {
+                    let site = (vec3<f32>(i, j, k) + LATTICE_BASIS[b] + first) * side;
+                    if is_wall_site(site) {
+                        let centre = site / scene.inverse_spacing;
+                        du += collision_impulse(r, u, scene.fluid_mass, centre, vec3<f32>(0.0), scene.fluid_mass);
+                    }
                 }
             }
         }

@@ -55,18 +55,34 @@ struct Scene {
     field_fold: f32,
     field_dims: vec3<u32>,
     wall_layers: f32,
-    tank_cells: vec3<f32>,
+    // The tank's inner size (l0); the walls' lattice: its period (a cube's side, l0), and how
+    // far each long axis's far end folds (walls/mod.rs `Fold`).
+    tank_interior: vec3<f32>,
     inverse_spacing: f32,
+    field_shift: vec3<f32>,
+    lattice_side: f32,
     // The cell grid's first corner; `grid` cells of `cell_size` from there.
     grid_origin: vec3<f32>,
     // Tail cells after the real ones, for inactive particles by index (TAIL_BLOCK each).
     tail_cells: u32,
     // Where the wall particles' part of `cell_start` begins.
     wall_table: u32,
-    _pad4: u32,
-    _pad5: u32,
-    _pad6: u32,
+    // The lattice's first site from the inner corner (in cube sides), and its sites per cube:
+    // the first `lattice_sites` of LATTICE_BASIS.
+    lattice_first: f32,
+    lattice_sites: u32,
+    // The walls' field's samples per l0.
+    field_samples: f32,
 }
+
+// The sites of a cube of the walls' lattice, in cube sides (scenario/packing.rs): the
+// cubic lattice's one, or the four of fcc.
+const LATTICE_BASIS = array<vec3<f32>, 4>(
+    vec3<f32>(0.0, 0.0, 0.0),
+    vec3<f32>(0.5, 0.5, 0.0),
+    vec3<f32>(0.5, 0.0, 0.5),
+    vec3<f32>(0.0, 0.5, 0.5),
+);
 
 // Fluid particles the inflow has emitted, the drain has taken and that left the domain
 // with a finite position, since the start (`inflow.wgsl`, `predict.wgsl`); and the slots
@@ -116,7 +132,7 @@ override WALL_PARTICLES: bool = true;
 // Start index of each cell: the moving particles' cells [0, cell_count), their tail cells
 // and the end, then from `wall_table` the same for the walls.
 @group(0) @binding(1) var<storage, read> cell_start: array<u32>;
-// Without wall particles, the walls' sums on a grid of 1 / WALL_FIELD_SAMPLES l0: per
+// Without wall particles, the walls' sums on a grid of 1 / field_samples l0: per
 // sample (V in 1/m, n_w), (H, the side walls' vertical moment) (walls/field.rs).
 @group(0) @binding(2) var<storage, read> wall_field: array<vec4<f32>>;
 
@@ -234,16 +250,18 @@ struct WallSums {
     side_moment: f32,
 }
 
-// walls/mod.rs `fold_axis`: the middle of a long axis onto one cell, its far end next to it.
-fn fold_axis(x: f32, n: f32) -> f32 {
+// walls/mod.rs `Fold::axis`: the middle of a long axis onto one period of the lattice, its
+// far end `shift` nearer.
+fn fold_axis(x: f32, n: f32, shift: f32) -> f32 {
     let k = scene.field_fold;
-    if n <= 2.0 * k || x < k {
+    let p = scene.lattice_side;
+    if shift == 0.0 || x < k {
         return x;
     }
     if x > n - k {
-        return x - (n - 2.0 * k);
+        return x - shift;
     }
-    return k - 1.0 + fract(x);
+    return k - p + ((x - k) - p * floor((x - k) / p));
 }
 
 // The walls' sums at r (m), interpolated trilinearly (`WallField::sample`); zero off the
@@ -251,9 +269,10 @@ fn fold_axis(x: f32, n: f32) -> f32 {
 fn wall_sums(r: vec3<f32>, with_hydrostatic: bool) -> WallSums {
     var sums = WallSums(0.0, vec3<f32>(0.0), vec3<f32>(0.0), 0.0);
     let x = r * scene.inverse_spacing;
-    let n = scene.tank_cells;
-    let folded = vec3<f32>(fold_axis(x.x, n.x), fold_axis(x.y, n.y), fold_axis(x.z, n.z));
-    let u = (folded - scene.field_origin) * WALL_FIELD_SAMPLES;
+    let n = scene.tank_interior;
+    let d = scene.field_shift;
+    let folded = vec3<f32>(fold_axis(x.x, n.x, d.x), fold_axis(x.y, n.y, d.y), fold_axis(x.z, n.z, d.z));
+    let u = (folded - scene.field_origin) * scene.field_samples;
     let base = floor(u);
     let t = u - base;
     let b = vec3<i32>(base);
@@ -280,12 +299,12 @@ fn wall_sums(r: vec3<f32>, with_hydrostatic: bool) -> WallSums {
     return sums;
 }
 
-// Whether lattice site s (whole numbers) is one of the walls' (walls/mod.rs `is_wall`).
-fn is_wall_site(s: vec3<f32>) -> bool {
-    let n = scene.tank_cells;
+// Whether the lattice site at c (l0) is one of the walls' (walls/mod.rs `is_wall`).
+fn is_wall_site(c: vec3<f32>) -> bool {
+    let n = scene.tank_interior;
     let l = scene.wall_layers;
-    let within = all(s >= vec3<f32>(-l)) && s.x < n.x + l && s.y < n.y && s.z < n.z + l;
-    let inside = all(s >= vec3<f32>(0.0)) && s.x < n.x && s.z < n.z;
+    let within = all(c >= vec3<f32>(-l)) && c.x < n.x + l && c.y < n.y && c.z < n.z + l;
+    let inside = all(c >= vec3<f32>(0.0)) && c.x < n.x && c.z < n.z;
     return within && !inside;
 }
 

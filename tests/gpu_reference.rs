@@ -528,11 +528,11 @@ fn pressure_coupling_friction_and_load_match_the_reference() {
     }
 }
 
-/// Water and wall particles on one face-centred cubic lattice (`physics.packing = "fcc"`),
-/// under the stabilized method, squeezed to its hydrostatic start: twenty steps of a still
-/// block on the GPU against the reference.
+/// Collisions with the walls as fields of the fcc lattice (the wall sites of
+/// `wall_collisions`, four to a cube): particles within a spacing of the floor or a side,
+/// each moving towards it, on the GPU against the reference, and the walls at work.
 #[test]
-fn a_still_block_on_the_fcc_lattice_tracks_the_reference() {
+fn collisions_with_fcc_wall_fields_match_the_reference() {
     let gpu = gpu();
     let scenario = common::scenario(
         r#"
@@ -540,25 +540,83 @@ fn a_still_block_on_the_fcc_lattice_tracks_the_reference() {
         spacing = 0.01
         [tank]
         size = [0.08, 0.12, 0.06]
-        boundary = "particles"
         [[water]]
         min = [0.0, 0.0, 0.0]
-        max = [0.08, 0.1, 0.06]
+        max = [0.08, 0.02, 0.06]
         [physics]
         packing = "fcc"
-        gradient = "symmetric"
-        artificial_viscosity = 0.2
-        hydrostatic_start = true
         "#,
     );
-    let initial = InitialState::build(&scenario);
-    assert!(initial.count(Kind::Fluid) > 400);
-    let mut reference = Reference::new(&initial, &scenario.physics);
-    let (stepper, frame) = one_frame(&gpu, &initial, &scenario, 20);
-    reference.advance(&frame.plan);
-    let s = stepper.sim.snapshot(&gpu);
-    let (position, speed) = differences(&s, &reference);
-    assert!(position < 1e-4, "positions differ by up to {position} l0");
-    assert!(speed < 1e-3, "velocities differ by up to {speed} m/s");
-    assert!(reference.max_fluid_speed() > 1e-4, "nothing moved");
+    let mut initial = InitialState::build(&scenario);
+    let l0 = initial.spacing;
+    let size = initial.tank_size;
+    let mut random = common::Random::new(11);
+    let fluid: Vec<usize> = (0..initial.position.len())
+        .filter(|&i| initial.kind[i] == Kind::Fluid)
+        .collect();
+    for (k, &i) in fluid.iter().enumerate() {
+        // A third onto the floor, a third at the side x = 0, a third at z = 0.
+        let mut p = DVec3::new(size.x * random.next(), 0.2 * size.y * random.next(), size.z * random.next());
+        let axis = k % 3;
+        p[axis] = l0 * (0.05 + 0.9 * random.next());
+        let mut u = DVec3::new(0.3 * random.signed(), 0.3 * random.signed(), 0.3 * random.signed());
+        u[axis] = -1.0;
+        initial.position[i] = p;
+        initial.velocity[i] = u;
+    }
+    let before: Vec<DVec3> = fluid.iter().map(|&i| initial.velocity[i]).collect();
+    let physics = &scenario.physics;
+    let mut sim = Simulation::new(&gpu, &initial, physics).unwrap();
+    let mut reference = Reference::new(&initial, physics);
+    run_pass(&mut sim, &gpu, Pass::Collision);
+    reference.collide(DT);
+    let (dr, du) = differences(&sim.snapshot(&gpu), &reference);
+    assert!(dr < 1e-5 && du < 1e-4, "position {dr} l0, velocity {du} m/s");
+    let turned = fluid
+        .iter()
+        .enumerate()
+        .filter(|&(k, &i)| reference.velocity[i][k % 3] > before[k][k % 3] + 0.05)
+        .count();
+    assert!(
+        turned > fluid.len() / 4,
+        "{turned} of {} particles bounced off the walls",
+        fluid.len()
+    );
+}
+
+/// Water and walls on one face-centred cubic lattice (`physics.packing = "fcc"`), under the
+/// stabilized method, squeezed to its hydrostatic start: twenty steps of a still block on
+/// the GPU against the reference, the walls as particles and as fields (of the fcc walls).
+#[test]
+fn a_still_block_on_the_fcc_lattice_tracks_the_reference() {
+    let gpu = gpu();
+    for boundary in ["particles", "fields"] {
+        let scenario = common::scenario(&format!(
+            r#"
+            [particles]
+            spacing = 0.01
+            [tank]
+            size = [0.08, 0.12, 0.06]
+            boundary = "{boundary}"
+            [[water]]
+            min = [0.0, 0.0, 0.0]
+            max = [0.08, 0.1, 0.06]
+            [physics]
+            packing = "fcc"
+            gradient = "symmetric"
+            artificial_viscosity = 0.2
+            hydrostatic_start = true
+            "#
+        ));
+        let initial = InitialState::build(&scenario);
+        assert!(initial.count(Kind::Fluid) > 400);
+        let mut reference = Reference::new(&initial, &scenario.physics);
+        let (stepper, frame) = one_frame(&gpu, &initial, &scenario, 20);
+        reference.advance(&frame.plan);
+        let s = stepper.sim.snapshot(&gpu);
+        let (position, speed) = differences(&s, &reference);
+        assert!(position < 1e-4, "{boundary}: positions differ by up to {position} l0");
+        assert!(speed < 1e-3, "{boundary}: velocities differ by up to {speed} m/s");
+        assert!(reference.max_fluid_speed() > 1e-4, "{boundary}: nothing moved");
+    }
 }

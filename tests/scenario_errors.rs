@@ -201,10 +201,13 @@ fn broken() -> Vec<(&'static str, String, Option<usize>, &'static str)> {
             "physics.artificial_viscosity",
         ),
         (
-            "fcc-in-cubic-walls",
-            format!("{GOOD}\n[physics]\npacking = \"fcc\"\n"),
+            "fcc-with-an-inflow",
+            format!(
+                "{GOOD}\n[physics]\npacking = \"fcc\"\n[inflow]\ncentre = [0.1, 0.25, 0.1]\n\
+                 velocity = [0.0, -0.5, 0.0]\nsize = [0.05, 0.05]\n"
+            ),
             Some(19),
-            "tank.boundary = \"particles\"",
+            "the inflow emits it on the cubic lattice",
         ),
         (
             "floor-weight-with-the-seeds-gradient",

@@ -58,20 +58,21 @@ fn still_tank_carries_its_weight_at_four_centimetre_spacing() {
 #[test]
 fn still_water_on_the_fcc_lattice_comes_to_rest_at_four_centimetre_spacing() {
     let gpu = gpu();
+    // The walls as fields of the fcc lattice (the default boundary).
     let stabilized_fcc = [
         ("physics.method", "\"stabilized\""),
         ("physics.packing", "\"fcc\""),
-        ("tank.boundary", "\"particles\""),
     ]
     .map(|(k, v)| (k.to_string(), v.to_string()));
     let window = hydrostatic::Window::default();
     let h = hydrostatic::run(&gpu, 0.04, window, &stabilized_fcc).unwrap();
-    // Measured from 1 to 1.5 s: mean |u| 0.0046 m/s, max 0.028 m/s. The same tank on the
-    // cubic lattice (packing = "cubic", the rest alike) moves at 0.025 and 0.088 m/s: it
-    // fails both bounds, which say that the water is nearly still.
+    // Measured from 1 to 1.5 s: mean |u| 0.0017 m/s, max 0.0073 m/s (with wall particles
+    // 0.0046 and 0.028). The same tank on the cubic lattice (packing = "cubic", the rest
+    // alike) moves at 0.031 and 0.110 m/s: it fails both bounds, which say that the water
+    // is nearly still.
     assert!(h.mean_speed < 0.01, "mean |u| {:.4} m/s", h.mean_speed);
     assert!(h.max_speed < 0.05, "max |u| {:.4} m/s", h.max_speed);
-    // It still carries its weight (measured: slope within 8 % of rho g at this spacing).
+    // It still carries its weight (measured: slope 0.975 rho g at this spacing).
     let slope = h.slope / h.weight_gradient;
     assert!((slope - 1.0).abs() < 0.15, "dP/d(depth) = {slope:.4} rho g");
 }

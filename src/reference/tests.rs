@@ -56,10 +56,7 @@ fn scene(
         domain_max: DVec3::splat(1.0),
         tank_size: DVec3::splat(2.0),
         // Walls, where a test has any, are its particles.
-        tank: crate::walls::TankLattice {
-            cells: [1; 3],
-            layers: 0,
-        },
+        tank: crate::walls::TankLattice::cubic([1; 3], 0),
         wall_field: None,
     };
     Reference::new(&initial, physics)
@@ -392,22 +389,14 @@ fn hydrostatic_block_stays_calm() {
     assert!(r.pressure.iter().any(|&p| p > 0.0));
 }
 
-#[test]
-fn fcc_water_in_fcc_walls_starts_at_its_reference_density_everywhere_below_the_surface() {
-    // Water and walls are one face-centred cubic lattice, so every particle that does not
-    // see the free surface (deeper than re under the top layer) has the lattice's own
-    // number density, n0 of the fcc lattice (1 % below the cubic's), at the floor, the
-    // sides and the corners alike; and a uniform pressure pushes none of them.
-    let mut scenario = still_block(Boundary::Particles);
+/// The still block's water on the fcc lattice with the walls as `boundary`, its number
+/// density summed, and the fluid particles that do not see the free surface (deeper than
+/// re under the top layer).
+fn fcc_block(boundary: Boundary) -> (Reference, Vec<usize>) {
+    let mut scenario = still_block(boundary);
     scenario.physics.packing = Packing::Fcc;
     let initial = InitialState::build(&scenario);
     let mut r = Reference::new(&initial, &scenario.physics);
-    let cubic = crate::physics::Constants::new(&Physics::default(), L0).n0_density;
-    let n0 = r.constants.n0_density;
-    assert!(
-        (n0 / cubic - 0.992).abs() < 0.001,
-        "fcc n0 {n0}, cubic {cubic}"
-    );
     r.update_pressure();
     let fluid: Vec<usize> = (0..r.len()).filter(|&i| r.kind[i] == Kind::Fluid).collect();
     let top = fluid
@@ -420,6 +409,22 @@ fn fcc_water_in_fcc_walls_starts_at_its_reference_density_everywhere_below_the_s
         .filter(|&i| r.position[i].y < top - r.constants.re_density)
         .collect();
     assert!(deep.len() > 100, "{} deep particles", deep.len());
+    (r, deep)
+}
+
+#[test]
+fn fcc_water_in_fcc_walls_starts_at_its_reference_density_everywhere_below_the_surface() {
+    // Water and walls are one face-centred cubic lattice, so every particle that does not
+    // see the free surface has the lattice's own number density, n0 of the fcc lattice (1 %
+    // below the cubic's), at the floor, the sides and the corners alike; and a uniform
+    // pressure pushes none of them.
+    let (mut r, deep) = fcc_block(Boundary::Particles);
+    let cubic = crate::physics::Constants::new(&Physics::default(), L0).n0_density;
+    let n0 = r.constants.n0_density;
+    assert!(
+        (n0 / cubic - 0.992).abs() < 0.001,
+        "fcc n0 {n0}, cubic {cubic}"
+    );
     for &i in &deep {
         let n = r.number_density[i];
         assert!((n - n0).abs() < 1e-9 * n0, "n {n} at {:?}", r.position[i]);
@@ -431,6 +436,22 @@ fn fcc_water_in_fcc_walls_starts_at_its_reference_density_everywhere_below_the_s
         let g = gradients[i].pressure.length();
         assert!(g < 1e-6, "grad P {g} Pa/m at {:?}", r.position[i]);
     }
+}
+
+#[test]
+fn fcc_walls_as_fields_give_the_fcc_water_its_reference_density_to_interpolation_error() {
+    // The walls' field sums the fcc lattice continued through the faces and is sampled at
+    // its sites, so the deep water starts at n0 exactly, as with wall particles (measured:
+    // within 2e-15 of n0). Sampled at l0 / 4 from the cubic lattice's corner instead, the
+    // interpolation put it up to 9.8e-3 of n0 off, a pressure of 1.4 kPa at c = 12 m/s.
+    let (r, deep) = fcc_block(Boundary::Fields);
+    assert_eq!(r.kind.iter().filter(|&&k| k == Kind::Wall).count(), 0);
+    let n0 = r.constants.n0_density;
+    let worst = deep
+        .iter()
+        .map(|&i| (r.number_density[i] / n0 - 1.0).abs())
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-9, "n off n0 by up to {worst} of n0");
 }
 
 #[test]

@@ -100,7 +100,7 @@ impl DrawnWalls {
         let position: Vec<[f32; 4]> = sites
             .iter()
             .map(|s| {
-                let c = crate::walls::TankLattice::centre(*s).as_vec3() * l0;
+                let c = s.as_vec3() * l0;
                 [c.x, c.y, c.z, wall]
             })
             .collect();

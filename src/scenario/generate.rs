@@ -1,7 +1,7 @@
 //! Particle generation: water blocks, the wheel, the inflow's pool and the tank's walls (as
 //! particles, or as fields), on a simple cubic lattice.
 
-use super::{Axis, BladeTip, Boundary, Packing, Scenario, WheelShape};
+use super::{Axis, BladeTip, Boundary, Scenario, WheelShape};
 use crate::particle::Kind;
 use crate::physics::Constants;
 use crate::walls::{TankLattice, WallField};
@@ -93,7 +93,7 @@ pub struct InitialState {
     pub domain_max: DVec3,
     /// The tank's inner size after rounding to whole spacings.
     pub tank_size: DVec3,
-    /// The tank's cells and wall layers.
+    /// The tank's lattice, inner size and wall layers.
     pub tank: TankLattice,
     /// With `tank.boundary = "fields"`: what the walls give a particle, sampled for the
     /// scenario's physics (`walls::WallField`); the walls are then no particles.
@@ -156,13 +156,13 @@ impl InitialState {
     /// The particles of `s` in their order, the wheel and inflow bodies and the domain.
     pub fn build(s: &Scenario) -> InitialState {
         let l0 = s.particles.spacing;
-        let n: [i64; 3] = s.tank.size.map(|x| (x / l0).round().max(1.0) as i64);
         let interior = s.physics.packing.interior(s.tank.size, l0);
         let tank_size = interior * l0;
         let outer = s.tank.wall_layers as f64 * l0;
         let headroom = s.tank.headroom.unwrap_or(0.5 * tank_size.y);
         let tank = TankLattice {
-            cells: n,
+            packing: s.physics.packing,
+            interior,
             layers: s.tank.wall_layers as i64,
         };
         let mut state = InitialState {
@@ -194,7 +194,7 @@ impl InitialState {
         state.wheel = wheel.map(|body| state.add_wheel(body, &wheel_sites));
         state.inflow = s.inflow.as_ref().map(|spec| state.add_pool(spec));
         match s.tank.boundary {
-            Boundary::Particles => state.add_walls(s.physics.packing),
+            Boundary::Particles => state.add_walls(),
             Boundary::Fields => {
                 let constants = Constants::new(&s.physics, l0);
                 state.wall_field = Some(Arc::new(WallField::new(&tank, &constants)));
@@ -305,10 +305,9 @@ impl InitialState {
 
     /// A wall particle on every site of the tank's wall lattice, the floor and the four
     /// sides: the water's lattice continued through the faces.
-    fn add_walls(&mut self, packing: Packing) {
+    fn add_walls(&mut self) {
         let l0 = self.spacing;
-        let interior = self.tank_size / l0;
-        for site in packing.wall_sites(interior, self.tank.layers as f64) {
+        for site in self.tank.sites() {
             self.push(site * l0, DVec3::ZERO, Kind::Wall);
         }
     }

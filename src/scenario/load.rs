@@ -461,20 +461,12 @@ fn check_tank(tank: &Tank, l0: f64) -> Result<(), Invalid> {
     Ok(())
 }
 
-/// Across the tables: the fcc packing needs walls of its own lattice, so wall particles,
-/// and water that starts in the tank (the inflow emits a cubic lattice).
+/// Across the tables: the fcc packing is for water that starts in the tank (the inflow
+/// emits a cubic lattice).
 fn check_packing(s: &Scenario) -> Result<(), Invalid> {
     if s.physics.packing != Packing::Fcc {
         return Ok(());
     }
-    check(
-        s.tank.boundary == Boundary::Particles,
-        "physics.packing",
-        "packing = \"fcc\" needs the walls as particles (the walls' fields are sums over the \
-         cubic wall lattice)"
-            .into(),
-        "add tank.boundary = \"particles\", or use packing = \"cubic\"",
-    )?;
     check(
         s.inflow.is_none(),
         "physics.packing",

@@ -362,7 +362,7 @@ pub struct Physics {
     pub viscosity_reconstruction: bool,
     /// The lattice the water starts on, whose number density is n0: the seed's simple
     /// cubic, or face-centred cubic, which holds still where the cubic lattice jiggles
-    /// (docs/ACCURACY.md); fcc needs the walls as particles (of the same lattice).
+    /// (docs/ACCURACY.md); the walls, particles or fields, continue the same lattice.
     pub packing: Packing,
     /// Where the walls are fields: whether the side walls share the water's weight with
     /// the floor (`"shared"`, as wall particles do) or the floor holds all of it

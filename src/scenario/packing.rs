@@ -66,6 +66,48 @@ impl Packing {
         sites
     }
 
+    /// Samples per l0 of the walls' fields (`walls::WallField`): every site a sample,
+    /// 4 per l0 on the cubic lattice, 8 per cube side (5.04 per l0) on fcc.
+    pub fn field_samples(self) -> f64 {
+        match self {
+            Packing::Cubic => 4.0,
+            Packing::Fcc => 8.0 / self.period(),
+        }
+    }
+
+    /// Sites in each cube of the lattice.
+    pub fn sites_per_cube(self) -> usize {
+        self.cube().1.len()
+    }
+
+    /// The cube's side (l0): the lattice's period along each axis.
+    pub fn period(self) -> f64 {
+        self.cube().0
+    }
+
+    /// Calls `f(site)` for every site of the lattice within `radius` of `x` (l0), z
+    /// slowest and x fastest, the sites of one cube together.
+    pub fn for_each_site_near(self, x: DVec3, radius: f64, mut f: impl FnMut(DVec3)) {
+        let (side, basis) = self.cube();
+        let first = self.half_layer() / side;
+        // The basis reaches half a cube past the cube's corner under fcc.
+        let spread = if basis.len() > 1 { 0.5 } else { 0.0 };
+        let lo = ((x - radius) / side - first - spread).ceil();
+        let hi = ((x + radius) / side - first).floor();
+        for k in lo.z as i64..=hi.z as i64 {
+            for j in lo.y as i64..=hi.y as i64 {
+                for i in lo.x as i64..=hi.x as i64 {
+                    for &b in basis {
+                        let site = self.site([i, j, k], b);
+                        if site.distance_squared(x) < radius * radius {
+                            f(site);
+                        }
+                    }
+                }
+            }
+        }
+    }
+
     /// The site of cube (i, j, k) and basis offset `b`, in l0, the tank's inner corner at
     /// the origin (for the cubic lattice, the centre of cell (i, j, k)).
     fn site(self, [i, j, k]: [i64; 3], b: [f64; 3]) -> DVec3 {
@@ -122,13 +164,22 @@ mod tests {
 
     #[test]
     fn the_walls_continue_the_lattice_through_every_face() {
-        let tank = TankLattice {
-            cells: [6, 5, 4],
-            layers: 3,
-        };
-        let cubic: Vec<DVec3> = tank.sites().into_iter().map(TankLattice::centre).collect();
+        // The seed's walls: every cell within three layers outside the inner box, not
+        // above the rim, in the seed's order.
+        let tank = TankLattice::cubic([6, 5, 4], 3);
+        let mut seed = Vec::new();
+        for k in -3..7 {
+            for j in -3..5 {
+                for i in -3..9 {
+                    let centre = DVec3::new(i as f64, j as f64, k as f64) + 0.5;
+                    if tank.is_wall(centre) {
+                        seed.push(centre);
+                    }
+                }
+            }
+        }
         let interior = DVec3::new(6.0, 5.0, 4.0);
-        assert_eq!(Packing::Cubic.wall_sites(interior, 3.0), cubic);
+        assert_eq!(Packing::Cubic.wall_sites(interior, 3.0), seed);
         // Under fcc, water and walls together are one lattice: every site within 3 l0 of
         // the interior's floor and sides is a wall site or an inner one.
         let fcc = Packing::Fcc;
@@ -141,6 +192,16 @@ mod tests {
         );
         assert_eq!(walls.len() + inner.len(), all.len());
         assert!(walls.iter().all(|w| !inner.contains(w)));
+        // The walls' search finds the same sites.
+        let tank = TankLattice {
+            packing: fcc,
+            interior,
+            layers: 3,
+        };
+        let mut near = Vec::new();
+        tank.for_each_site_near(0.5 * interior, 50.0, |c| near.push(c));
+        assert_eq!(near.len(), walls.len());
+        assert!(near.iter().all(|c| walls.contains(c)));
         // Whole layers: the last inner layer lies half a layer from the far faces.
         let last = inner.iter().fold(DVec3::MIN, |m, p| m.max(*p));
         let gap = interior - last;

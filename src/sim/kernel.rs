@@ -12,7 +12,6 @@ use super::sizes::{
     WHEEL_SLOTS,
 };
 use crate::particle::Kind;
-use crate::walls::SAMPLES_PER_SPACING;
 
 /// The scene constants and the neighbour search every simulation pass starts with.
 pub const COMMON: &str = include_str!("../../shaders/common.wgsl");
@@ -40,8 +39,7 @@ pub fn prelude() -> String {
          const NEIGHBOUR_SLOTS: u32 = {NEIGHBOUR_SLOTS}u;\n\
          const LISTED_MOST: u32 = {LISTED_MOST}u;\n\
          const TAIL_BLOCK: u32 = {TAIL_BLOCK}u;\n\
-         const WHEEL_SLOTS: u32 = {WHEEL_SLOTS}u;\n\
-         const WALL_FIELD_SAMPLES: f32 = {SAMPLES_PER_SPACING:?};\n{kinds}\n"
+         const WHEEL_SLOTS: u32 = {WHEEL_SLOTS}u;\n{kinds}\n"
     )
 }
 

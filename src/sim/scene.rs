@@ -82,15 +82,24 @@ pub struct Scene {
     pub field_fold: f32,
     pub field_dims: [u32; 3],
     pub wall_layers: f32,
-    pub tank_cells: [f32; 3],
+    /// The tank's inner size (l0) and the walls' lattice: its period (the cube's side, l0)
+    /// and how far each long axis's far end folds (`walls::Fold`).
+    pub tank_interior: [f32; 3],
     pub inverse_spacing: f32,
+    pub field_shift: [f32; 3],
+    pub lattice_side: f32,
     /// The cell grid's first corner (m); the grid is `grid` cells of `cell_size`.
     pub grid_origin: [f32; 3],
     /// Tail cells after the `cell_count` real ones, for inactive particles by index.
     pub tail_cells: u32,
     /// Where the wall particles' part of `cell_start` begins.
     pub wall_table: u32,
-    pub _pad4: [u32; 3],
+    /// The lattice's first site from the inner corner, in cube sides, and its sites per
+    /// cube (`Packing`).
+    pub lattice_first: f32,
+    pub lattice_sites: u32,
+    /// The walls' field's samples per l0.
+    pub field_samples: f32,
 }
 
 /// Tail cells for `dynamic` moving particles (at least one).
@@ -216,6 +225,7 @@ impl Scene {
         let wheel = initial.wheel.as_ref();
         let inflow = initial.inflow.as_ref();
         let field = initial.wall_field.as_deref();
+        let packing = initial.tank.packing;
         Scene {
             domain_min: v(initial.domain_min),
             cell_size: grid.cell_size as f32,
@@ -265,12 +275,16 @@ impl Scene {
             field_fold: field.map_or(0.0, |f| f.fold.fold as f32),
             field_dims: field.map_or([0; 3], |f| f.dims.map(|d| d as u32)),
             wall_layers: initial.tank.layers as f32,
-            tank_cells: initial.tank.cells.map(|n| n as f32),
+            tank_interior: v(initial.tank.interior),
             inverse_spacing: (1.0 / constants.spacing) as f32,
+            field_shift: field.map_or([0.0; 3], |f| v(f.fold.shift)),
+            lattice_side: packing.period() as f32,
             grid_origin: v(grid.origin),
             tail_cells: tail_cells(dynamic_count),
             wall_table: grid.most_cells(field.is_some()) + tail_cells(dynamic_count) + 1,
-            _pad4: [0; 3],
+            lattice_first: (packing.half_layer() / packing.period()) as f32,
+            lattice_sites: packing.sites_per_cube() as u32,
+            field_samples: field.map_or(0.0, |f| f.samples_per_spacing as f32),
         }
     }
 }

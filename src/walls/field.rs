@@ -1,5 +1,6 @@
 //! What the walls give a fluid particle, as fields of its position, sampled once per scene
-//! on a grid of l0 / 4 over the walls and interpolated trilinearly (`shaders/common.wgsl`
+//! on a grid over the walls that passes through the lattice's sites (l0 / 4 on the cubic
+//! lattice, `Packing::field_samples`) and interpolated trilinearly (`shaders/common.wgsl`
 //! does the same on the GPU). For a particle at x and wall sites r_j, with x_j = r_j - x:
 //!
 //! - `density`: n_w(x) = sum_j w(|x_j|), the walls' share of the number density (eq. 4);
@@ -22,8 +23,6 @@ use crate::physics::Constants;
 use crate::scenario::{DensityWeight, WallWeight};
 use glam::DVec3;
 
-/// Samples per lattice unit.
-pub const SAMPLES_PER_SPACING: f64 = 4.0;
 
 /// The walls' sums at one point, in lattice units (V in 1 / l0; n_w and H are scale-free).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -69,6 +68,8 @@ impl Method {
 pub struct WallField {
     method: Method,
     pub fold: Fold,
+    /// Samples per lattice unit (`Packing::field_samples`).
+    pub samples_per_spacing: f64,
     /// The first sample's position (lattice units, in the folded tank).
     pub origin: DVec3,
     /// Samples along x, y, z; x fastest.
@@ -107,19 +108,23 @@ impl WallField {
     pub fn new(tank: &TankLattice, constants: &Constants) -> WallField {
         let l0 = constants.spacing;
         let reach = constants.re_density.max(constants.re_gradient) / l0;
-        // Sums within `reach` of a point are the same in the folded tank (fold - 1/2 >= reach).
-        let (short, fold) = tank.folded((reach + 0.5).ceil() as i64);
+        // Sums within `reach` of a point are the same in the folded tank (fold - period +
+        // half a layer >= reach: 1/2 on the cubic lattice).
+        let packing = tank.packing;
+        let (short, fold) = tank.folded((reach + packing.period() - packing.half_layer()).ceil());
         let margin = short.layers as f64 + 1.0;
-        let origin = DVec3::splat(-margin);
-        let top = DVec3::new(
-            short.cells[0] as f64 + margin,
-            short.cells[1] as f64 + reach.ceil() + 1.0,
-            short.cells[2] as f64 + margin,
-        );
-        let dims = [0, 1, 2].map(|a| ((top[a] - origin[a]) * SAMPLES_PER_SPACING) as usize + 1);
+        // Samples on the lattice's sites, where the water starts (on the cubic lattice at
+        // whole and half spacings from -margin).
+        let samples_per_spacing = packing.field_samples();
+        let step = 1.0 / samples_per_spacing;
+        let half_layer = packing.half_layer();
+        let origin = DVec3::splat(half_layer - step * ((margin + half_layer) / step).ceil());
+        let n = short.interior;
+        let top = DVec3::new(n.x + margin, n.y + reach.ceil() + 1.0, n.z + margin);
+        let dims = [0, 1, 2].map(|a| ((top[a] - origin[a]) * samples_per_spacing) as usize + 1);
         let point = |n: usize| {
             let (x, y, z) = (n % dims[0], n / dims[0] % dims[1], n / (dims[0] * dims[1]));
-            origin + DVec3::new(x as f64, y as f64, z as f64) / SAMPLES_PER_SPACING
+            origin + DVec3::new(x as f64, y as f64, z as f64) / samples_per_spacing
         };
         let count = dims.iter().product::<usize>();
         let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
@@ -137,6 +142,7 @@ impl WallField {
         WallField {
             method: Method::of(constants),
             fold,
+            samples_per_spacing,
             origin,
             dims,
             samples,
@@ -150,7 +156,7 @@ impl WallField {
 
     /// The sums at `x` (lattice units, in the real tank), interpolated; zero off the grid.
     pub fn sample(&self, x: DVec3) -> WallSample {
-        let u = (self.fold.apply(x) - self.origin) * SAMPLES_PER_SPACING;
+        let u = (self.fold.apply(x) - self.origin) * self.samples_per_spacing;
         let base = u.floor();
         let t = u - base;
         let mut s = WallSample::default();
@@ -182,10 +188,7 @@ mod tests {
     #[test]
     fn samples_at_grid_points_are_the_exact_sums() {
         let constants = Constants::new(&Physics::default(), 0.01);
-        let tank = TankLattice {
-            cells: [30, 20, 12],
-            layers: 3,
-        };
+        let tank = TankLattice::cubic([30, 20, 12], 3);
         let field = WallField::new(&tank, &constants);
         assert!(field.samples.len() < 300_000, "{:?}", field.dims);
         // Off the fold's cut, on grid points: exact up to rounding.
@@ -229,10 +232,7 @@ mod floor_weight {
             },
             0.01,
         );
-        let tank = TankLattice {
-            cells: [30, 20, 12],
-            layers: 3,
-        };
+        let tank = TankLattice::cubic([30, 20, 12], 3);
         let down = shared.gravity.normalize();
         let g = shared.gravity.length();
         for x in [
@@ -312,10 +312,7 @@ mod interpolation {
     #[test]
     fn the_field_gives_the_wall_particles_sums_to_interpolation_error() {
         let c = Constants::new(&Physics::default(), 0.01);
-        let tank = TankLattice {
-            cells: [30, 20, 12],
-            layers: 3,
-        };
+        let tank = TankLattice::cubic([30, 20, 12], 3);
         let field = WallField::new(&tank, &c);
         // Where fluid particles are: inside the tank, at least half a spacing from its faces
         // (a spacing from the nearest wall site). Measured worst (RMS) errors at l0 / 4, in

@@ -4,119 +4,120 @@
 //! (`tank.boundary = "fields"`, docs/METHOD.md).
 //!
 //! Lengths here are in lattice units (multiples of l0) with the tank's inner corner at the
-//! origin: inner cell (i, j, k) spans [i, i + 1) x [j, j + 1) x [k, k + 1) and its site, where a
-//! particle starts, is at its centre.
+//! origin. The wall sites are the water's lattice (`Packing`) continued through the faces:
+//! on the seed's cubic lattice, inner cell (i, j, k) spans [i, i + 1) x [j, j + 1) x
+//! [k, k + 1) and its site, where a particle starts, is at its centre.
 
 mod field;
 
-pub use field::{WallField, WallSample, SAMPLES_PER_SPACING};
+pub use field::{WallField, WallSample};
 
+use crate::scenario::Packing;
 use glam::DVec3;
 
-/// The walls of a box tank: `layers` layers of sites on the floor and the four sides, up to
-/// the rim (the top is open).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// The walls of a box tank: `layers` spacings of sites on the floor and the four sides, up
+/// to the rim (the top is open).
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TankLattice {
-    /// Inner cells along x, y (up), z.
-    pub cells: [i64; 3],
+    pub packing: Packing,
+    /// Inner size along x, y (up), z: whole layers of the packing.
+    pub interior: DVec3,
     pub layers: i64,
 }
 
 impl TankLattice {
-    /// Whether site (i, j, k) is a wall site: outside the inner box, within `layers` of it,
-    /// not above the rim.
-    pub fn is_wall(&self, [i, j, k]: [i64; 3]) -> bool {
-        let [nx, ny, nz] = self.cells;
-        let l = self.layers;
-        let within =
-            (-l..nx + l).contains(&i) && (-l..ny).contains(&j) && (-l..nz + l).contains(&k);
-        let inside = (0..nx).contains(&i) && j >= 0 && (0..nz).contains(&k);
+    /// The seed's cubic walls about `cells` inner cells.
+    pub fn cubic(cells: [i64; 3], layers: i64) -> TankLattice {
+        TankLattice {
+            packing: Packing::Cubic,
+            interior: DVec3::new(cells[0] as f64, cells[1] as f64, cells[2] as f64),
+            layers,
+        }
+    }
+
+    /// Whether the site at `c` is a wall site: outside the inner box, within `layers` of
+    /// it, not above the rim.
+    pub fn is_wall(&self, c: DVec3) -> bool {
+        let n = self.interior;
+        let l = self.layers as f64;
+        let within = c.cmpge(DVec3::splat(-l)).all() && c.x < n.x + l && c.y < n.y && c.z < n.z + l;
+        let inside = c.x >= 0.0 && c.x < n.x && c.y >= 0.0 && c.z >= 0.0 && c.z < n.z;
         within && !inside
     }
 
     /// Every wall site, z slowest and x fastest (the order of the seed's wall particles).
-    pub fn sites(&self) -> Vec<[i64; 3]> {
-        let [nx, ny, nz] = self.cells;
-        let l = self.layers;
-        let mut sites = Vec::new();
-        for k in -l..nz + l {
-            for j in -l..ny {
-                for i in -l..nx + l {
-                    if self.is_wall([i, j, k]) {
-                        sites.push([i, j, k]);
-                    }
-                }
-            }
-        }
-        sites
-    }
-
-    /// A site's centre, in lattice units.
-    pub fn centre(site: [i64; 3]) -> DVec3 {
-        DVec3::new(site[0] as f64, site[1] as f64, site[2] as f64) + 0.5
+    pub fn sites(&self) -> Vec<DVec3> {
+        self.packing.wall_sites(self.interior, self.layers as f64)
     }
 
     /// Calls `f(centre)` for every wall site within `radius` of `x` (lattice units).
     pub fn for_each_site_near(&self, x: DVec3, radius: f64, mut f: impl FnMut(DVec3)) {
-        let lo = (x - radius - 0.5).ceil();
-        let hi = (x + radius - 0.5).floor();
-        for k in lo.z as i64..=hi.z as i64 {
-            for j in lo.y as i64..=hi.y as i64 {
-                for i in lo.x as i64..=hi.x as i64 {
-                    let centre = TankLattice::centre([i, j, k]);
-                    if self.is_wall([i, j, k]) && centre.distance_squared(x) < radius * radius {
-                        f(centre);
-                    }
-                }
+        self.packing.for_each_site_near(x, radius, |site| {
+            if self.is_wall(site) {
+                f(site);
             }
-        }
+        });
     }
 
-    /// The same tank with every long axis shortened to `2 fold` cells (`fold` = K), and the
-    /// map from a position in this tank to the position in the short one where the walls
-    /// within `fold - 1/2` look the same: for radii up to `fold - 1/2`, a sum over the wall
-    /// sites near `x` equals the same sum in the short tank near `folded(x)`.
-    pub fn folded(&self, fold: i64) -> (TankLattice, Fold) {
-        let short = self.cells.map(|n| n.min(2 * fold));
+    /// The same tank with every long axis shortened to between `2 fold` and `2 fold` plus
+    /// one period of the lattice, and the map from a position in this tank to the position
+    /// in the short one where the walls look the same: for radii up to `fold` - period +
+    /// half a layer, a sum over the wall sites near `x` equals the same sum in the short
+    /// tank near `folded(x)`.
+    pub fn folded(&self, fold: f64) -> (TankLattice, Fold) {
+        let period = self.packing.period();
+        let shift = self.interior.to_array().map(|n| {
+            if n < 2.0 * fold + period {
+                0.0
+            } else {
+                period * ((n - 2.0 * fold) / period).floor()
+            }
+        });
+        let shift = DVec3::from(shift);
         (
             TankLattice {
-                cells: short,
-                layers: self.layers,
+                interior: self.interior - shift,
+                ..*self
             },
             Fold {
-                cells: self.cells,
+                interior: self.interior,
                 fold,
+                period,
+                shift,
             },
         )
     }
 }
 
-/// Folds the middle of each axis longer than `2 fold` cells onto one cell (the lattice is
-/// periodic there), and its far end next to it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// Folds the middle of each axis longer than `2 fold` plus a period onto one period of the
+/// lattice, and its far end next to it, `shift` (whole periods) nearer.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Fold {
-    pub cells: [i64; 3],
-    pub fold: i64,
+    pub interior: DVec3,
+    pub fold: f64,
+    pub period: f64,
+    pub shift: DVec3,
 }
 
 impl Fold {
     pub fn apply(&self, x: DVec3) -> DVec3 {
         let mut u = x;
         for a in 0..3 {
-            u[a] = fold_axis(x[a], self.cells[a] as f64, self.fold as f64);
+            u[a] = self.axis(x[a], self.interior[a], self.shift[a]);
         }
         u
     }
-}
 
-/// `shaders/common.wgsl`'s `fold_axis`, in f64.
-fn fold_axis(x: f64, n: f64, k: f64) -> f64 {
-    if n <= 2.0 * k || x < k {
-        x
-    } else if x > n - k {
-        x - (n - 2.0 * k)
-    } else {
-        k - 1.0 + (x - x.floor())
+    /// `shaders/common.wgsl`'s `fold_axis`, in f64.
+    fn axis(&self, x: f64, n: f64, shift: f64) -> f64 {
+        let (k, p) = (self.fold, self.period);
+        if shift == 0.0 || x < k {
+            x
+        } else if x > n - k {
+            x - shift
+        } else {
+            k - p + ((x - k) - p * ((x - k) / p).floor())
+        }
     }
 }
 
@@ -124,28 +125,26 @@ fn fold_axis(x: f64, n: f64, k: f64) -> f64 {
 mod tests {
     use super::*;
 
-    const TANK: TankLattice = TankLattice {
-        cells: [20, 14, 9],
-        layers: 3,
-    };
+    fn tank() -> TankLattice {
+        TankLattice::cubic([20, 14, 9], 3)
+    }
 
     #[test]
     fn the_walls_are_the_shell_of_the_inner_box() {
-        let sites = TANK.sites();
+        let tank = tank();
+        let sites = tank.sites();
         let outer = (20 + 6) * (14 + 3) * (9 + 6);
         assert_eq!(sites.len() as i64, outer - 20 * 14 * 9);
-        assert!(
-            TANK.is_wall([-1, 5, 4]) && TANK.is_wall([19, -3, 8]) && TANK.is_wall([22, 13, 11])
-        );
-        assert!(
-            !TANK.is_wall([0, 0, 0]) && !TANK.is_wall([-1, 14, 4]) && !TANK.is_wall([-4, 0, 0])
-        );
+        let wall = |i: f64, j: f64, k: f64| tank.is_wall(DVec3::new(i, j, k) + 0.5);
+        assert!(wall(-1.0, 5.0, 4.0) && wall(19.0, -3.0, 8.0) && wall(22.0, 13.0, 11.0));
+        assert!(!wall(0.0, 0.0, 0.0) && !wall(-1.0, 14.0, 4.0) && !wall(-4.0, 0.0, 0.0));
     }
 
     #[test]
     fn sums_near_walls_are_the_same_in_the_folded_tank() {
-        let (short, fold) = TANK.folded(4);
-        assert_eq!(short.cells, [8, 8, 8]);
+        let tank = tank();
+        let (short, fold) = tank.folded(4.0);
+        assert_eq!(short.interior, DVec3::splat(8.0));
         let sum = |tank: &TankLattice, x: DVec3| {
             let mut s = 0.0;
             tank.for_each_site_near(x, 3.5, |c| s += 1.0 / (1.0 + c.distance_squared(x)));
@@ -160,8 +159,53 @@ mod tests {
             DVec3::new(15.1, 16.0, 2.0),
         ] {
             let u = fold.apply(x);
-            let (a, b) = (sum(&TANK, x), sum(&short, u));
+            let (a, b) = (sum(&tank, x), sum(&short, u));
             assert!((a - b).abs() < 1e-12, "{x} -> {u}: {a} vs {b}");
         }
+    }
+
+    #[test]
+    fn fcc_sums_near_walls_are_the_same_in_the_folded_tank() {
+        // Whole fcc layers, an odd count along z: each long axis folds by whole periods
+        // (cubes of 4^(1/3) l0), so its far wall keeps its place in the lattice.
+        let tank = TankLattice {
+            packing: Packing::Fcc,
+            interior: Packing::Fcc.interior([20.0, 14.0, 9.0], 1.0),
+            layers: 3,
+        };
+        let radius = 3.5;
+        let fold = (radius + tank.packing.period() - tank.packing.half_layer()).ceil();
+        let (short, folding) = tank.folded(fold);
+        let period = tank.packing.period();
+        for a in 0..3 {
+            let (n, m) = (tank.interior[a], short.interior[a]);
+            let periods = (n - m) / period;
+            assert!((periods - periods.round()).abs() < 1e-9 && m < 2.0 * fold + period);
+        }
+        let sum = |tank: &TankLattice, x: DVec3| {
+            let (mut s, mut count) = (0.0, 0);
+            tank.for_each_site_near(x, radius, |c| {
+                s += 1.0 / (1.0 + c.distance_squared(x));
+                count += 1;
+            });
+            (s, count)
+        };
+        let n = tank.interior;
+        let mut near_walls = 0;
+        for x in [
+            DVec3::new(0.3, 0.6, 0.5),
+            DVec3::new(9.7, 0.2, 4.5),
+            n - DVec3::new(0.4, 0.2, 0.1),
+            DVec3::new(10.25, 7.75, 4.5),
+            DVec3::new(5.5, n.y - 1.1, -0.4),
+            DVec3::new(15.1, 16.0, 2.0),
+            DVec3::new(n.x + 1.0, 3.3, n.z - 2.0),
+        ] {
+            let u = folding.apply(x);
+            let (a, b) = (sum(&tank, x), sum(&short, u));
+            assert!((a.0 - b.0).abs() < 1e-12, "{x} -> {u}: {a:?} vs {b:?}");
+            near_walls += usize::from(a.1 > 0);
+        }
+        assert_eq!(near_walls, 6);
     }
 }

@@ -86,7 +86,7 @@ pub const STABILIZED: Variant = Variant {
 /// The seed's scheme; one setting of it changed at a time (METHOD.md: re 2.1/3.1 l0, smooth
 /// weight, c = 12 m/s, Courant numbers 0.2 flow and 0.5 acoustic) and one cheap
 /// combination; issue 11's ingredients added to it one at a time; the stabilized scheme,
-/// and that on the fcc lattice (which needs the walls as particles), there also with the
+/// and that on the fcc lattice (with the walls as particles, as stop 22 measured it), there also with the
 /// artificial viscosity reconstructed, and with the floor holding the water's weight.
 pub const VARIANTS: [Variant; 16] = [
     SEED,
