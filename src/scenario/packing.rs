@@ -66,12 +66,13 @@ impl Packing {
         sites
     }
 
-    /// Samples per l0 of the walls' fields (`walls::WallField`): every site a sample,
-    /// 4 per l0 on the cubic lattice, 8 per cube side (5.04 per l0) on fcc.
+    /// Samples per l0 of the walls' fields (`walls::WallField`), so that every site is a
+    /// sample: 4 per l0 on the cubic lattice, 6 per cube side (3.78 per l0) on fcc, whose
+    /// sites lie half a side apart along each axis.
     pub fn field_samples(self) -> f64 {
         match self {
             Packing::Cubic => 4.0,
-            Packing::Fcc => 8.0 / self.period(),
+            Packing::Fcc => 6.0 / self.period(),
         }
     }
 

@@ -310,6 +310,41 @@ mod interpolation {
     }
 
     #[test]
+    fn the_fcc_field_gives_the_fcc_walls_sums_to_interpolation_error() {
+        let physics = Physics {
+            packing: crate::scenario::Packing::Fcc,
+            ..Physics::default()
+        };
+        let c = Constants::new(&physics, 0.01);
+        let tank = TankLattice {
+            packing: physics.packing,
+            interior: physics.packing.interior([0.3, 0.2, 0.12], 0.01),
+            layers: 3,
+        };
+        let field = WallField::new(&tank, &c);
+        // Where fluid particles are, at least half a layer (0.4 l0) from the faces; the far
+        // corner lies past the folds of x and z. Measured worst (RMS) errors at 3.78 samples
+        // per l0, in n0: n_w 0.0053 (0.0017) at a flat floor, 0.0080 (0.0028) at an edge,
+        // 0.0092 (0.0037) in the far corner, 0.0048 (0.0010) at the rim; V within 0.12 / l0,
+        // H within 2.3 % of |g| n0 / 3. Bounds: a little above.
+        let h_scale = c.gravity.length() * c.n0_gradient / 3.0;
+        let n = tank.interior;
+        for (place, lo, hi) in [
+            ("flat floor", DVec3::new(8.0, 0.4, 5.0), DVec3::new(20.0, 3.0, 7.0)),
+            ("edge", DVec3::new(0.4, 0.4, 5.0), DVec3::new(3.0, 3.0, 7.0)),
+            ("far corner", DVec3::new(n.x - 3.0, 0.4, n.z - 3.0), DVec3::new(n.x - 0.4, 3.0, n.z - 0.4)),
+            ("rim", DVec3::new(0.4, n.y - 2.0, 5.0), DVec3::new(3.0, n.y + 2.0, 7.0)),
+        ] {
+            let [d, v, h] = errors(&field, &tank, &c, lo, hi);
+            eprintln!("fcc {place}: n_w {d:?}, V {v:?}, H {h:?} (worst, RMS)");
+            assert!(d.0 < 0.01 * c.n0_density, "{place}: n_w off by {d:?}");
+            assert!(d.1 < 0.004 * c.n0_density, "{place}: n_w off by {d:?}");
+            assert!(v.0 < 0.15, "{place}: V off by {v:?}");
+            assert!(h.0 < 0.04 * h_scale, "{place}: H off by {h:?}");
+        }
+    }
+
+    #[test]
     fn the_field_gives_the_wall_particles_sums_to_interpolation_error() {
         let c = Constants::new(&Physics::default(), 0.01);
         let tank = TankLattice::cubic([30, 20, 12], 3);
