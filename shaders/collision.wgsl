@@ -38,7 +38,13 @@ fn wall_collisions(r: vec3<f32>, u: vec3<f32>) -> vec3<f32> {
     let first = scene.lattice_first;
     let spread = select(0.0, 0.5, scene.lattice_sites > 1u);
     let lo = ceil((x - reach) / side - first - spread);
-    let hi = floor((x + reach) / side - first);
+    var hi = floor((x + reach) / side - first);
+    // No site within reach of a particle whose reach lies inside the tank's inner box: its
+    // loops are left empty (lavapipe runs a loop's body only while a lane is in it).
+    let n = scene.tank_interior;
+    if all(x - reach >= vec3<f32>(0.0)) && x.x + reach <= n.x && x.z + reach <= n.z {
+        hi.z = lo.z - 1.0;
+    }
     var du = vec3<f32>(0.0);
     for (var k = lo.z; k <= hi.z; k += 1.0) {
         for (var j = lo.y; j <= hi.y; j += 1.0) {
