@@ -33,16 +33,19 @@ fn list_at_wheel(j: u32, i: u32) {
     }
 }
 
-// Fluid particle i joins the list of each wheel particle within re_gradient: those of its
-// own list (after the search, so that the atomics run for its listed neighbours rather
-// than for every candidate: lavapipe runs a branch's body for every candidate), or, when
-// its list overflowed, those a search finds.
-fn list_at_wheels(i: u32, r: vec3<f32>, listed: u32) {
+// Fluid particle i joins the list of each of the `wheels` wheel particles within
+// re_gradient: those of its own list (after the search, so that the atomics run for its
+// listed neighbours rather than for every candidate: lavapipe runs a branch's body for
+// every candidate), read up to the last of them (none read without one), or, when its list
+// overflowed, those a search finds.
+fn list_at_wheels(i: u32, r: vec3<f32>, listed: u32, wheels: u32) {
     if listed <= LISTED_MOST {
-        for (var k = 1u; k <= listed; k++) {
+        var found = 0u;
+        for (var k = 1u; k <= listed && found < wheels; k++) {
             let j = neighbours[list_slot(i, k)];
             if (j & WALL_BIT) == 0u && kind_of(position[j]) == WHEEL {
                 list_at_wheel(j, i);
+                found++;
             }
         }
         return;
@@ -80,6 +83,7 @@ fn moving_pressure(@builtin(global_invocation_id) gid: vec3<u32>) {
     let reach2 = scene.re_density * scene.re_density;
     let gradient2 = scene.re_gradient * scene.re_gradient;
     var listed = 0u;
+    var wheels = 0u;
     var n = 0.0;
     for (var z = box.lo.z; z <= box.hi.z; z++) {
         for (var y = box.lo.y; y <= box.hi.y; y++) {
@@ -95,7 +99,9 @@ fn moving_pressure(@builtin(global_invocation_id) gid: vec3<u32>) {
                 // under a branch than for one without. A wheel particle that sums its number
                 // density (WHEEL_DENSITY) lists nothing, and its own slots are not read then.
                 neighbours[list_slot(i, min(listed + 1u, LISTED_MOST + 1u))] = j;
-                listed += u32(fluid && r2 < gradient2 && r2 > 0.0);
+                let near = fluid && r2 < gradient2 && r2 > 0.0;
+                listed += u32(near);
+                wheels += u32(near && kind_of(q) == WHEEL);
             }
             if !WALL_PARTICLES {
                 continue;
@@ -123,7 +129,7 @@ fn moving_pressure(@builtin(global_invocation_id) gid: vec3<u32>) {
         // More than LISTED_MOST neighbours: step 6 searches the grid instead.
         neighbours[list_slot(i, 0u)] = listed;
         if !WHEEL_DENSITY {
-            list_at_wheels(i, p.xyz, listed);
+            list_at_wheels(i, p.xyz, listed, wheels);
         }
     }
     if !WALL_PARTICLES {
