@@ -36,7 +36,7 @@ fn wall_collisions(r: vec3<f32>, u: vec3<f32>) -> vec3<f32> {
     let reach = scene.collision_distance * scene.inverse_spacing;
     let side = scene.lattice_side;
     let first = scene.lattice_first;
-    let spread = select(0.0, 0.5, scene.lattice_sites > 1u);
+    let spread = select(0.0, 0.5, LATTICE_SITES > 1u);
     let lo = ceil((x - reach) / side - first - spread);
     var hi = floor((x + reach) / side - first);
     // No site within reach of a particle whose reach lies inside the tank's inner box: its
@@ -49,7 +49,7 @@ fn wall_collisions(r: vec3<f32>, u: vec3<f32>) -> vec3<f32> {
     for (var k = lo.z; k <= hi.z; k += 1.0) {
         for (var j = lo.y; j <= hi.y; j += 1.0) {
             for (var i = lo.x; i <= hi.x; i += 1.0) {
-                for (var b = 0u; b < scene.lattice_sites; b++) {
+                for (var b = 0u; b < LATTICE_SITES; b++) {
                     let site = (vec3<f32>(i, j, k) + LATTICE_BASIS[b] + first) * side;
                     if is_wall_site(site) {
                         let centre = site / scene.inverse_spacing;

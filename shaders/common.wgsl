@@ -67,10 +67,9 @@ struct Scene {
     tail_cells: u32,
     // Where the wall particles' part of `cell_start` begins.
     wall_table: u32,
-    // The lattice's first site from the inner corner (in cube sides), and its sites per cube:
-    // the first `lattice_sites` of LATTICE_BASIS.
+    // The lattice's first site from the inner corner, in cube sides.
     lattice_first: f32,
-    lattice_sites: u32,
+    _pad4: u32,
     // The walls' field's samples per l0.
     field_samples: f32,
 }
@@ -125,6 +124,9 @@ const WALL_BIT: u32 = 0x80000000u;
 override SMOOTH_WEIGHT: bool = true;
 // The walls are the seed's wall particles when true, fields of position otherwise.
 override WALL_PARTICLES: bool = true;
+// Sites per cube of the walls' lattice: the first LATTICE_SITES of LATTICE_BASIS (1 on the
+// cubic lattice, 4 on fcc; a constant, so that the cubic lattice's loops over them vanish).
+override LATTICE_SITES: u32 = 1u;
 
 // Group 0: what every pass reads and none writes (kept small: all bindings of a pipeline
 // count against wgpu's default limit of 8 storage buffers). Each pass's own are group 1.

@@ -95,12 +95,14 @@ impl Packing {
         let spread = if basis.len() > 1 { 0.5 } else { 0.0 };
         let lo = ((x - radius) / side - first - spread).ceil();
         let hi = ((x + radius) / side - first).floor();
+        let reach2 = radius * radius;
         for k in lo.z as i64..=hi.z as i64 {
             for j in lo.y as i64..=hi.y as i64 {
                 for i in lo.x as i64..=hi.x as i64 {
+                    let cube = DVec3::new(i as f64, j as f64, k as f64) + first;
                     for &b in basis {
-                        let site = self.site([i, j, k], b);
-                        if site.distance_squared(x) < radius * radius {
+                        let site = (cube + DVec3::from(b)) * side;
+                        if site.distance_squared(x) < reach2 {
                             f(site);
                         }
                     }

@@ -94,10 +94,9 @@ pub struct Scene {
     pub tail_cells: u32,
     /// Where the wall particles' part of `cell_start` begins.
     pub wall_table: u32,
-    /// The lattice's first site from the inner corner, in cube sides, and its sites per
-    /// cube (`Packing`).
+    /// The lattice's first site from the inner corner, in cube sides (`Packing`).
     pub lattice_first: f32,
-    pub lattice_sites: u32,
+    pub _pad4: u32,
     /// The walls' field's samples per l0.
     pub field_samples: f32,
 }
@@ -283,7 +282,7 @@ impl Scene {
             tail_cells: tail_cells(dynamic_count),
             wall_table: grid.most_cells(field.is_some()) + tail_cells(dynamic_count) + 1,
             lattice_first: (packing.half_layer() / packing.period()) as f32,
-            lattice_sites: packing.sites_per_cube() as u32,
+            _pad4: 0,
             field_samples: field.map_or(0.0, |f| f.samples_per_spacing as f32),
         }
     }
