@@ -556,10 +556,18 @@ fn collisions_with_fcc_wall_fields_match_the_reference() {
         .collect();
     for (k, &i) in fluid.iter().enumerate() {
         // A third onto the floor, a third at the side x = 0, a third at z = 0.
-        let mut p = DVec3::new(size.x * random.next(), 0.2 * size.y * random.next(), size.z * random.next());
+        let mut p = DVec3::new(
+            size.x * random.next(),
+            0.2 * size.y * random.next(),
+            size.z * random.next(),
+        );
         let axis = k % 3;
         p[axis] = l0 * (0.05 + 0.9 * random.next());
-        let mut u = DVec3::new(0.3 * random.signed(), 0.3 * random.signed(), 0.3 * random.signed());
+        let mut u = DVec3::new(
+            0.3 * random.signed(),
+            0.3 * random.signed(),
+            0.3 * random.signed(),
+        );
         u[axis] = -1.0;
         initial.position[i] = p;
         initial.velocity[i] = u;
@@ -571,7 +579,10 @@ fn collisions_with_fcc_wall_fields_match_the_reference() {
     run_pass(&mut sim, &gpu, Pass::Collision);
     reference.collide(DT);
     let (dr, du) = differences(&sim.snapshot(&gpu), &reference);
-    assert!(dr < 1e-5 && du < 1e-4, "position {dr} l0, velocity {du} m/s");
+    assert!(
+        dr < 1e-5 && du < 1e-4,
+        "position {dr} l0, velocity {du} m/s"
+    );
     let turned = fluid
         .iter()
         .enumerate()
@@ -615,8 +626,17 @@ fn a_still_block_on_the_fcc_lattice_tracks_the_reference() {
         reference.advance(&frame.plan);
         let s = stepper.sim.snapshot(&gpu);
         let (position, speed) = differences(&s, &reference);
-        assert!(position < 1e-4, "{boundary}: positions differ by up to {position} l0");
-        assert!(speed < 1e-3, "{boundary}: velocities differ by up to {speed} m/s");
-        assert!(reference.max_fluid_speed() > 1e-4, "{boundary}: nothing moved");
+        assert!(
+            position < 1e-4,
+            "{boundary}: positions differ by up to {position} l0"
+        );
+        assert!(
+            speed < 1e-3,
+            "{boundary}: velocities differ by up to {speed} m/s"
+        );
+        assert!(
+            reference.max_fluid_speed() > 1e-4,
+            "{boundary}: nothing moved"
+        );
     }
 }

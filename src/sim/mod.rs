@@ -201,7 +201,10 @@ impl Simulation {
         let overrides = [
             ("SMOOTH_WEIGHT", smooth as u8 as f64),
             ("WALL_PARTICLES", wall_particles as u8 as f64),
-            ("LATTICE_SITES", initial.tank.packing.sites_per_cube() as f64),
+            (
+                "LATTICE_SITES",
+                initial.tank.packing.sites_per_cube() as f64,
+            ),
         ];
         let context = Context {
             device,

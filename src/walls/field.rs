@@ -23,7 +23,6 @@ use crate::physics::Constants;
 use crate::scenario::{DensityWeight, WallWeight};
 use glam::DVec3;
 
-
 /// The walls' sums at one point, in lattice units (V in 1 / l0; n_w and H are scale-free).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct WallSample {
@@ -330,10 +329,22 @@ mod interpolation {
         let h_scale = c.gravity.length() * c.n0_gradient / 3.0;
         let n = tank.interior;
         for (place, lo, hi) in [
-            ("flat floor", DVec3::new(8.0, 0.4, 5.0), DVec3::new(20.0, 3.0, 7.0)),
+            (
+                "flat floor",
+                DVec3::new(8.0, 0.4, 5.0),
+                DVec3::new(20.0, 3.0, 7.0),
+            ),
             ("edge", DVec3::new(0.4, 0.4, 5.0), DVec3::new(3.0, 3.0, 7.0)),
-            ("far corner", DVec3::new(n.x - 3.0, 0.4, n.z - 3.0), DVec3::new(n.x - 0.4, 3.0, n.z - 0.4)),
-            ("rim", DVec3::new(0.4, n.y - 2.0, 5.0), DVec3::new(3.0, n.y + 2.0, 7.0)),
+            (
+                "far corner",
+                DVec3::new(n.x - 3.0, 0.4, n.z - 3.0),
+                DVec3::new(n.x - 0.4, 3.0, n.z - 0.4),
+            ),
+            (
+                "rim",
+                DVec3::new(0.4, n.y - 2.0, 5.0),
+                DVec3::new(3.0, n.y + 2.0, 7.0),
+            ),
         ] {
             let [d, v, h] = errors(&field, &tank, &c, lo, hi);
             eprintln!("fcc {place}: n_w {d:?}, V {v:?}, H {h:?} (worst, RMS)");
