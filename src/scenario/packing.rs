@@ -52,20 +52,6 @@ impl Packing {
         DVec3::from(size.map(|x| (x / l0 / layer).round().max(1.0) * layer))
     }
 
-    /// The sites of the lattice continued from the water through the faces of a tank of
-    /// `interior` size (l0) into `layers` spacings of walls on the floor and the four sides,
-    /// up to the rim: the wall particles that continue the water's lattice.
-    pub fn wall_sites(self, interior: DVec3, layers: f64) -> Vec<DVec3> {
-        let lo = DVec3::splat(-layers);
-        let hi = DVec3::new(interior.x + layers, interior.y, interior.z + layers);
-        let inside = |p: DVec3| {
-            p.x >= 0.0 && p.x < interior.x && p.y >= 0.0 && p.z >= 0.0 && p.z < interior.z
-        };
-        let mut sites = self.sites_in(lo, hi);
-        sites.retain(|&p| !inside(p));
-        sites
-    }
-
     /// Samples per l0 of the walls' fields (`walls::WallField`), so that every site is a
     /// sample: 4 per l0 on the cubic lattice, 6 per cube side (3.78 per l0) on fcc, whose
     /// sites lie half a side apart along each axis.
@@ -181,13 +167,17 @@ mod tests {
                 }
             }
         }
-        let interior = DVec3::new(6.0, 5.0, 4.0);
-        assert_eq!(Packing::Cubic.wall_sites(interior, 3.0), seed);
+        assert_eq!(tank.sites(), seed);
         // Under fcc, water and walls together are one lattice: every site within 3 l0 of
         // the interior's floor and sides is a wall site or an inner one.
         let fcc = Packing::Fcc;
         let interior = fcc.interior([6.0, 5.0, 4.0], 1.0);
-        let walls = fcc.wall_sites(interior, 3.0);
+        let tank = TankLattice {
+            packing: fcc,
+            interior,
+            layers: 3,
+        };
+        let walls = tank.sites();
         let inner = fcc.sites_in(DVec3::ZERO, interior);
         let all = fcc.sites_in(
             DVec3::new(-3.0, -3.0, -3.0),
@@ -196,11 +186,6 @@ mod tests {
         assert_eq!(walls.len() + inner.len(), all.len());
         assert!(walls.iter().all(|w| !inner.contains(w)));
         // The walls' search finds the same sites.
-        let tank = TankLattice {
-            packing: fcc,
-            interior,
-            layers: 3,
-        };
         let mut near = Vec::new();
         tank.for_each_site_near(0.5 * interior, 50.0, |c| near.push(c));
         assert_eq!(near.len(), walls.len());

@@ -45,9 +45,16 @@ impl TankLattice {
         within && !inside
     }
 
-    /// Every wall site, z slowest and x fastest (the order of the seed's wall particles).
+    /// Every wall site, z slowest and x fastest (the order of the seed's wall particles),
+    /// the sites of one cube of the lattice together: the water's lattice continued through
+    /// the faces, the wall particles that continue it.
     pub fn sites(&self) -> Vec<DVec3> {
-        self.packing.wall_sites(self.interior, self.layers as f64)
+        let (n, l) = (self.interior, self.layers as f64);
+        let mut sites = self
+            .packing
+            .sites_in(DVec3::splat(-l), DVec3::new(n.x + l, n.y, n.z + l));
+        sites.retain(|&c| self.is_wall(c));
+        sites
     }
 
     /// Calls `f(centre)` for every wall site within `radius` of `x` (lattice units).
