@@ -86,9 +86,10 @@ pub const STABILIZED: Variant = Variant {
 /// The seed's scheme; one setting of it changed at a time (METHOD.md: re 2.1/3.1 l0, smooth
 /// weight, c = 12 m/s, Courant numbers 0.2 flow and 0.5 acoustic) and one cheap
 /// combination; issue 11's ingredients added to it one at a time; the stabilized scheme,
-/// and that on the fcc lattice (with the walls as particles, as stop 22 measured it), there also with the
-/// artificial viscosity reconstructed, and with the floor holding the water's weight.
-pub const VARIANTS: [Variant; 16] = [
+/// and that on the fcc lattice (with the walls as particles, as stop 22 measured it, there
+/// also with the artificial viscosity reconstructed; and since stop 33 with the walls as
+/// fields), and with the floor holding the water's weight.
+pub const VARIANTS: [Variant; 17] = [
     SEED,
     Variant {
         name: "seed, re_density 2.1",
@@ -161,6 +162,10 @@ pub const VARIANTS: [Variant; 16] = [
             ("physics.packing", "fcc"),
             ("tank.boundary", "particles"),
         ],
+    },
+    Variant {
+        name: "stabilized, fcc, walls as fields",
+        overrides: &[("physics.method", "stabilized"), ("physics.packing", "fcc")],
     },
     Variant {
         name: "stabilized, fcc, reconstructed",
