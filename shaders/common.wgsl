@@ -127,6 +127,9 @@ override WALL_PARTICLES: bool = true;
 // Sites per cube of the walls' lattice: the first LATTICE_SITES of LATTICE_BASIS (1 on the
 // cubic lattice, 4 on fcc; a constant, so that the cubic lattice's loops over them vanish).
 override LATTICE_SITES: u32 = 1u;
+// `physics.gradient = "compressible"`: each side of eq. 9's symmetric pair term brings
+// P / q^2, q = n / n0 = 1 + P / (rho0 c^2) (`pair_pressure`).
+override COMPRESSIBLE: bool = false;
 
 // Group 0: what every pass reads and none writes (kept small: all bindings of a pipeline
 // count against wgpu's default limit of 8 storage buffers). Each pass's own are group 1.
@@ -241,6 +244,16 @@ fn gradient_weight(r: f32) -> f32 {
         return 0.0;
     }
     return scene.re_gradient / r - 1.0;
+}
+
+// What a particle of pressure P brings to a pair term of eq. 9: P, or with COMPRESSIBLE
+// P / q^2, q = 1 + P / (rho0 c^2) from eq. 8 (1 where P is clamped at zero).
+fn pair_pressure(pressure: f32) -> f32 {
+    if !COMPRESSIBLE {
+        return pressure;
+    }
+    let q = 1.0 + max(pressure, 0.0) / (scene.density * scene.sound_speed * scene.sound_speed);
+    return pressure / (q * q);
 }
 
 // The walls' sums at a point: n_w, V = sum x_j / r^2 w_grad and H = sum (g . x_j) x_j /

@@ -2,7 +2,8 @@
 // grad P_i = d / n0 sum_j (P_j - Pmin_i) r_ij / |r_ij|^2 w(r_ij), with Pmin_i the smallest
 // pressure among i and its neighbours; u' = -dt grad P / rho; u += u'; r += dt u'.
 // With SYMMETRIC (`physics.gradient = "symmetric"`), -P_i takes Pmin_i's place: the pair
-// term (P_i + P_j), equal and opposite on i and j, so momentum is kept.
+// term (P_i + P_j), equal and opposite on i and j, so momentum is kept; with COMPRESSIBLE
+// (common.wgsl) each side brings P / q^2 instead (`pair_pressure`).
 // Optionally, for interior particles (the moment matrix M_i = d / n0 sum_j w r_ij r_ij^T /
 // |r_ij|^2, the identity in a full lattice, with det M_i over INTERIOR_DETERMINANT): the
 // gradient corrected, M_i^-1 grad P_i (Khayyer & Gotoh), and the position shifted by
@@ -67,7 +68,7 @@ fn add_neighbour(sums: ptr<function, GradientSums>, x: vec3<f32>, pressure: f32,
         if ARTIFICIAL_VISCOSITY > 0.0 {
             (*sums).closing += closing / r2 * term;
         }
-        (*sums).weighted_pressure += pressure * term;
+        (*sums).weighted_pressure += pair_pressure(pressure) * term;
         (*sums).weighted += term;
         (*sums).smallest = min((*sums).smallest, pressure);
         if CORRECTED || SHIFTING > 0.0 {
@@ -89,7 +90,8 @@ fn add_neighbour(sums: ptr<function, GradientSums>, x: vec3<f32>, pressure: f32,
 // jet or at the free surface, all under a head of re), the sites take
 // P_j = P~_i + f_i rho0 g . x_j with P~_i = P-_i - f_i rho0 g . x-_i, the mean extrapolated
 // to r_i (in the manner of Adami et al. 2012): (P~_i - Pmin_i) V + f_i rho0 H (-P_i in
-// Pmin_i's place with SYMMETRIC, `floor`).
+// Pmin_i's place with SYMMETRIC, `floor`). With COMPRESSIBLE the sites' pressures are
+// scaled by i's own 1 / q_i^2: they stand in for water as squeezed as i's.
 fn wall_terms(walls: WallSums, pressure: f32, floor: f32, sums: ptr<function, GradientSums>) -> vec3<f32> {
     let own = scene.re_gradient * scene.inverse_spacing - 1.0;
     let weights = own + (*sums).weights;
@@ -97,7 +99,8 @@ fn wall_terms(walls: WallSums, pressure: f32, floor: f32, sums: ptr<function, Gr
     let weight = scene.density * scene.gravity;
     let head = clamp(mean / (length(weight) * scene.re_gradient), 0.0, 1.0);
     let base = mean - head * dot(weight, (*sums).offset_weighted) / weights;
-    return (base - floor) * walls.gradient + head * scene.density * walls.hydrostatic;
+    let squeeze = select(1.0, pair_pressure(pressure) / pressure, pressure > 0.0);
+    return (squeeze * base - floor) * walls.gradient + squeeze * head * scene.density * walls.hydrostatic;
 }
 
 // With FLOOR_WEIGHT, fluid neighbour j (x = r_j - r_i, pressure P_j) adds its share of
@@ -107,7 +110,7 @@ fn add_support(sums: ptr<function, GradientSums>, x: vec3<f32>, pressure: f32, j
     if r2 < scene.re_gradient * scene.re_gradient && r2 > 0.0 {
         let vertical = dot(x, normalize(scene.gravity)) * gradient_weight(sqrt(r2)) / r2;
         let support = scratch[support_at(j, RECONSTRUCTED)].x;
-        (*sums).supported_pressure += pressure * (support - 1.0) * vertical;
+        (*sums).supported_pressure += pair_pressure(pressure) * (support - 1.0) * vertical;
         (*sums).fluid_vertical += vertical;
     }
 }
@@ -200,14 +203,14 @@ fn correct(@builtin(global_invocation_id) gid: vec3<u32>) {
             }
         }
     }
-    let floor = select(sums.smallest, -u.w, SYMMETRIC);
+    let floor = select(sums.smallest, -pair_pressure(u.w), SYMMETRIC);
     var sum = sums.weighted_pressure - floor * sums.weighted;
     if !WALL_PARTICLES {
         sum += wall_terms(wall_sums(p.xyz, true), u.w, floor, &sums);
     }
     if FLOOR_WEIGHT {
         let support = scratch[support_at(i, RECONSTRUCTED)].x;
-        let vertical = sums.supported_pressure + u.w * (support - 1.0) * sums.fluid_vertical;
+        let vertical = sums.supported_pressure + pair_pressure(u.w) * (support - 1.0) * sums.fluid_vertical;
         sum += vertical * normalize(scene.gravity);
     }
     var gradient = 3.0 / scene.n0_gradient * sum;

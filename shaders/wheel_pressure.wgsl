@@ -1,6 +1,7 @@
 // Beyond the seed (its open problem): the force of the water's pressure on the wheel. The
 // wheel particle i takes from each fluid particle j within re the symmetric (conservative)
-// form of eq. 9, J_i = dt V d / n0 sum_j (P_i + P_j) (r_i - r_j) / r^2 w(r), with the wheel
+// form of eq. 9, J_i = dt V d / n0 sum_j (P_i + P_j) (r_i - r_j) / r^2 w(r) (with
+// COMPRESSIBLE each side's P / q^2, `pair_pressure`, as in step 6), with the wheel
 // particle's pressure extrapolated from the water as for a wall in SPH (Adami et al. 2012):
 // P_i = sum_j (P_j + rho g . (r_i - r_j)) w / sum_j w, which is also the pressure the
 // water then feels from the wheel in step 6. Over a flat surface under still water this is
@@ -35,7 +36,7 @@ fn add_fluid(sums: ptr<function, WheelSums>, r: vec3<f32>, j: u32) {
     if kind_of(q) == FLUID && r2 < scene.re_gradient * scene.re_gradient && r2 > 0.0 {
         let w = gradient_weight(sqrt(r2));
         (*sums).weighted += x * (w / r2);
-        (*sums).weighted_pressure += velocity[j].w * x * (w / r2);
+        (*sums).weighted_pressure += pair_pressure(velocity[j].w) * x * (w / r2);
         (*sums).extrapolated += (velocity[j].w + scene.density * dot(scene.gravity, x)) * w;
         (*sums).weights += w;
     }
@@ -88,7 +89,7 @@ fn wheel_pressure(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
     let pressure = select(0.0, max(sums.extrapolated / sums.weights, 0.0), sums.weights > 0.0);
     velocity[i].w = pressure;
-    let impulse = (pressure * sums.weighted + sums.weighted_pressure) * scene.dt * scene.fluid_mass / scene.density * 3.0 / scene.n0_gradient;
+    let impulse = (pair_pressure(pressure) * sums.weighted + sums.weighted_pressure) * scene.dt * scene.fluid_mass / scene.density * 3.0 / scene.n0_gradient;
     let arm = p.xyz - scene.wheel_centre;
     wheel_torque[scene.dynamic_count + id[i] - scene.wheel_first] = dot(cross(arm, impulse), scene.wheel_axis);
 }

@@ -106,6 +106,33 @@ impl Constants {
         (c2 * self.density / self.n0_density * (number_density - self.n0_density)).max(0.0)
     }
 
+    /// What particle i of pressure P brings to a pair term of eq. 9: P itself, or with the
+    /// compressible form P / q^2, q = n / n0 = 1 + P / (rho0 c^2) (eq. 8 read backwards;
+    /// q = 1 where P is clamped at zero).
+    pub fn pair_pressure(&self, pressure: f64) -> f64 {
+        if self.gradient != GradientForm::Compressible {
+            return pressure;
+        }
+        let q = 1.0 + pressure.max(0.0) / (self.density * self.sound_speed * self.sound_speed);
+        pressure / (q * q)
+    }
+
+    /// What the walls' sites' pressures are scaled by in particle i's eq. 9, where the walls
+    /// are fields: 1, or with the compressible form i's own 1 / q_i^2, the sites standing in
+    /// for water as squeezed as i's (a field's sum cannot take each site's own q).
+    pub fn wall_squeeze(&self, pressure: f64) -> f64 {
+        if pressure > 0.0 {
+            self.pair_pressure(pressure) / pressure
+        } else {
+            1.0
+        }
+    }
+
+    /// Whether eq. 9's pair term is symmetric (P_i + P_j, or its compressible form).
+    pub fn symmetric_gradient(&self) -> bool {
+        self.gradient != GradientForm::Minimum
+    }
+
     /// (dn / n0) / eps for the lattice squeezed by 1 - eps along one axis: how much a
     /// squeeze in height raises the number density (1 in the continuum limit).
     pub fn squeeze_stiffness(&self) -> f64 {

@@ -183,7 +183,7 @@ fn pressure_gradient_matches_the_reference() {
 /// particle: the length of the list step 5 writes for it.
 fn list_lengths(initial: &InitialState, physics: &Physics) -> Vec<usize> {
     let re = Constants::new(physics, initial.spacing).re_gradient;
-    let at = |i: usize| DVec3::from(initial.position[i]);
+    let at = |i: usize| initial.position[i];
     (0..initial.position.len())
         .filter(|&i| initial.kind[i] == Kind::Fluid)
         .map(|i| {
@@ -280,6 +280,36 @@ fn symmetric_gradient_and_artificial_viscosity_match_the_reference() {
         assert!(
             minimum > 100 && inviscid > 100,
             "{boundary:?}: {minimum} changed by the form, {inviscid} by the viscosity"
+        );
+    }
+}
+
+/// The compressible gradient (`physics.gradient = "compressible"`: each side of the pair
+/// term brings P / q^2) in step 6, among a turning wheel, with the walls' shares of the
+/// weight both ways where they are fields: the same velocities and positions on both sides,
+/// and the form at work (the symmetric form's reference differs).
+#[test]
+fn compressible_gradient_matches_the_reference() {
+    for (boundary, wall_weight) in [
+        (Boundary::Particles, WallWeight::Shared),
+        (Boundary::Fields, WallWeight::Shared),
+        (Boundary::Fields, WallWeight::Floor),
+    ] {
+        let (initial, physics) = random_state(5, true, boundary);
+        let with = |gradient: GradientForm| Physics {
+            gradient,
+            artificial_viscosity: 0.1,
+            wall_weight,
+            ..physics.clone()
+        };
+        let options = with(GradientForm::Compressible);
+        let reference = corrected_reference(&initial, &options);
+        assert_gradient_pass_matches(boundary, &initial, &options, &reference);
+        let symmetric = corrected_reference(&initial, &with(GradientForm::Symmetric));
+        let changed = moved(&reference.velocity, &symmetric.velocity, 1e-3);
+        assert!(
+            changed > 100,
+            "{boundary:?}, {wall_weight:?}: {changed} changed by the form"
         );
     }
 }
@@ -473,9 +503,17 @@ fn dense_water_is_searched_on_a_grid_split_along_x() {
 
 #[test]
 fn pressure_coupling_friction_and_load_match_the_reference() {
-    for boundary in BOUNDARIES {
+    let forms = [GradientForm::Symmetric, GradientForm::Compressible];
+    for (boundary, gradient) in BOUNDARIES.into_iter().flat_map(|b| forms.map(|f| (b, f))) {
         let gpu = gpu();
-        let (mut initial, scenario) = random_scene(7, true, boundary);
+        let (mut initial, mut scenario) = random_scene(7, true, boundary);
+        scenario.physics.gradient = gradient;
+        if gradient == GradientForm::Compressible {
+            // At 0.9 l0 one pair of this scene reaches the collision distance in step 4
+            // within f32's rounding of it, and the collision's jump parts the two sides by
+            // 1e-3 l0 (measured; at 0.85 and 0.5 l0 they agree to 7e-6 l0).
+            scenario.physics.collision_distance = 0.85;
+        }
         let wheel = initial.wheel.as_mut().unwrap();
         wheel.coupling = mps_wheel::scenario::Coupling::ImpulsePressure;
         wheel.friction_torque = 2e-4;
@@ -524,7 +562,10 @@ fn pressure_coupling_friction_and_load_match_the_reference() {
         );
         // The water feels the wheel's extrapolated pressure in step 6.
         let (largest, _) = differences(&sim.snapshot(&gpu), &reference);
-        assert!(largest < 1e-4, "positions differ by up to {largest} l0");
+        assert!(
+            largest < 1e-4,
+            "{boundary:?}, {gradient:?}: positions differ by up to {largest} l0"
+        );
     }
 }
 

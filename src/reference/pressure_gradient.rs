@@ -37,6 +37,8 @@ impl Reference {
     /// pressure extrapolated to them, P_j = P~_i + f_i rho0 g . x_j, adding
     /// (P~_i - Pmin_i) V(r_i) + f_i rho0 H(r_i) (walls/field.rs, `water_pressure_around`).
     /// With `gradient = "symmetric"`, -P_i takes Pmin_i's place: the pair term P_i + P_j.
+    /// With `"compressible"`, each side brings P / q^2 instead (`Constants::pair_pressure`),
+    /// and the wall sites' pressures are scaled by i's 1 / q_i^2 (`Constants::wall_squeeze`).
     ///
     /// With `gradient_correction` or `shifting`, for interior i (det M_i over
     /// INTERIOR_DETERMINANT, M_i = d / n0_grad sum_j w_grad r r^T / r^2): grad P_i becomes
@@ -80,11 +82,12 @@ impl Reference {
                     // w_grad(0) = 0: a coincident particle adds nothing (and no 0 / 0).
                     if r > 0.0 {
                         let term = x / (r * r) * c.gradient_weight(r);
-                        sum += (self.pressure[j] - p_min) * term;
+                        sum += (c.pair_pressure(self.pressure[j]) - p_min) * term;
                         concentration += term;
                         moment += DMat3::from_cols(x * term.x, x * term.y, x * term.z);
                         if let (Some(s), Kind::Fluid) = (&supports, self.kind[j]) {
-                            let (p_i, p_j) = (self.pressure[i], self.pressure[j]);
+                            let p_i = c.pair_pressure(self.pressure[i]);
+                            let p_j = c.pair_pressure(self.pressure[j]);
                             supported += (p_i * (s[i] - 1.0) + p_j * (s[j] - 1.0)) * down.dot(term);
                         }
                         if self.kind[j] == Kind::Fluid {
@@ -97,7 +100,9 @@ impl Reference {
                 if let Some(walls) = &self.walls {
                     let s = walls.at(self.position[i], c.spacing);
                     let (base, head) = self.water_pressure_around(&grid, i);
-                    sum += (base - p_min) * s.gradient + head * c.density * s.hydrostatic;
+                    let squeeze = c.wall_squeeze(self.pressure[i]);
+                    sum += (squeeze * base - p_min) * s.gradient
+                        + squeeze * head * c.density * s.hydrostatic;
                 }
                 if supports.is_some() {
                     sum += supported * down;
@@ -124,7 +129,8 @@ impl Reference {
             .collect()
     }
 
-    /// Pmin_i of eq. 9 (the least pressure within re_g), or -P_i for the symmetric form.
+    /// Pmin_i of eq. 9 (the least pressure within re_g), or minus i's share of a symmetric
+    /// pair term.
     fn pressure_floor(&self, grid: &super::neighbours::Grid, i: usize) -> f64 {
         let p_i = self.pressure[i];
         match self.constants.gradient {
@@ -140,7 +146,9 @@ impl Reference {
                 );
                 p_min
             }
-            GradientForm::Symmetric => -p_i,
+            GradientForm::Symmetric | GradientForm::Compressible => {
+                -self.constants.pair_pressure(p_i)
+            }
         }
     }
 

@@ -687,9 +687,15 @@ fn the_symmetric_gradient_keeps_momentum_and_the_minimum_form_does_not() {
         .map(|_| (random.vector() * 4.0 * L0, DVec3::ZERO, Kind::Fluid))
         .collect();
     let mut totals = Vec::new();
-    for gradient in [GradientForm::Minimum, GradientForm::Symmetric] {
+    for gradient in [
+        GradientForm::Minimum,
+        GradientForm::Symmetric,
+        GradientForm::Compressible,
+    ] {
         let physics = Physics {
             gradient,
+            // Slow sound, so that the compressible form's q = 1 + P / (rho0 c^2) reaches 2.
+            sound_speed: 1.0,
             ..weightless()
         };
         let mut r = scene(&particles, None, &physics);
@@ -704,7 +710,78 @@ fn the_symmetric_gradient_keeps_momentum_and_the_minimum_form_does_not() {
             .fold(0.0, f64::max);
         totals.push(total.length() / largest);
     }
-    assert!(totals[0] > 0.1 && totals[1] < 1e-12, "{totals:?}");
+    assert!(
+        totals[0] > 0.1 && totals[1] < 1e-12 && totals[2] < 1e-12,
+        "{totals:?}"
+    );
+}
+
+/// Particle y and pressure at lattice height eta of a column `height` high, squeezed as
+/// still water is under eq. 8: the lattice squeezed in height by q_v = exp(kappa (top -
+/// y)), kappa = g / (c^2 s) with s the lattice's squeeze stiffness, so that its number
+/// density gives P = rho0 c^2 s (q_v - 1) and dP / dy = -rho0 q_v g (d eta / dy = q_v).
+fn squeezed_column(eta: f64, height: f64, c: &crate::physics::Constants) -> (f64, f64) {
+    let stiff = c.sound_speed * c.sound_speed * c.squeeze_stiffness();
+    let kappa = c.gravity.length() / stiff;
+    let top = 0.3;
+    let q = 1.0 + kappa * (height - eta);
+    (top - q.ln() / kappa, c.density * stiff * (q - 1.0))
+}
+
+#[test]
+fn the_compressible_gradient_holds_squeezed_water_still_and_the_symmetric_one_does_not() {
+    // A column squeezed by its own weight at c = 5 m/s (`squeezed_column`; eq. 8's
+    // q = 1 + P / (rho0 c^2) up to 1.08 at the bottom) is at rest where eq. 9 / rho0 = g.
+    // The symmetric form adds the background term 2 P grad ln n (docs/METHOD.md): measured
+    // up to 37 % too much in the interior, 4.6 (q - 1). The compressible form reads
+    // grad P / q: measured within 2.0 % (0.2 (q - 1) + 0.4 %; the gradient's weight feels
+    // the squeeze a little more than the density's).
+    let slow = Physics {
+        sound_speed: 5.0,
+        ..Physics::default()
+    };
+    let c = crate::physics::Constants::new(&slow, L0);
+    let (side, layers, reach) = (13, 24, 3);
+    let sites: Vec<[usize; 3]> = (0..side)
+        .flat_map(|x| (0..layers).flat_map(move |k| (0..side).map(move |z| [x, k, z])))
+        .collect();
+    let column: Vec<(f64, f64)> = sites
+        .iter()
+        .map(|s| squeezed_column(s[1] as f64 * L0, layers as f64 * L0, &c))
+        .collect();
+    let particles: Vec<_> = sites
+        .iter()
+        .zip(&column)
+        .map(|(s, &(y, _))| {
+            let at = DVec3::new(s[0] as f64 * L0, y, s[2] as f64 * L0);
+            (at, DVec3::ZERO, Kind::Fluid)
+        })
+        .collect();
+    let interior = |a: usize, n: usize| a >= reach && a + reach < n;
+    let mut worst = Vec::new();
+    for gradient in [GradientForm::Compressible, GradientForm::Symmetric] {
+        let mut r = scene(
+            &particles,
+            None,
+            &Physics {
+                gradient,
+                ..slow.clone()
+            },
+        );
+        for (i, &(_, p)) in column.iter().enumerate() {
+            r.pressure[i] = p;
+        }
+        let gradients = r.pressure_gradient();
+        let weight = c.density * c.gravity.length();
+        let off = sites
+            .iter()
+            .zip(&gradients)
+            .filter(|(s, _)| interior(s[0], side) && interior(s[1], layers) && interior(s[2], side))
+            .map(|(_, g)| (-g.pressure.y / weight - 1.0).abs())
+            .fold(0.0, f64::max);
+        worst.push(off);
+    }
+    assert!(worst[0] < 0.025 && worst[1] > 0.3, "{worst:?}");
 }
 
 #[test]

@@ -10,6 +10,7 @@ impl Reference {
     /// J_i = dt V d / n0 sum_j (P_i + P_j) (r_i - r_j) / r^2 w(r), the symmetric form of
     /// eq. 9, with P_i extrapolated from the water: sum_j (P_j + rho g . (r_i - r_j)) w /
     /// sum_j w, at least 0, which is also the pressure the fluid then feels from it (eq. 9).
+    /// With the compressible gradient each side brings P / q^2 (`Constants::pair_pressure`).
     /// Sets that pressure and the angular impulse about the axle.
     pub fn press_wheel(&mut self, dt: f64) {
         let Some(wheel) = &self.wheel else {
@@ -29,7 +30,7 @@ impl Reference {
                         // x = r_j - r_i: the wheel is pushed away from the fluid.
                         let w = c.gradient_weight(r);
                         weighted -= x * w / (r * r);
-                        weighted_pressure -= self.pressure[j] * x * w / (r * r);
+                        weighted_pressure -= c.pair_pressure(self.pressure[j]) * x * w / (r * r);
                         extrapolated += (self.pressure[j] - c.density * c.gravity.dot(x)) * w;
                         weights += w;
                     }
@@ -39,7 +40,7 @@ impl Reference {
                 } else {
                     0.0
                 };
-                let impulse = pressure * weighted + weighted_pressure;
+                let impulse = c.pair_pressure(pressure) * weighted + weighted_pressure;
                 let angular = (self.position[i] - wheel.centre)
                     .cross(coefficient * impulse)
                     .dot(wheel.axis);

@@ -501,13 +501,13 @@ fn check_wall_weight(s: &Scenario) -> Result<(), Invalid> {
         "drop wall_weight, or give physics.gravity",
     )?;
     check(
-        s.physics.gradient == GradientForm::Symmetric,
+        s.physics.gradient != GradientForm::Minimum,
         "physics.wall_weight",
-        "wall_weight = \"floor\" needs the symmetric gradient (its pair terms stay equal and \
+        "wall_weight = \"floor\" needs a symmetric gradient (its pair terms stay equal and \
          opposite)"
             .into(),
-        "set gradient = \"symmetric\" (the default, which method = \"seed\" turns off), or drop \
-         wall_weight",
+        "set gradient = \"symmetric\" (the default, which method = \"seed\" turns off) or \
+         \"compressible\", or drop wall_weight",
     )
 }
 

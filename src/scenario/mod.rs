@@ -312,6 +312,11 @@ pub enum GradientForm {
     Minimum,
     /// sum (P_i + P_j) r / r^2 w: each pair's terms equal and opposite, momentum kept.
     Symmetric,
+    /// sum (P_i / q_i^2 + P_j / q_j^2) r / r^2 w with q = n / n0 = 1 + P / (rho0 c^2) from
+    /// eq. 8: the symmetric form for water of varying density, SPH's P / rho^2 form in
+    /// number densities. Momentum kept; over compressed water it gives grad P / rho_i
+    /// without the symmetric form's background term 2 P grad ln n (docs/METHOD.md).
+    Compressible,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]

@@ -31,7 +31,7 @@ pub use stepper::{EachFrame, Ending, Frame, FramePlan, FrameSink, NoSink, Steppe
 use crate::gpu::Gpu;
 use crate::particle::Kind;
 use crate::physics::Constants;
-use crate::scenario::{Coupling, DensityWeight, InitialState, Physics};
+use crate::scenario::{Coupling, DensityWeight, GradientForm, InitialState, Physics};
 use buffers::{map_blocking, read_buffer, Buffers};
 use collision::Collision;
 use frame_stats::FrameStatsPass;
@@ -204,6 +204,10 @@ impl Simulation {
             (
                 "LATTICE_SITES",
                 initial.tank.packing.sites_per_cube() as f64,
+            ),
+            (
+                "COMPRESSIBLE",
+                f64::from(u8::from(constants.gradient == GradientForm::Compressible)),
             ),
         ];
         let context = Context {

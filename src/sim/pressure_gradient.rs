@@ -2,7 +2,6 @@
 
 use super::kernel::{Context, Kernel, Shader};
 use crate::physics::{Constants, INTERIOR_DETERMINANT};
-use crate::scenario::GradientForm;
 
 pub struct PressureGradient {
     kernel: Kernel,
@@ -21,7 +20,7 @@ impl PressureGradient {
             ),
             (
                 "SYMMETRIC",
-                f64::from(u8::from(constants.gradient == GradientForm::Symmetric)),
+                f64::from(u8::from(constants.symmetric_gradient())),
             ),
             ("SHIFTING", constants.shifting),
             ("ARTIFICIAL_VISCOSITY", constants.artificial_viscosity),
