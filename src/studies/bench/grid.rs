@@ -88,8 +88,9 @@ pub const STABILIZED: Variant = Variant {
 /// combination; issue 11's ingredients added to it one at a time; the stabilized scheme,
 /// and that on the fcc lattice (with the walls as particles, as stop 22 measured it, there
 /// also with the artificial viscosity reconstructed; and since stop 33 with the walls as
-/// fields), and with the floor holding the water's weight.
-pub const VARIANTS: [Variant; 17] = [
+/// fields), the compressible gradient on either lattice (stop 34), and with the floor
+/// holding the water's weight.
+pub const VARIANTS: [Variant; 19] = [
     SEED,
     Variant {
         name: "seed, re_density 2.1",
@@ -166,6 +167,21 @@ pub const VARIANTS: [Variant; 17] = [
     Variant {
         name: "stabilized, fcc, walls as fields",
         overrides: &[("physics.method", "stabilized"), ("physics.packing", "fcc")],
+    },
+    Variant {
+        name: "stabilized, compressible gradient",
+        overrides: &[
+            ("physics.method", "stabilized"),
+            ("physics.gradient", "compressible"),
+        ],
+    },
+    Variant {
+        name: "stabilized, fcc, compressible",
+        overrides: &[
+            ("physics.method", "stabilized"),
+            ("physics.packing", "fcc"),
+            ("physics.gradient", "compressible"),
+        ],
     },
     Variant {
         name: "stabilized, fcc, reconstructed",
@@ -268,7 +284,7 @@ fn whole_grid(full: bool) -> Vec<Point> {
 mod tests {
     use super::*;
 
-    /// A case named alone runs exactly its points of the whole grid: the reduced grid's 35
+    /// A case named alone runs exactly its points of the whole grid: the reduced grid's 41
     /// wheel runs (every variant at 20 and 13.3 mm, the seed's scheme, the wheel's default,
     /// three times at 20 mm and once at 10 mm, the reference).
     #[test]
