@@ -36,8 +36,8 @@ struct Scene {
     wheel_load_coefficient: f32,
     // The cells' side along x: `cell_size`, or a part of it where the water is dense.
     cell_size_x: f32,
-    // The inflow's lattice: layer particle k at origin + (k % columns) across + (k / columns)
-    // along; inflow_layer = 0 without an inflow.
+    // The inflow's lattice: its layers' points at origin + c across + r along, c < columns,
+    // r < rows (inflow.wgsl); inflow_layer = 0 without an inflow.
     inflow_origin: vec3<f32>,
     inflow_columns: u32,
     inflow_across: vec3<f32>,
@@ -45,7 +45,7 @@ struct Scene {
     inflow_along: vec3<f32>,
     has_drain: u32,
     inflow_velocity: vec3<f32>,
-    _pad1: f32,
+    inflow_rows: u32,
     drain_min: vec3<f32>,
     _pad2: f32,
     drain_max: vec3<f32>,

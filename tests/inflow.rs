@@ -74,6 +74,72 @@ fn the_inflow_emits_at_its_rate_without_overlap() {
     assert_eq!(pressed, 0, "particles of a free jet under pressure");
 }
 
+/// The fcc jet: the outlet's grid of half a cube's side (0.79 l0), each layer a
+/// checkerboard of it (`InflowBody::checkerboard`), the next the other squares.
+#[test]
+fn the_fcc_inflow_emits_the_fcc_lattice_at_its_rate_without_overlap() {
+    let gpu = gpu();
+    let mut s = jet(0.01);
+    s.physics.packing = mps_wheel::scenario::Packing::Fcc;
+    // Whole fcc layers make the 5 cm deep tank 4.76 l0 inside, which brings its far wall's
+    // sites within the collision distance of the nozzle's last row: a deeper tank.
+    s.tank.size[2] = 0.1;
+    s.inflow.as_mut().unwrap().centre[2] = 0.05;
+    let initial = InitialState::build(&s);
+    let body = initial.inflow.unwrap();
+    // 4 and 5 l0 are 5 and 6 steps of 0.794 l0: 5 x 6 points, 15 to a layer.
+    assert_eq!((body.columns, body.rows, body.layer), (5, 6, 15));
+    let step = 0.5 * 4f64.cbrt() * 0.01;
+    // A layer's volume, 15 l0^3, leaves every step / |v|: the outlet's 5 x 6 step^2 at |v|.
+    let rate = body.layer as f64 * 1e-6 / body.period;
+    assert!((rate - 30.0 * step * step).abs() < 1e-12, "{rate} m^3/s");
+    let mut stepper = Stepper::new(&gpu, &s, &initial).unwrap();
+    let mut dt = 0.0;
+    for _ in 0..3 {
+        dt = stepper.advance(&gpu, &mut NoSink).unwrap().plan.dt;
+    }
+    let (sim, stats) = (&stepper.sim, *stepper.stats());
+    let last_start = sim.time - dt;
+    let due = (0u32..)
+        .take_while(|&k| k as f64 * body.period <= last_start)
+        .count() as u32;
+    assert_eq!(stats.emitted, due * body.layer, "emitted particles");
+    let snapshot = sim.snapshot(&gpu);
+    let jet: Vec<glam::DVec3> = (0..snapshot.kind.len())
+        .filter(|&i| snapshot.kind[i] == Kind::Fluid)
+        .map(|i| glam::DVec3::from(snapshot.position[i].map(f64::from)))
+        .collect();
+    // fcc's nearest neighbours lie sqrt(2) steps apart (1.12 l0); two layers on the same
+    // squares would put particles one step (0.79 l0) apart.
+    let nearest = 2f64.sqrt() * step;
+    let mut closest = f64::MAX;
+    for (a, p) in jet.iter().enumerate() {
+        for q in &jet[a + 1..] {
+            closest = closest.min(p.distance(*q));
+        }
+    }
+    assert!(
+        closest > 0.99 * nearest,
+        "emitted particles {closest} m apart"
+    );
+    // The jet falls straight down, so each particle keeps its point of the outlet's grid:
+    // the layers, each half of it, fill all 5 x 6 points between them.
+    let mut points: Vec<[i64; 2]> = jet
+        .iter()
+        .map(|&p| {
+            let d = (p - body.origin) / step;
+            [d.x, d.z].map(|x| x.abs().round() as i64)
+        })
+        .collect();
+    points.sort();
+    points.dedup();
+    assert_eq!(points.len(), 30, "points of the outlet's grid: {points:?}");
+    let pressed = (0..snapshot.kind.len())
+        .filter(|&i| snapshot.kind[i] == Kind::Fluid && snapshot.pressure[i] > 0.0)
+        .count();
+    assert_eq!(pressed, 0, "particles of a free jet under pressure");
+}
+
 #[test]
 fn the_drain_returns_water_to_the_pool_and_every_particle_is_counted() {
     let gpu = gpu();

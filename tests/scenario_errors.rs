@@ -201,15 +201,6 @@ fn broken() -> Vec<(&'static str, String, Option<usize>, &'static str)> {
             "physics.artificial_viscosity",
         ),
         (
-            "fcc-with-an-inflow",
-            format!(
-                "{GOOD}\n[physics]\npacking = \"fcc\"\n[inflow]\ncentre = [0.1, 0.25, 0.1]\n\
-                 velocity = [0.0, -0.5, 0.0]\nsize = [0.05, 0.05]\n"
-            ),
-            Some(19),
-            "the inflow emits it on the cubic lattice",
-        ),
-        (
             "floor-weight-with-the-seeds-gradient",
             format!("{GOOD}\n[physics]\nwall_weight = \"floor\"\nmethod = \"seed\"\n"),
             Some(19),

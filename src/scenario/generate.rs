@@ -1,7 +1,7 @@
 //! Particle generation: water blocks, the wheel, the inflow's pool and the tank's walls (as
 //! particles, or as fields), on a simple cubic lattice.
 
-use super::{Axis, BladeTip, Boundary, Scenario, WheelShape};
+use super::{Axis, BladeTip, Boundary, Packing, Scenario, WheelShape};
 use crate::particle::Kind;
 use crate::physics::Constants;
 use crate::walls::{TankLattice, WallField};
@@ -15,22 +15,30 @@ use std::sync::Arc;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct InflowBody {
     pub origin: DVec3,
-    /// Lattice steps (length l0) across the outlet.
+    /// Steps across the outlet between the layer's grid points: l0 on the cubic lattice,
+    /// half the fcc cube's side (0.79 l0) on fcc.
     pub across: DVec3,
     pub along: DVec3,
     pub columns: u32,
-    /// Particles per layer.
+    pub rows: u32,
+    /// fcc: a layer holds the grid points (c, r) with c + r + the layer's index even, a
+    /// (100) plane of the lattice, the next layer the others.
+    pub checkerboard: bool,
+    /// Particles per layer (at most, on fcc with both counts odd).
     pub layer: u32,
     pub velocity: DVec3,
     pub start: f64,
-    /// l0 / |velocity| (s).
+    /// The layers' spacing over |velocity| (s).
     pub period: f64,
     /// Height of the outlet's centre (m), for the hydraulic power rho g Q H.
     pub height: f64,
 }
 
 impl InflowBody {
-    pub fn new(spec: &super::Inflow, l0: f64) -> InflowBody {
+    /// The outlet's lattice for water packed as `packing`: layers one layer spacing of the
+    /// lattice apart (l0, or 0.79 l0 on fcc), so that the emitted water has the
+    /// lattice's number density n0 and a free jet no pressure.
+    pub fn new(spec: &super::Inflow, l0: f64, packing: Packing) -> InflowBody {
         let velocity = DVec3::from(spec.velocity);
         let direction = velocity.normalize_or_zero();
         let across = {
@@ -42,31 +50,40 @@ impl InflowBody {
             }
         };
         let along = direction.cross(across);
-        let count = |size: f64| ((size / l0).round() as u32).max(1);
+        let step = 2.0 * packing.half_layer() * l0;
+        let count = |size: f64| ((size / step).round() as u32).max(1);
         let (columns, rows) = (count(spec.size[0]), count(spec.size[1]));
+        let checkerboard = packing == Packing::Fcc;
+        // Each pair of rows of the checkerboard holds `columns` points.
+        let layer = if checkerboard {
+            columns * rows.div_ceil(2)
+        } else {
+            columns * rows
+        };
         let centre = DVec3::from(spec.centre);
         let origin = centre
-            - 0.5 * (columns - 1) as f64 * l0 * across
-            - 0.5 * (rows - 1) as f64 * l0 * along;
+            - 0.5 * (columns - 1) as f64 * step * across
+            - 0.5 * (rows - 1) as f64 * step * along;
         InflowBody {
             origin,
-            across: l0 * across,
-            along: l0 * along,
+            across: step * across,
+            along: step * along,
             columns,
-            layer: columns * rows,
+            rows,
+            checkerboard,
+            layer,
             velocity,
             start: spec.start,
-            period: l0 / velocity.length(),
+            period: step / velocity.length(),
             height: centre.y,
         }
     }
 
     /// The box (min, max) of the outlet's lattice, where the layers appear.
     pub fn outlet(&self) -> (DVec3, DVec3) {
-        let rows = self.layer / self.columns;
         let far = self.origin
             + (self.columns - 1) as f64 * self.across
-            + (rows.max(1) - 1) as f64 * self.along;
+            + (self.rows - 1) as f64 * self.along;
         (self.origin.min(far), self.origin.max(far))
     }
 
@@ -125,10 +142,9 @@ pub fn estimate_counts(s: &Scenario) -> (u64, u64) {
         Boundary::Fields => 0.0,
         Boundary::Particles => (outer - n[0] * n[1] * n[2]).max(0.0),
     };
-    let pool = s
-        .inflow
-        .as_ref()
-        .map_or(0.0, |spec| InflowBody::new(spec, l0).pool(spec) as f64);
+    let pool = s.inflow.as_ref().map_or(0.0, |spec| {
+        InflowBody::new(spec, l0, s.physics.packing).pool(spec) as f64
+    });
     ((fluid + wheel + pool) as u64, walls as u64)
 }
 
@@ -296,7 +312,7 @@ impl InitialState {
 
     /// The inflow's pool: inactive particles at rest at the outlet's centre.
     fn add_pool(&mut self, spec: &super::Inflow) -> InflowBody {
-        let body = InflowBody::new(spec, self.spacing);
+        let body = InflowBody::new(spec, self.spacing, self.tank.packing);
         for _ in 0..body.pool(spec) {
             self.push(DVec3::from(spec.centre), DVec3::ZERO, Kind::Inactive);
         }

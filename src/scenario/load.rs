@@ -403,13 +403,12 @@ fn validate(s: &Scenario) -> Result<(), Invalid> {
         check_wheel(w, l0, s.tank.size)?;
     }
     if let Some(f) = &s.inflow {
-        check_inflow(f, l0, s.time.frame_interval, s.tank.size)?;
+        check_inflow(f, l0, s.physics.packing, s.time.frame_interval, s.tank.size)?;
     }
     if let Some(d) = &s.drain {
         check_drain(d)?;
     }
     check_physics(&s.physics)?;
-    check_packing(s)?;
     check_wall_weight(s)?;
     check_time(&s.time)?;
     check_render(&s.render)?;
@@ -459,22 +458,6 @@ fn check_tank(tank: &Tank, l0: f64) -> Result<(), Invalid> {
         )?;
     }
     Ok(())
-}
-
-/// Across the tables: the fcc packing is for water that starts in the tank (the inflow
-/// emits a cubic lattice).
-fn check_packing(s: &Scenario) -> Result<(), Invalid> {
-    if s.physics.packing != Packing::Fcc {
-        return Ok(());
-    }
-    check(
-        s.inflow.is_none(),
-        "physics.packing",
-        "packing = \"fcc\" is for water that starts in the tank; the inflow emits it on the \
-         cubic lattice"
-            .into(),
-        "use packing = \"cubic\" with an [inflow]",
-    )
 }
 
 /// Across the tables: only walls that are fields can leave the weight to the floor, and
@@ -635,12 +618,15 @@ fn check_wheel(w: &WheelSpec, l0: f64, tank_size: [f64; 3]) -> Result<(), Invali
 fn check_inflow(
     f: &Inflow,
     l0: f64,
+    packing: Packing,
     frame_interval: f64,
     tank_size: [f64; 3],
 ) -> Result<(), Invalid> {
     let speed = f.velocity.iter().map(|v| v * v).sum::<f64>().sqrt();
-    // Layers leave every l0 / speed; a submission holds at most EMISSION_SLOTS of them.
-    let most = 100.0f64.min(200.0 * l0 / frame_interval);
+    // Layers leave every layer spacing / speed; a submission holds at most EMISSION_SLOTS
+    // of them.
+    let layer = 2.0 * packing.half_layer() * l0;
+    let most = 100.0f64.min(200.0 * layer / frame_interval);
     check(
         speed > 0.0 && speed <= most,
         "inflow.velocity",

@@ -17,7 +17,11 @@ impl Inflow {
     pub fn new(context: &Context, body: InflowBody) -> Inflow {
         let shader = Shader::new(context, "inflow", include_str!("../../shaders/inflow.wgsl"));
         Inflow {
-            kernel: shader.kernel(context, "emit", &[]),
+            kernel: shader.kernel(
+                context,
+                "emit",
+                &[("CHECKERBOARD", f64::from(u8::from(body.checkerboard)))],
+            ),
             body,
             layers: 0,
         }
@@ -34,8 +38,8 @@ impl Inflow {
     }
 
     /// At the start of a step at `time`: emit the layer that is due, if one is, at the
-    /// distance it has travelled since it was due. One layer at most: dt keeps the inflow
-    /// under l0 per step. How many particles it may have activated: the layer, or none.
+    /// distance it has travelled since it was due, and the parity of its index (for fcc's
+    /// checkerboard). One layer at most: dt keeps the inflow under a layer spacing per step. How many particles it may have activated: the layer, or none.
     pub fn record(
         &mut self,
         queue: &wgpu::Queue,
@@ -48,11 +52,12 @@ impl Inflow {
             return 0;
         }
         let offset = (self.body.velocity.length() * (time - due)) as f32;
+        let parity = (self.layers % 2) as f32;
         let slot = 16 * (self.layers % EMISSION_SLOTS as u64);
         queue.write_buffer(
             &b.emission_schedule,
             slot,
-            bytemuck::bytes_of(&[offset, 0.0, 0.0, 0.0]),
+            bytemuck::bytes_of(&[offset, parity, 0.0, 0.0]),
         );
         encoder.copy_buffer_to_buffer(&b.emission_schedule, slot, &b.emission, 0, 16);
         let mut pass = encoder.begin_compute_pass(&Default::default());
