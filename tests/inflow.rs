@@ -5,10 +5,12 @@
 mod common;
 
 use common::{gpu, scenario};
+use mps_wheel::gpu::Gpu;
 use mps_wheel::particle::Kind;
 use mps_wheel::run::{run, RunOptions};
 use mps_wheel::scenario::InitialState;
-use mps_wheel::sim::{EachFrame, Frame, NoSink, Stepper};
+use mps_wheel::scenario::Scenario;
+use mps_wheel::sim::{EachFrame, Frame, NoSink, Snapshot, Stepper};
 
 const FEED: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
@@ -28,6 +30,29 @@ fn jet(l0: f64) -> mps_wheel::scenario::Scenario {
     ))
 }
 
+/// Three frames of `s`, and how many layers were due by the last step's start (a layer
+/// leaves at the first step that starts at or after its time).
+fn three_frames(gpu: &Gpu, s: &Scenario, initial: &InitialState) -> (Stepper, u32) {
+    let period = initial.inflow.unwrap().period;
+    let mut stepper = Stepper::new(gpu, s, initial).unwrap();
+    let mut dt = 0.0;
+    for _ in 0..3 {
+        dt = stepper.advance(gpu, &mut NoSink).unwrap().plan.dt;
+    }
+    let last_start = stepper.sim.time - dt;
+    let due = (0u32..)
+        .take_while(|&k| k as f64 * period <= last_start)
+        .count() as u32;
+    (stepper, due)
+}
+
+/// Fluid particles under pressure.
+fn pressed(snapshot: &Snapshot) -> usize {
+    (0..snapshot.kind.len())
+        .filter(|&i| snapshot.kind[i] == Kind::Fluid && snapshot.pressure[i] > 0.0)
+        .count()
+}
+
 #[test]
 fn the_inflow_emits_at_its_rate_without_overlap() {
     let gpu = gpu();
@@ -35,18 +60,10 @@ fn the_inflow_emits_at_its_rate_without_overlap() {
     let initial = InitialState::build(&s);
     let body = initial.inflow.unwrap();
     assert_eq!(body.layer, 20);
-    let mut stepper = Stepper::new(&gpu, &s, &initial).unwrap();
-    let mut dt = 0.0;
-    for _ in 0..3 {
-        dt = stepper.advance(&gpu, &mut NoSink).unwrap().plan.dt;
-    }
+    // A layer is due every l0 / v = 0.01 s from t = 0: 0.06 s in, the 6 or 7 due by the
+    // last step's start.
+    let (stepper, due) = three_frames(&gpu, &s, &initial);
     let (sim, stats) = (&stepper.sim, *stepper.stats());
-    // A layer is due every l0 / v = 0.01 s from t = 0 and leaves at the first step that
-    // starts at or after that: 0.06 s in, the 6 or 7 due by the last step's start.
-    let last_start = sim.time - dt;
-    let due = (0u32..)
-        .take_while(|&k| k as f64 * body.period <= last_start)
-        .count() as u32;
     assert!((6..=7).contains(&due));
     assert_eq!(stats.emitted, due * body.layer, "emitted particles");
     assert_eq!(
@@ -68,10 +85,11 @@ fn the_inflow_emits_at_its_rate_without_overlap() {
         }
     }
     assert!(closest > 0.99 * 0.01, "emitted particles {closest} m apart");
-    let pressed = (0..snapshot.kind.len())
-        .filter(|&i| snapshot.kind[i] == Kind::Fluid && snapshot.pressure[i] > 0.0)
-        .count();
-    assert_eq!(pressed, 0, "particles of a free jet under pressure");
+    assert_eq!(
+        pressed(&snapshot),
+        0,
+        "particles of a free jet under pressure"
+    );
 }
 
 /// The fcc jet: the outlet's grid of half a cube's side (0.79 l0), each layer a
@@ -93,16 +111,8 @@ fn the_fcc_inflow_emits_the_fcc_lattice_at_its_rate_without_overlap() {
     // A layer's volume, 15 l0^3, leaves every step / |v|: the outlet's 5 x 6 step^2 at |v|.
     let rate = body.layer as f64 * 1e-6 / body.period;
     assert!((rate - 30.0 * step * step).abs() < 1e-12, "{rate} m^3/s");
-    let mut stepper = Stepper::new(&gpu, &s, &initial).unwrap();
-    let mut dt = 0.0;
-    for _ in 0..3 {
-        dt = stepper.advance(&gpu, &mut NoSink).unwrap().plan.dt;
-    }
+    let (stepper, due) = three_frames(&gpu, &s, &initial);
     let (sim, stats) = (&stepper.sim, *stepper.stats());
-    let last_start = sim.time - dt;
-    let due = (0u32..)
-        .take_while(|&k| k as f64 * body.period <= last_start)
-        .count() as u32;
     assert_eq!(stats.emitted, due * body.layer, "emitted particles");
     let snapshot = sim.snapshot(&gpu);
     let jet: Vec<glam::DVec3> = (0..snapshot.kind.len())
@@ -134,10 +144,11 @@ fn the_fcc_inflow_emits_the_fcc_lattice_at_its_rate_without_overlap() {
     points.sort();
     points.dedup();
     assert_eq!(points.len(), 30, "points of the outlet's grid: {points:?}");
-    let pressed = (0..snapshot.kind.len())
-        .filter(|&i| snapshot.kind[i] == Kind::Fluid && snapshot.pressure[i] > 0.0)
-        .count();
-    assert_eq!(pressed, 0, "particles of a free jet under pressure");
+    assert_eq!(
+        pressed(&snapshot),
+        0,
+        "particles of a free jet under pressure"
+    );
 }
 
 #[test]
