@@ -2,11 +2,11 @@
 // start of a step, into inactive particles. On the cubic lattice a layer is every point
 // (c, r) of the outlet's grid of l0; on fcc (CHECKERBOARD) the grid's step is half the
 // cube's side and a layer holds the points with c + r + its index even (`emission.y`), a
-// (100) plane of the lattice, so that two layers are one cube of fcc. After the last step's sort the inactive ones
-// follow the active ones (`flow.sorted` of them), so layer particle k takes the slot
-// `sorted + k`, if it is inactive and finite (a NaN stays for the frame statistics to
-// report); the next sort then covers the layer too. One workgroup, so that `sorted` moves
-// on after every lane has read it.
+// (100) plane of the lattice, so that two layers are one cube of fcc. After the last step's
+// sort the inactive ones follow the active ones (`flow.sorted` of them), so layer particle
+// k takes the slot `sorted + k`, if it is inactive and finite (a NaN stays for the frame
+// statistics to report); the next sort then covers the layer too. One workgroup, so that
+// `sorted` moves on after every lane has read it.
 // The layer sits `emission.x` along the velocity: where it would be had it left on time,
 // so that the layers stay a layer spacing apart and never overlap.
 
