@@ -78,6 +78,34 @@ fn still_water_on_the_fcc_lattice_comes_to_rest_at_four_centimetre_spacing() {
 }
 
 #[test]
+fn the_compressible_gradient_gives_the_fcc_tank_its_weight_at_four_centimetre_spacing() {
+    // The symmetric form's background term over water squeezed by its weight holds up part
+    // of it (docs/ACCURACY.md, "The compressible gradient"): on fcc with the walls as fields
+    // the bottom reads 4.0 % low at this spacing, slope 0.975 rho g (the test above). With
+    // the compressible form, measured: bottom -1.0 %, slope 1.013 rho g, mean |u| 0.0022 m/s.
+    let gpu = gpu();
+    let compressible = [
+        ("physics.method", "\"stabilized\""),
+        ("physics.packing", "\"fcc\""),
+        ("physics.gradient", "\"compressible\""),
+    ]
+    .map(|(k, v)| (k.to_string(), v.to_string()));
+    let h = hydrostatic::run(&gpu, 0.04, hydrostatic::Window::default(), &compressible).unwrap();
+    assert!(
+        h.bottom_pressure_error.abs() < 0.02,
+        "bottom {:+.4} of rho g h; bins {:?}",
+        h.bottom_pressure_error,
+        h.bins
+    );
+    let slope = h.slope / h.weight_gradient;
+    assert!(
+        (slope - 1.0).abs() < 0.025,
+        "dP/d(depth) = {slope:.4} rho g"
+    );
+    assert!(h.mean_speed < 0.01, "mean |u| {:.4} m/s", h.mean_speed);
+}
+
+#[test]
 fn gpu_f32_follows_the_f64_reference_for_fifty_steps() {
     let gpu = gpu();
     let checkpoints = precision::run(&gpu, 5, &[]).unwrap();
