@@ -256,6 +256,18 @@ fn pair_pressure(pressure: f32) -> f32 {
     return pressure / (q * q);
 }
 
+// Eq. 4's n from the moving particles' sum and the walls' field n_w: their sum, or with
+// COMPRESSIBLE the walls standing in for water as squeezed as the particle's, n_moving +
+// q n_w with q = n_moving / (n0 - n_w) clamped to [1, WALL_SQUEEZE_MOST] (src/physics.rs,
+// `density_with_walls`).
+fn density_with_walls(moving: f32, walls: f32) -> f32 {
+    if !COMPRESSIBLE {
+        return moving + walls;
+    }
+    let share = max(scene.n0_density - walls, WALL_SHARE_GUARD * scene.n0_density);
+    return moving + clamp(moving / share, 1.0, WALL_SQUEEZE_MOST) * walls;
+}
+
 // The walls' sums at a point: n_w, V = sum x_j / r^2 w_grad and H = sum (g . x_j) x_j /
 // r^2 w_grad over the wall sites (x_j = r_j - r), as walls/field.rs defines them.
 struct WallSums {

@@ -133,7 +133,7 @@ fn moving_pressure(@builtin(global_invocation_id) gid: vec3<u32>) {
         }
     }
     if !WALL_PARTICLES {
-        n += wall_sums(p.xyz, false).density;
+        n = density_with_walls(n, wall_sums(p.xyz, false).density);
     }
     number_density[i] = n;
     velocity[i].w = pressure_of(n);

@@ -90,8 +90,9 @@ fn add_neighbour(sums: ptr<function, GradientSums>, x: vec3<f32>, pressure: f32,
 // jet or at the free surface, all under a head of re), the sites take
 // P_j = P~_i + f_i rho0 g . x_j with P~_i = P-_i - f_i rho0 g . x-_i, the mean extrapolated
 // to r_i (in the manner of Adami et al. 2012): (P~_i - Pmin_i) V + f_i rho0 H (-P_i in
-// Pmin_i's place with SYMMETRIC, `floor`). With COMPRESSIBLE the sites' pressures are
-// scaled by i's own 1 / q_i^2: they stand in for water as squeezed as i's.
+// Pmin_i's place with SYMMETRIC, `floor`). With COMPRESSIBLE the sites stand in for water
+// as squeezed as i's: q_i times as many (`density_with_walls`), each at P / q_i^2, so the
+// walls' terms are scaled by 1 / q_i.
 fn wall_terms(walls: WallSums, pressure: f32, floor: f32, sums: ptr<function, GradientSums>) -> vec3<f32> {
     let own = scene.re_gradient * scene.inverse_spacing - 1.0;
     let weights = own + (*sums).weights;
@@ -99,7 +100,7 @@ fn wall_terms(walls: WallSums, pressure: f32, floor: f32, sums: ptr<function, Gr
     let weight = scene.density * scene.gravity;
     let head = clamp(mean / (length(weight) * scene.re_gradient), 0.0, 1.0);
     let base = mean - head * dot(weight, (*sums).offset_weighted) / weights;
-    let squeeze = select(1.0, pair_pressure(pressure) / pressure, pressure > 0.0);
+    let squeeze = select(1.0, 1.0 / (1.0 + max(pressure, 0.0) / (scene.density * scene.sound_speed * scene.sound_speed)), COMPRESSIBLE);
     return (squeeze * base - floor) * walls.gradient + squeeze * head * scene.density * walls.hydrostatic;
 }
 

@@ -38,6 +38,14 @@ pub struct Constants {
     pub wall_weight: WallWeight,
 }
 
+/// The least share of eq. 4's neighbourhood left to the water (`Constants::density_with_walls`).
+pub const WALL_SHARE_GUARD: f64 = 0.05;
+
+/// The most the walls' mirrored water is squeezed, n / n0 (`Constants::density_with_walls`):
+/// ten times the 1 % that c = 12 m/s is meant to let the water's density vary by (set so
+/// before the stress tests ran, not fitted to them).
+pub const WALL_SQUEEZE_MOST: f64 = 1.1;
+
 /// A particle whose moment matrix (d / n0 sum w r r^T / r^2 over its gradient neighbours,
 /// the identity in a full lattice) has a determinant below this is at a surface or a wall:
 /// its gradient is not corrected and it is not shifted.
@@ -117,15 +125,32 @@ impl Constants {
         pressure / (q * q)
     }
 
-    /// What the walls' sites' pressures are scaled by in particle i's eq. 9, where the walls
-    /// are fields: 1, or with the compressible form i's own 1 / q_i^2, the sites standing in
-    /// for water as squeezed as i's (a field's sum cannot take each site's own q).
+    /// What the walls' terms of particle i's eq. 9 are scaled by, where the walls are
+    /// fields: 1, or with the compressible form 1 / q_i. The sites stand in for water as
+    /// squeezed as i's: q_i times as many of them (`density_with_walls`), each bringing
+    /// P / q_i^2 (a field's sum cannot take each site's own q).
     pub fn wall_squeeze(&self, pressure: f64) -> f64 {
-        if pressure > 0.0 {
-            self.pair_pressure(pressure) / pressure
-        } else {
-            1.0
+        if self.gradient != GradientForm::Compressible {
+            return 1.0;
         }
+        1.0 / (1.0 + pressure.max(0.0) / (self.density * self.sound_speed * self.sound_speed))
+    }
+
+    /// Eq. 4's n_i from the moving particles' sum and the walls' field n_w: their sum, or
+    /// with the compressible form the walls standing in for water as squeezed as i's,
+    /// n_i = n_moving + q_i n_w with q_i = n_i / n0, i.e. q_i = n_moving / (n0 - n_w). Both
+    /// give n0 on the lattice at rest. q_i is clamped to [1, WALL_SQUEEZE_MOST]: water
+    /// squeezed more than that is a particle pressed into a wall, and mirroring it would
+    /// push back without bound (`density_with_walls` unclamped blew up the stress tests'
+    /// water 0.5 l0 from the walls: n/n0 2.7, 32 particles out). The water's share n0 - n_w
+    /// is at least WALL_SHARE_GUARD n0 (at a corner site of three walls it is 0.33 n0 on
+    /// the cubic lattice and 0.25 n0 on fcc).
+    pub fn density_with_walls(&self, moving: f64, walls: f64) -> f64 {
+        if self.gradient != GradientForm::Compressible {
+            return moving + walls;
+        }
+        let share = (self.n0_density - walls).max(WALL_SHARE_GUARD * self.n0_density);
+        moving + (moving / share).clamp(1.0, WALL_SQUEEZE_MOST) * walls
     }
 
     /// Whether eq. 9's pair term is symmetric (P_i + P_j, or its compressible form).

@@ -46,6 +46,9 @@ fn run_pass(sim: &mut Simulation, gpu: &mps_wheel::gpu::Gpu, pass: Pass) {
     gpu.queue.submit([encoder.finish()]);
 }
 
+/// Under both forms of the walls' share of eq. 4: the plain sum, and the compressible form's
+/// walls standing in for squeezed water (`Constants::density_with_walls`), which moves the
+/// water near the field walls (the reference's n there differs).
 #[test]
 fn number_density_and_pressure_match_the_reference() {
     for boundary in BOUNDARIES {
@@ -53,6 +56,25 @@ fn number_density_and_pressure_match_the_reference() {
         let (initial, physics) = random_state(1, false, boundary);
         let compared = assert_pressure_matches(&gpu, &initial, &physics);
         assert!(compared > 100, "only {compared} particles under pressure");
+        let compressible = Physics {
+            gradient: GradientForm::Compressible,
+            ..physics.clone()
+        };
+        let compared = assert_pressure_matches(&gpu, &initial, &compressible);
+        assert!(compared > 100, "only {compared} particles under pressure");
+        if boundary == Boundary::Fields {
+            let mut plain = Reference::new(&initial, &physics);
+            let mut mirrored = Reference::new(&initial, &compressible);
+            plain.update_pressure();
+            mirrored.update_pressure();
+            let moved = (0..plain.position.len())
+                .filter(|&i| (plain.number_density[i] - mirrored.number_density[i]).abs() > 1e-3)
+                .count();
+            assert!(
+                moved > 100,
+                "{moved} particles' n changed by the walls' form"
+            );
+        }
     }
 }
 

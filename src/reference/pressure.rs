@@ -7,7 +7,7 @@ use crate::particle::Kind;
 impl Reference {
     /// At the positions after steps 3-4, for every fluid and wheel particle and every wall
     /// particle with a fluid particle within re_n: n_i = sum_{j within re_n} w(r_ij) (eq. 4),
-    /// plus the walls' field n_w(r_i) where the walls are fields, and
+    /// with the walls' field n_w(r_i) where the walls are fields (`density_with_walls`), and
     /// P_i = max(0, c^2 rho0 / n0 (n_i - n0)) (eq. 8). Every other particle (inactive, or
     /// a wall that no fluid particle sees) gets n_i = 0 and P_i = 0.
     pub fn update_pressure(&mut self) {
@@ -37,7 +37,10 @@ impl Reference {
             return 0.0;
         }
         match &self.walls {
-            Some(walls) => number_density + walls.at(self.position[i], c.spacing).density,
+            Some(walls) => {
+                let n_w = walls.at(self.position[i], c.spacing).density;
+                c.density_with_walls(number_density, n_w)
+            }
             None => number_density,
         }
     }

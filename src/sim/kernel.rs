@@ -12,6 +12,7 @@ use super::sizes::{
     WHEEL_SLOTS,
 };
 use crate::particle::Kind;
+use crate::physics::{WALL_SHARE_GUARD, WALL_SQUEEZE_MOST};
 
 /// The scene constants and the neighbour search every simulation pass starts with.
 pub const COMMON: &str = include_str!("../../shaders/common.wgsl");
@@ -39,7 +40,9 @@ pub fn prelude() -> String {
          const NEIGHBOUR_SLOTS: u32 = {NEIGHBOUR_SLOTS}u;\n\
          const LISTED_MOST: u32 = {LISTED_MOST}u;\n\
          const TAIL_BLOCK: u32 = {TAIL_BLOCK}u;\n\
-         const WHEEL_SLOTS: u32 = {WHEEL_SLOTS}u;\n{kinds}\n"
+         const WHEEL_SLOTS: u32 = {WHEEL_SLOTS}u;\n\
+         const WALL_SHARE_GUARD: f32 = {WALL_SHARE_GUARD:?};\n\
+         const WALL_SQUEEZE_MOST: f32 = {WALL_SQUEEZE_MOST:?};\n{kinds}\n"
     )
 }
 

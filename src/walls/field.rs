@@ -404,3 +404,39 @@ mod interpolation {
         }
     }
 }
+
+#[cfg(test)]
+mod mirrored_density {
+    use super::*;
+    use crate::physics::WALL_SHARE_GUARD;
+    use crate::scenario::{GradientForm, Packing, Physics};
+
+    #[test]
+    fn the_water_keeps_a_share_of_its_neighbourhood_well_above_the_guard_on_the_lattice() {
+        // The compressible form's n_i = n_moving / (1 - n_w / n0) divides by the water's
+        // share of the neighbourhood; its least on the lattice is at the site in a corner
+        // of three walls. Measured: 0.33 on the cubic lattice, 0.25 on fcc; the guard
+        // (0.05) is for a particle pressed into a wall. There, and anywhere on the lattice
+        // at rest, the mirrored sum gives n0 as the plain one does.
+        for packing in [Packing::Cubic, Packing::Fcc] {
+            let physics = Physics {
+                packing,
+                gradient: GradientForm::Compressible,
+                ..Physics::default()
+            };
+            let c = Constants::new(&physics, 0.01);
+            let tank = TankLattice {
+                packing,
+                interior: packing.interior([0.2, 0.2, 0.2], 0.01),
+                layers: 3,
+            };
+            let corner = DVec3::splat(packing.half_layer());
+            let n_w = exact(&tank, &c, corner).density;
+            let share = 1.0 - n_w / c.n0_density;
+            assert!(share > 4.0 * WALL_SHARE_GUARD, "{packing:?}: share {share}");
+            let moving = c.n0_density - n_w;
+            let n = c.density_with_walls(moving, n_w);
+            assert!((n / c.n0_density - 1.0).abs() < 1e-12, "{packing:?}: n {n}");
+        }
+    }
+}
