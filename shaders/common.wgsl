@@ -246,13 +246,18 @@ fn gradient_weight(r: f32) -> f32 {
     return scene.re_gradient / r - 1.0;
 }
 
+// q = n / n0 = 1 + P / (rho0 c^2), eq. 8 read backwards (1 where P is clamped at zero).
+fn density_ratio(pressure: f32) -> f32 {
+    return 1.0 + max(pressure, 0.0) / (scene.density * scene.sound_speed * scene.sound_speed);
+}
+
 // What a particle of pressure P brings to a pair term of eq. 9: P, or with COMPRESSIBLE
-// P / q^2, q = 1 + P / (rho0 c^2) from eq. 8 (1 where P is clamped at zero).
+// P / q^2 (`density_ratio`).
 fn pair_pressure(pressure: f32) -> f32 {
     if !COMPRESSIBLE {
         return pressure;
     }
-    let q = 1.0 + max(pressure, 0.0) / (scene.density * scene.sound_speed * scene.sound_speed);
+    let q = density_ratio(pressure);
     return pressure / (q * q);
 }
 

@@ -100,7 +100,7 @@ fn wall_terms(walls: WallSums, pressure: f32, floor: f32, sums: ptr<function, Gr
     let weight = scene.density * scene.gravity;
     let head = clamp(mean / (length(weight) * scene.re_gradient), 0.0, 1.0);
     let base = mean - head * dot(weight, (*sums).offset_weighted) / weights;
-    let squeeze = select(1.0, 1.0 / (1.0 + max(pressure, 0.0) / (scene.density * scene.sound_speed * scene.sound_speed)), COMPRESSIBLE);
+    let squeeze = select(1.0, 1.0 / density_ratio(pressure), COMPRESSIBLE);
     return (squeeze * base - floor) * walls.gradient + squeeze * head * scene.density * walls.hydrostatic;
 }
 

@@ -114,14 +114,18 @@ impl Constants {
         (c2 * self.density / self.n0_density * (number_density - self.n0_density)).max(0.0)
     }
 
+    /// q = n / n0 = 1 + P / (rho0 c^2): eq. 8 read backwards (1 where P is clamped at zero).
+    pub fn density_ratio(&self, pressure: f64) -> f64 {
+        1.0 + pressure.max(0.0) / (self.density * self.sound_speed * self.sound_speed)
+    }
+
     /// What particle i of pressure P brings to a pair term of eq. 9: P itself, or with the
-    /// compressible form P / q^2, q = n / n0 = 1 + P / (rho0 c^2) (eq. 8 read backwards;
-    /// q = 1 where P is clamped at zero).
+    /// compressible form P / q^2 (`density_ratio`).
     pub fn pair_pressure(&self, pressure: f64) -> f64 {
         if self.gradient != GradientForm::Compressible {
             return pressure;
         }
-        let q = 1.0 + pressure.max(0.0) / (self.density * self.sound_speed * self.sound_speed);
+        let q = self.density_ratio(pressure);
         pressure / (q * q)
     }
 
@@ -133,7 +137,7 @@ impl Constants {
         if self.gradient != GradientForm::Compressible {
             return 1.0;
         }
-        1.0 / (1.0 + pressure.max(0.0) / (self.density * self.sound_speed * self.sound_speed))
+        1.0 / self.density_ratio(pressure)
     }
 
     /// Eq. 4's n_i from the moving particles' sum and the walls' field n_w: their sum, or

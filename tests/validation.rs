@@ -55,15 +55,22 @@ fn still_tank_carries_its_weight_at_four_centimetre_spacing() {
     );
 }
 
+/// `--set` overrides from (key, TOML value) pairs.
+fn overrides(pairs: &[(&str, &str)]) -> Vec<(String, String)> {
+    pairs
+        .iter()
+        .map(|&(k, v)| (k.to_string(), v.to_string()))
+        .collect()
+}
+
 #[test]
 fn still_water_on_the_fcc_lattice_comes_to_rest_at_four_centimetre_spacing() {
     let gpu = gpu();
     // The walls as fields of the fcc lattice (the default boundary).
-    let stabilized_fcc = [
+    let stabilized_fcc = overrides(&[
         ("physics.method", "\"stabilized\""),
         ("physics.packing", "\"fcc\""),
-    ]
-    .map(|(k, v)| (k.to_string(), v.to_string()));
+    ]);
     let window = hydrostatic::Window::default();
     let h = hydrostatic::run(&gpu, 0.04, window, &stabilized_fcc).unwrap();
     // Measured from 1 to 1.5 s: mean |u| 0.0017 m/s, max 0.0073 m/s (with wall particles
@@ -86,12 +93,11 @@ fn the_compressible_gradient_gives_the_fcc_tank_its_weight_at_four_centimetre_sp
     // bottom +2.4 %, slope 1.052 rho g (1.009 at 20 mm, 1.000 at 14.3), mean |u| 0.0014
     // m/s. The 3 % bound fails the symmetric form.
     let gpu = gpu();
-    let compressible = [
+    let compressible = overrides(&[
         ("physics.method", "\"stabilized\""),
         ("physics.packing", "\"fcc\""),
         ("physics.gradient", "\"compressible\""),
-    ]
-    .map(|(k, v)| (k.to_string(), v.to_string()));
+    ]);
     let h = hydrostatic::run(&gpu, 0.04, hydrostatic::Window::default(), &compressible).unwrap();
     assert!(
         h.bottom_pressure_error.abs() < 0.03,
