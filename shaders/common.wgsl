@@ -207,18 +207,32 @@ fn slab_distance(r: f32, origin: f32, c: i32, n: u32) -> f32 {
 // the search sphere through the row: one contiguous index range [first, last), since cells
 // are numbered x fastest; empty if the row lies beyond the sphere.
 fn row_span(b: SearchBox, y: i32, z: i32, table: u32) -> vec2<u32> {
+    return row_range(y, z, row_cells(b, y, z), table);
+}
+
+// The cells [x0, x1] of row (y, z) that the chord of the search sphere through the row
+// crosses; x0 > x1 if the row lies beyond the sphere.
+fn row_cells(b: SearchBox, y: i32, z: i32) -> vec2<i32> {
     let dy = slab_distance(b.centre.y, scene.grid_origin.y, y, scene.grid.y);
     let dz = slab_distance(b.centre.z, scene.grid_origin.z, z, scene.grid.z);
     let left = b.reach * b.reach - dy * dy - dz * dz;
     if left < 0.0 {
-        return vec2<u32>(0u);
+        return vec2<i32>(1, 0);
     }
     let chord = sqrt(left);
     let x0 = clamp(i32(floor((b.centre.x - chord - scene.grid_origin.x) / scene.cell_size_x)), b.lo.x, b.hi.x);
     let x1 = clamp(i32(floor((b.centre.x + chord - scene.grid_origin.x) / scene.cell_size_x)), b.lo.x, b.hi.x);
+    return vec2<i32>(x0, x1);
+}
+
+// Particles of table 0 or 1 in cells [x0, x1] of row (y, z); none if x0 > x1.
+fn row_range(y: i32, z: i32, cells: vec2<i32>, table: u32) -> vec2<u32> {
+    if cells.x > cells.y {
+        return vec2<u32>(0u);
+    }
     let row = u32((z * i32(scene.grid.y) + y) * i32(scene.grid.x));
     let base = select(0u, scene.wall_table, table == 1u);
-    return vec2<u32>(cell_start[base + row + u32(x0)], cell_start[base + row + u32(x1) + 1u]);
+    return vec2<u32>(cell_start[base + row + u32(cells.x)], cell_start[base + row + u32(cells.y) + 1u]);
 }
 
 // Eq. 3 (or eq. 2's form): weight of number density and viscosity.

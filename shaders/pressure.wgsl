@@ -9,6 +9,9 @@
 // the search, under the pressure coupling, it adds itself to the list of each wheel
 // particle within that radius (counted in `near_fluid`, listed in the wheel particle's
 // slots of `neighbours`), so that the wheel's pressure need not search.
+// A thread sums for two particles, neighbours in the cells' order whose searches share most
+// of their candidates, and loads each candidate once for both (docs/PERFORMANCE.md, "Stop
+// 35": lavapipe loads lane by lane, so the loads were most of the pass).
 
 @group(1) @binding(0) var<storage, read> position: array<vec4<f32>>;
 @group(1) @binding(1) var<storage, read_write> velocity: array<vec4<f32>>;
@@ -33,19 +36,16 @@ fn list_at_wheel(j: u32, i: u32) {
     }
 }
 
-// Fluid particle i joins the list of each of the `wheels` wheel particles within
-// re_gradient: those of its own list (after the search, so that the atomics run for its
-// listed neighbours rather than for every candidate: lavapipe runs a branch's body for
-// every candidate), read up to the last of them (none read without one), or, when its list
+// Fluid particle i joins the list of each wheel particle within re_gradient: those of its
+// own list (after the search, so that the atomics run for its listed neighbours rather than
+// for every candidate: lavapipe runs a branch's body for every candidate), or, when its list
 // overflowed, those a search finds.
-fn list_at_wheels(i: u32, r: vec3<f32>, listed: u32, wheels: u32) {
+fn list_at_wheels(i: u32, r: vec3<f32>, listed: u32) {
     if listed <= LISTED_MOST {
-        var found = 0u;
-        for (var k = 1u; k <= listed && found < wheels; k++) {
+        for (var k = 1u; k <= listed; k++) {
             let j = neighbours[list_slot(i, k)];
             if (j & WALL_BIT) == 0u && kind_of(position[j]) == WHEEL {
                 list_at_wheel(j, i);
-                found++;
             }
         }
         return;
@@ -67,74 +67,135 @@ fn list_at_wheels(i: u32, r: vec3<f32>, listed: u32, wheels: u32) {
     }
 }
 
-@compute @workgroup_size(PARTICLE_WORKGROUP)
-fn moving_pressure(@builtin(global_invocation_id) gid: vec3<u32>) {
-    let i = gid.x;
-    if i >= scene.dynamic_count {
-        return;
-    }
+// One of a thread's two particles: its sums so far. It sums if it is fluid, or wheel when
+// WHEEL_DENSITY; one that does not (the wheel under the pressure coupling, an inactive
+// particle) only rides along with its partner, storing into its partner's last slot.
+struct Summed {
+    i: u32,
+    at: vec3<f32>,
+    sums: bool,
+    fluid: bool,
+    n: f32,
+    listed: u32,
+}
+
+fn summed(i: u32) -> Summed {
     let p = position[i];
     let kind = kind_of(p);
-    if kind == INACTIVE || (kind == WHEEL && !WHEEL_DENSITY) {
+    let sums = kind == FLUID || (kind == WHEEL && WHEEL_DENSITY);
+    return Summed(i, p.xyz, sums, kind == FLUID, 0.0, 0u);
+}
+
+// Moving particle j at q: its share of eq. 4, and a place in the list within re_gradient.
+// The list's store is made whether listed or not (LISTED_MOST): lavapipe pays more for a
+// store under a branch than for one without. A wheel particle that sums its number density
+// (WHEEL_DENSITY) lists nothing, and its own slots are not read then.
+fn add_moving(s: ptr<function, Summed>, j: u32, q: vec3<f32>, dump: u32) {
+    let x = q - (*s).at;
+    let r2 = dot(x, x);
+    if r2 < scene.re_density * scene.re_density && r2 > 0.0 {
+        (*s).n += density_weight(sqrt(r2));
+    }
+    let next = list_slot((*s).i, min((*s).listed + 1u, LISTED_MOST + 1u));
+    neighbours[select(dump, next, (*s).sums)] = j;
+    (*s).listed += u32((*s).fluid && r2 < scene.re_gradient * scene.re_gradient && r2 > 0.0);
+}
+
+// The wall particles of row (y, z) of the search b: their share of eq. 4, and for a fluid
+// particle their marks and their places in its list.
+fn add_walls(s: ptr<function, Summed>, b: SearchBox, y: i32, z: i32) {
+    if !(*s).sums {
         return;
     }
-    let fluid = kind == FLUID;
-    let box = search_box(p.xyz, scene.re_density);
     let reach2 = scene.re_density * scene.re_density;
-    let gradient2 = scene.re_gradient * scene.re_gradient;
-    var listed = 0u;
-    var wheels = 0u;
-    var n = 0.0;
-    for (var z = box.lo.z; z <= box.hi.z; z++) {
-        for (var y = box.lo.y; y <= box.hi.y; y++) {
-            let moving = row_span(box, y, z, 0u);
-            for (var j = moving.x; j < moving.y; j++) {
-                let q = position[j];
-                let x = q.xyz - p.xyz;
-                let r2 = dot(x, x);
-                if r2 < reach2 && r2 > 0.0 {
-                    n += density_weight(sqrt(r2));
-                }
-                // Stored whether listed or not (LISTED_MOST): lavapipe pays more for a store
-                // under a branch than for one without. A wheel particle that sums its number
-                // density (WHEEL_DENSITY) lists nothing, and its own slots are not read then.
-                neighbours[list_slot(i, min(listed + 1u, LISTED_MOST + 1u))] = j;
-                let near = fluid && r2 < gradient2 && r2 > 0.0;
-                listed += u32(near);
-                wheels += u32(near && kind_of(q) == WHEEL);
-            }
-            if !WALL_PARTICLES {
-                continue;
-            }
-            let walls = row_span(box, y, z, 1u);
-            for (var j = walls.x; j < walls.y; j++) {
-                let x = wall_position[j].xyz - p.xyz;
-                let r2 = dot(x, x);
-                if r2 < reach2 && r2 > 0.0 {
-                    n += density_weight(sqrt(r2));
-                    if fluid {
-                        atomicStore(&near_fluid[j], 1u);
-                        if r2 < gradient2 {
-                            listed++;
-                            if listed <= LISTED_MOST {
-                                neighbours[list_slot(i, listed)] = j | WALL_BIT;
-                            }
-                        }
+    let walls = row_span(b, y, z, 1u);
+    for (var j = walls.x; j < walls.y; j++) {
+        let x = wall_position[j].xyz - (*s).at;
+        let r2 = dot(x, x);
+        if r2 < reach2 && r2 > 0.0 {
+            (*s).n += density_weight(sqrt(r2));
+            if (*s).fluid {
+                atomicStore(&near_fluid[j], 1u);
+                if r2 < scene.re_gradient * scene.re_gradient {
+                    (*s).listed++;
+                    if (*s).listed <= LISTED_MOST {
+                        neighbours[list_slot((*s).i, (*s).listed)] = j | WALL_BIT;
                     }
                 }
             }
         }
     }
-    if fluid {
+}
+
+// The cells of a row that either of two searches crosses (x0 > x1: none).
+fn either_cells(a: vec2<i32>, b: vec2<i32>) -> vec2<i32> {
+    if a.x > a.y {
+        return b;
+    }
+    if b.x > b.y {
+        return a;
+    }
+    return vec2<i32>(min(a.x, b.x), max(a.y, b.y));
+}
+
+// The sums done: the list's count, the walls' field, n and eq. 8.
+fn finish(s: Summed) {
+    if !s.sums {
+        return;
+    }
+    if s.fluid {
         // More than LISTED_MOST neighbours: step 6 searches the grid instead.
-        neighbours[list_slot(i, 0u)] = listed;
+        neighbours[list_slot(s.i, 0u)] = s.listed;
         if !WHEEL_DENSITY {
-            list_at_wheels(i, p.xyz, listed, wheels);
+            list_at_wheels(s.i, s.at, s.listed);
         }
     }
+    var n = s.n;
     if !WALL_PARTICLES {
-        n = density_with_walls(n, wall_sums(p.xyz, false).density);
+        n = density_with_walls(n, wall_sums(s.at, false).density);
     }
-    number_density[i] = n;
-    velocity[i].w = pressure_of(n);
+    number_density[s.i] = n;
+    velocity[s.i].w = pressure_of(n);
+}
+
+// Thread t sums for particles 2t and 2t + 1 (2t twice when it is the last). Each candidate
+// of either search is offered to both; one outside a particle's own search lies beyond re
+// and adds nothing, so each particle's sums and list are those of its own search, in the
+// same order.
+@compute @workgroup_size(PARTICLE_WORKGROUP)
+fn moving_pressure(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let first = 2u * gid.x;
+    if first >= scene.dynamic_count {
+        return;
+    }
+    var a = summed(first);
+    var b = summed(min(first + 1u, scene.dynamic_count - 1u));
+    if !a.sums && !b.sums {
+        return;
+    }
+    let box_a = search_box(select(b.at, a.at, a.sums), scene.re_density);
+    let box_b = search_box(select(a.at, b.at, b.sums), scene.re_density);
+    let dump_a = list_slot(b.i, LISTED_MOST + 1u);
+    let dump_b = list_slot(a.i, LISTED_MOST + 1u);
+    let lo = min(box_a.lo, box_b.lo);
+    let hi = max(box_a.hi, box_b.hi);
+    for (var z = lo.z; z <= hi.z; z++) {
+        for (var y = lo.y; y <= hi.y; y++) {
+            let cells = either_cells(row_cells(box_a, y, z), row_cells(box_b, y, z));
+            let moving = row_range(y, z, cells, 0u);
+            for (var j = moving.x; j < moving.y; j++) {
+                let q = position[j].xyz;
+                add_moving(&a, j, q, dump_a);
+                add_moving(&b, j, q, dump_b);
+            }
+            if WALL_PARTICLES {
+                add_walls(&a, box_a, y, z);
+                add_walls(&b, box_b, y, z);
+            }
+        }
+    }
+    finish(a);
+    if b.i != a.i {
+        finish(b);
+    }
 }

@@ -56,6 +56,9 @@ fn number_density_and_pressure_match_the_reference() {
         let (initial, physics) = random_state(1, false, boundary);
         let compared = assert_pressure_matches(&gpu, &initial, &physics);
         assert!(compared > 100, "only {compared} particles under pressure");
+        let odd = without_the_last_fluid_particle(&initial);
+        let compared = assert_pressure_matches(&gpu, &odd, &physics);
+        assert!(compared > 100, "only {compared} particles under pressure");
         let compressible = Physics {
             gradient: GradientForm::Compressible,
             ..physics.clone()
@@ -76,6 +79,19 @@ fn number_density_and_pressure_match_the_reference() {
             );
         }
     }
+}
+
+/// A thread of step 5 sums for two particles (`pressure.wgsl`); with an odd count of moving
+/// particles the last thread has one.
+fn without_the_last_fluid_particle(initial: &InitialState) -> InitialState {
+    let mut odd = initial.clone();
+    let last = odd.kind.iter().rposition(|&k| k == Kind::Fluid).unwrap();
+    odd.position.remove(last);
+    odd.velocity.remove(last);
+    odd.kind.remove(last);
+    let moving = odd.kind.iter().filter(|&&k| k != Kind::Wall).count();
+    assert_eq!(moving % 2, 1, "{moving} moving particles");
+    odd
 }
 
 /// The grid's prefix sum has two paths: one workgroup for tables of up to 16 384 cells

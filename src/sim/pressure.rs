@@ -44,8 +44,9 @@ impl Pressure {
         }
     }
 
+    /// A thread sums for two of the `active` particles (`pressure.wgsl`).
     pub fn record(&self, pass: &mut wgpu::ComputePass, active: u32) {
-        self.moving.dispatch(pass, active);
+        self.moving.dispatch(pass, active.div_ceil(2));
         if let Some((pressures, _)) = &self.walls {
             pressures.dispatch(pass, self.wall_count);
         }
