@@ -36,16 +36,19 @@ fn list_at_wheel(j: u32, i: u32) {
     }
 }
 
-// Fluid particle i joins the list of each wheel particle within re_gradient: those of its
-// own list (after the search, so that the atomics run for its listed neighbours rather than
-// for every candidate: lavapipe runs a branch's body for every candidate), or, when its list
+// Fluid particle i joins the list of each of the `wheels` wheel particles within
+// re_gradient: those of its own list (after the search, so that the atomics run for its
+// listed neighbours rather than for every candidate: lavapipe runs a branch's body for
+// every candidate), read up to the last of them (none read without one), or, when its list
 // overflowed, those a search finds.
-fn list_at_wheels(i: u32, r: vec3<f32>, listed: u32) {
+fn list_at_wheels(i: u32, r: vec3<f32>, listed: u32, wheels: u32) {
     if listed <= LISTED_MOST {
-        for (var k = 1u; k <= listed; k++) {
+        var found = 0u;
+        for (var k = 1u; k <= listed && found < wheels; k++) {
             let j = neighbours[list_slot(i, k)];
             if (j & WALL_BIT) == 0u && kind_of(position[j]) == WHEEL {
                 list_at_wheel(j, i);
+                found++;
             }
         }
         return;
@@ -67,7 +70,7 @@ fn list_at_wheels(i: u32, r: vec3<f32>, listed: u32) {
     }
 }
 
-// One of a thread's two particles: its sums so far. It sums if it is fluid, or wheel when
+// One of a thread's two particles: its sums and counts so far. It sums if it is fluid, or wheel when
 // WHEEL_DENSITY; one that does not (the wheel under the pressure coupling, an inactive
 // particle) only rides along with its partner, storing into its partner's last slot.
 struct Summed {
@@ -77,28 +80,32 @@ struct Summed {
     fluid: bool,
     n: f32,
     listed: u32,
+    wheels: u32,
 }
 
 fn summed(i: u32) -> Summed {
     let p = position[i];
     let kind = kind_of(p);
     let sums = kind == FLUID || (kind == WHEEL && WHEEL_DENSITY);
-    return Summed(i, p.xyz, sums, kind == FLUID, 0.0, 0u);
+    return Summed(i, p.xyz, sums, kind == FLUID, 0.0, 0u, 0u);
 }
 
-// Moving particle j at q: its share of eq. 4, and a place in the list within re_gradient.
+// Moving particle j at q (w: its kind): its share of eq. 4, and a place in the list within
+// re_gradient, counting the wheel's.
 // The list's store is made whether listed or not (LISTED_MOST): lavapipe pays more for a
 // store under a branch than for one without. A wheel particle that sums its number density
 // (WHEEL_DENSITY) lists nothing, and its own slots are not read then.
-fn add_moving(s: ptr<function, Summed>, j: u32, q: vec3<f32>, dump: u32) {
-    let x = q - (*s).at;
+fn add_moving(s: ptr<function, Summed>, j: u32, q: vec4<f32>, dump: u32) {
+    let x = q.xyz - (*s).at;
     let r2 = dot(x, x);
     if r2 < scene.re_density * scene.re_density && r2 > 0.0 {
         (*s).n += density_weight(sqrt(r2));
     }
     let next = list_slot((*s).i, min((*s).listed + 1u, LISTED_MOST + 1u));
     neighbours[select(dump, next, (*s).sums)] = j;
-    (*s).listed += u32((*s).fluid && r2 < scene.re_gradient * scene.re_gradient && r2 > 0.0);
+    let near = (*s).fluid && r2 < scene.re_gradient * scene.re_gradient && r2 > 0.0;
+    (*s).listed += u32(near);
+    (*s).wheels += u32(near && kind_of(q) == WHEEL);
 }
 
 // The wall particles of row (y, z) of the search b: their share of eq. 4, and for a fluid
@@ -147,7 +154,7 @@ fn finish(s: Summed) {
         // More than LISTED_MOST neighbours: step 6 searches the grid instead.
         neighbours[list_slot(s.i, 0u)] = s.listed;
         if !WHEEL_DENSITY {
-            list_at_wheels(s.i, s.at, s.listed);
+            list_at_wheels(s.i, s.at, s.listed, s.wheels);
         }
     }
     var n = s.n;
@@ -184,7 +191,7 @@ fn moving_pressure(@builtin(global_invocation_id) gid: vec3<u32>) {
             let cells = either_cells(row_cells(box_a, y, z), row_cells(box_b, y, z));
             let moving = row_range(y, z, cells, 0u);
             for (var j = moving.x; j < moving.y; j++) {
-                let q = position[j].xyz;
+                let q = position[j];
                 add_moving(&a, j, q, dump_a);
                 add_moving(&b, j, q, dump_b);
             }
