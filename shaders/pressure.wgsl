@@ -70,9 +70,10 @@ fn list_at_wheels(i: u32, r: vec3<f32>, listed: u32, wheels: u32) {
     }
 }
 
-// One of a thread's two particles: its sums and counts so far. It sums if it is fluid, or wheel when
-// WHEEL_DENSITY; one that does not (the wheel under the pressure coupling, an inactive
-// particle) only rides along with its partner, storing into its partner's last slot.
+// One of a thread's two particles: its sums and counts so far. It sums if it is fluid, or
+// wheel when WHEEL_DENSITY; one that does not (the wheel under the pressure coupling, an
+// inactive particle) only rides along with its partner, storing into the partner's last
+// slot, which takes the stores past a full list anyway and is never read.
 struct Summed {
     i: u32,
     at: vec3<f32>,
