@@ -8,7 +8,7 @@
 //! `cargo run --release --example branch_cost`.
 
 use mps_wheel::gpu::Gpu;
-use mps_wheel::studies::bench::drawing::{batch_ms, median};
+use mps_wheel::studies::bench::drawing::{batch_ms, measured_compute, median};
 
 const WIDTH: u32 = 1280;
 const HEIGHT: u32 = 720;
@@ -74,14 +74,7 @@ fn pipelines(gpu: &Gpu, condition: &str) -> (wgpu::RenderPipeline, wgpu::Compute
         multiview_mask: None,
         cache: None,
     });
-    let compute = d.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-        label: None,
-        layout: None,
-        module: &module,
-        entry_point: Some("cs"),
-        compilation_options: Default::default(),
-        cache: None,
-    });
+    let compute = measured_compute(d, &module);
     (draw, compute)
 }
 

@@ -7,7 +7,7 @@
 //! Times, medians of 5 batches of 5: `cargo run --release --example load_cost`.
 
 use mps_wheel::gpu::Gpu;
-use mps_wheel::studies::bench::drawing::{batch_ms, median};
+use mps_wheel::studies::bench::drawing::{batch_ms, measured_compute, median};
 
 const PARTICLES: u32 = 32768;
 const CANDIDATES: u32 = 328;
@@ -153,14 +153,7 @@ fn main() {
                 label: None,
                 source: wgpu::ShaderSource::Wgsl(shader(search, store).into()),
             });
-            let pipeline = d.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                label: None,
-                layout: None,
-                module: &module,
-                entry_point: Some("cs"),
-                compilation_options: Default::default(),
-                cache: None,
-            });
+            let pipeline = measured_compute(d, &module);
             let mut entries = vec![wgpu::BindGroupEntry {
                 binding: 1,
                 resource: out.as_entire_binding(),

@@ -57,6 +57,22 @@ pub fn batch_ms(gpu: &Gpu, times: u32, mut record: impl FnMut(&mut wgpu::Command
     started.elapsed().as_secs_f64() * 1e3 / times as f64
 }
 
+/// The compute pipeline of entry point `cs` of `module`, its layout derived from the shader
+/// (the measurement examples' shaders, `examples/branch_cost.rs` and `load_cost.rs`).
+pub fn measured_compute(
+    device: &wgpu::Device,
+    module: &wgpu::ShaderModule,
+) -> wgpu::ComputePipeline {
+    device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+        label: None,
+        layout: None,
+        module,
+        entry_point: Some("cs"),
+        compilation_options: Default::default(),
+        cache: None,
+    })
+}
+
 /// The middle of `samples` (the upper one of an even count).
 pub fn median(mut samples: Vec<f64>) -> f64 {
     samples.sort_by(f64::total_cmp);
