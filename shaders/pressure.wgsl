@@ -72,8 +72,7 @@ fn list_at_wheels(i: u32, r: vec3<f32>, listed: u32, wheels: u32) {
 
 // One of a thread's two particles: its sums and counts so far. It sums if it is fluid, or
 // wheel when WHEEL_DENSITY; one that does not (the wheel under the pressure coupling, an
-// inactive particle) only rides along with its partner, storing into the partner's last
-// slot, which takes the stores past a full list anyway and is never read.
+// inactive particle) only rides along with its partner. Only a fluid particle lists.
 struct Summed {
     i: u32,
     at: vec3<f32>,
@@ -91,22 +90,36 @@ fn summed(i: u32) -> Summed {
     return Summed(i, p.xyz, sums, kind == FLUID, 0.0, 0u, 0u);
 }
 
-// Moving particle j at q (w: its kind): its share of eq. 4, and a place in the list within
-// re_gradient, counting the wheel's.
-// The list's store is made whether listed or not (LISTED_MOST): lavapipe pays more for a
-// store under a branch than for one without. A wheel particle that sums its number density
-// (WHEEL_DENSITY) lists nothing, and its own slots are not read then.
-fn add_moving(s: ptr<function, Summed>, j: u32, q: vec4<f32>, dump: u32) {
+// Moving particle at q (w: its kind): its share of eq. 4, and whether it lies within
+// re_gradient (the particle itself too: `list_near` drops it), counting the wheel's.
+fn add_moving(s: ptr<function, Summed>, q: vec4<f32>) -> bool {
     let x = q.xyz - (*s).at;
     let r2 = dot(x, x);
     if r2 < scene.re_density * scene.re_density && r2 > 0.0 {
         (*s).n += density_weight(sqrt(r2));
     }
-    let next = list_slot((*s).i, min((*s).listed + 1u, LISTED_MOST + 1u));
-    neighbours[select(dump, next, (*s).sums)] = j;
-    let near = (*s).fluid && r2 < scene.re_gradient * scene.re_gradient && r2 > 0.0;
-    (*s).listed += u32(near);
-    (*s).wheels += u32(near && kind_of(q) == WHEEL);
+    let near = r2 < scene.re_gradient * scene.re_gradient;
+    if !WHEEL_DENSITY {
+        (*s).wheels += u32((*s).fluid && near && r2 > 0.0 && kind_of(q) == WHEEL);
+    }
+    return near;
+}
+
+// The candidates first + k for each bit k of `near` but the particle itself, in order, into
+// a fluid particle's list: a store per neighbour, not per candidate (lavapipe stores lane by
+// lane; docs/PERFORMANCE.md, "Stop 36"). Past LISTED_MOST they go to the last slot, which
+// is never read.
+fn list_near(s: ptr<function, Summed>, first: u32, near: u32) {
+    var left = select(0u, near, (*s).fluid);
+    if (*s).i - first < 32u {
+        left &= ~(1u << ((*s).i - first));
+    }
+    while left != 0u {
+        let k = firstTrailingBit(left);
+        left &= left - 1u;
+        (*s).listed++;
+        neighbours[list_slot((*s).i, min((*s).listed, LISTED_MOST + 1u))] = first + k;
+    }
 }
 
 // The wall particles of row (y, z) of the search b: their share of eq. 4, and for a fluid
@@ -183,18 +196,25 @@ fn moving_pressure(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
     let box_a = search_box(select(b.at, a.at, a.sums), scene.re_density);
     let box_b = search_box(select(a.at, b.at, b.sums), scene.re_density);
-    let dump_a = list_slot(b.i, LISTED_MOST + 1u);
-    let dump_b = list_slot(a.i, LISTED_MOST + 1u);
     let lo = min(box_a.lo, box_b.lo);
     let hi = max(box_a.hi, box_b.hi);
     for (var z = lo.z; z <= hi.z; z++) {
         for (var y = lo.y; y <= hi.y; y++) {
             let cells = either_cells(row_cells(box_a, y, z), row_cells(box_b, y, z));
             let moving = row_range(y, z, cells, 0u);
-            for (var j = moving.x; j < moving.y; j++) {
-                let q = position[j];
-                add_moving(&a, j, q, dump_a);
-                add_moving(&b, j, q, dump_b);
+            // In runs of 32 candidates, each particle's neighbours marked by a bit.
+            for (var first = moving.x; first < moving.y; first += 32u) {
+                var near_a = 0u;
+                var near_b = 0u;
+                let last = min(first + 32u, moving.y);
+                for (var j = first; j < last; j++) {
+                    let q = position[j];
+                    let bit = 1u << (j - first);
+                    near_a |= select(0u, bit, add_moving(&a, q));
+                    near_b |= select(0u, bit, add_moving(&b, q));
+                }
+                list_near(&a, first, near_a);
+                list_near(&b, first, near_b);
             }
             if WALL_PARTICLES {
                 add_walls(&a, box_a, y, z);

@@ -77,12 +77,19 @@ pub struct Gpu {
     pub info: wgpu::AdapterInfo,
     /// Timestamp queries inside and between passes are available.
     pub timestamps: bool,
+    /// The features the device was given.
+    pub features: wgpu::Features,
 }
 
 impl Gpu {
     /// The highest-performance adapter (or the one `MPS_WHEEL_ADAPTER` names) with wgpu's
     /// default limits (so the code runs anywhere).
     pub fn new() -> Result<Gpu, GpuError> {
+        Gpu::with_features(wgpu::Features::empty())
+    }
+
+    /// `new`, also asking for the `optional` features the adapter has (a study's).
+    pub fn with_features(optional: wgpu::Features) -> Result<Gpu, GpuError> {
         let backends = wgpu::Backends::from_env().unwrap_or(wgpu::Backends::PRIMARY);
         let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
             backends,
@@ -92,7 +99,7 @@ impl Gpu {
         let info = adapter.get_info();
         let wanted =
             wgpu::Features::TIMESTAMP_QUERY | wgpu::Features::TIMESTAMP_QUERY_INSIDE_PASSES;
-        let features = adapter.features() & wanted;
+        let features = adapter.features() & (wanted | optional);
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("mps-wheel"),
             required_features: features,
@@ -113,6 +120,7 @@ impl Gpu {
             device,
             queue,
             timestamps: features.contains(wanted),
+            features,
             info,
         })
     }

@@ -9,10 +9,9 @@ pub const REDUCTION_WORKGROUP: u32 = 256;
 pub const SCAN_BLOCK: u32 = 2 * REDUCTION_WORKGROUP;
 /// Slots per fluid particle in the neighbour list of steps 5-6: a count, then indices.
 pub const NEIGHBOUR_SLOTS: u32 = 48;
-/// The most neighbours a list holds. Step 5 writes every candidate to the next free slot and
-/// counts only the neighbours (lavapipe pays more for a store under a branch), so the last
-/// slot takes the stores past a full list; a longer count means the list overflowed, and
-/// the pass reading it searches the grid instead.
+/// The most neighbours a list holds. Step 5 writes the neighbours past a full list to the
+/// last slot, which is never read; a longer count means the list overflowed, and the pass
+/// reading it searches the grid instead.
 pub const LISTED_MOST: u32 = NEIGHBOUR_SLOTS - 2;
 /// Fluid neighbours within re_gradient that step 5 lists for each wheel particle under the
 /// pressure coupling (after a count): its water lies on one side, about 16 of them; a wheel
