@@ -7,7 +7,7 @@
 //! Times, medians of 5 batches of 5: `cargo run --release --example load_cost`.
 
 use mps_wheel::gpu::Gpu;
-use mps_wheel::studies::bench::drawing::{batch_ms, measured_compute, median};
+use mps_wheel::studies::bench::drawing::{batch_ms, measured_compute, median, scattered_positions};
 
 const PARTICLES: u32 = 32768;
 const CANDIDATES: u32 = 328;
@@ -88,17 +88,7 @@ fn main() {
     let gpu = Gpu::new().expect("a GPU or lavapipe");
     println!("adapter: {}", gpu.describe());
     let d = &gpu.device;
-    let positions: Vec<[f32; 4]> = (0..PARTICLES)
-        .map(|i| {
-            let h = (i as f32 * 0.618_034).fract();
-            [
-                h * 3.0,
-                (h * 7.0).fract() * 3.0,
-                (h * 13.0).fract() * 3.0,
-                0.0,
-            ]
-        })
-        .collect();
+    let (position, positions) = scattered_positions(&gpu, PARTICLES);
     let buffer = |size: u64, usage| {
         d.create_buffer(&wgpu::BufferDescriptor {
             label: None,
@@ -107,12 +97,6 @@ fn main() {
             mapped_at_creation: false,
         })
     };
-    let position = buffer(
-        16 * PARTICLES as u64,
-        wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
-    );
-    gpu.queue
-        .write_buffer(&position, 0, bytemuck::cast_slice(&positions));
     let out = buffer(4 * PARTICLES as u64, wgpu::BufferUsages::STORAGE);
     let list = buffer(4 * 48 * PARTICLES as u64, wgpu::BufferUsages::STORAGE);
     let size = wgpu::Extent3d {

@@ -6,7 +6,7 @@
 //! Times, medians of 5 batches of 5: `cargo run --release --example subgroup_cost`.
 
 use mps_wheel::gpu::Gpu;
-use mps_wheel::studies::bench::drawing::{batch_ms, measured_compute, median};
+use mps_wheel::studies::bench::drawing::{batch_ms, measured_compute, median, scattered_positions};
 
 const PARTICLES: u32 = 32768;
 const CANDIDATES: u32 = 328;
@@ -81,31 +81,20 @@ fn shared(size: u32, how: &str) -> String {
 fn main() {
     let gpu = Gpu::with_features(wgpu::Features::SUBGROUP).expect("a GPU or lavapipe");
     let size = gpu.info.subgroup_min_size;
-    let subgroups = gpu.features.contains(wgpu::Features::SUBGROUP)
-        && size == gpu.info.subgroup_max_size;
-    println!("adapter: {}, subgroups of {size}: {subgroups}", gpu.describe());
-    let d = &gpu.device;
-    let positions: Vec<[f32; 4]> = (0..PARTICLES)
-        .map(|i| {
-            let h = (i as f32 * 0.618_034).fract();
-            [h * 3.0, (h * 7.0).fract() * 3.0, (h * 13.0).fract() * 3.0, 0.0]
-        })
-        .collect();
-    let buffer = |size: u64, usage| {
-        d.create_buffer(&wgpu::BufferDescriptor {
-            label: None,
-            size,
-            usage,
-            mapped_at_creation: false,
-        })
-    };
-    let position = buffer(
-        16 * PARTICLES as u64,
-        wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+    let subgroups =
+        gpu.features.contains(wgpu::Features::SUBGROUP) && size == gpu.info.subgroup_max_size;
+    println!(
+        "adapter: {}, subgroups of {size}: {subgroups}",
+        gpu.describe()
     );
-    gpu.queue
-        .write_buffer(&position, 0, bytemuck::cast_slice(&positions));
-    let out = buffer(4 * PARTICLES as u64, wgpu::BufferUsages::STORAGE);
+    let d = &gpu.device;
+    let (position, _) = scattered_positions(&gpu, PARTICLES);
+    let out = d.create_buffer(&wgpu::BufferDescriptor {
+        label: None,
+        size: 4 * PARTICLES as u64,
+        usage: wgpu::BufferUsages::STORAGE,
+        mapped_at_creation: false,
+    });
     let mut variants = vec![("two particles a thread", paired(), PARTICLES / 2)];
     if subgroups {
         for how in ["subgroupShuffle", "subgroupBroadcast"] {

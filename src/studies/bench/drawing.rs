@@ -58,7 +58,8 @@ pub fn batch_ms(gpu: &Gpu, times: u32, mut record: impl FnMut(&mut wgpu::Command
 }
 
 /// The compute pipeline of entry point `cs` of `module`, its layout derived from the shader
-/// (the measurement examples' shaders, `examples/branch_cost.rs` and `load_cost.rs`).
+/// (the measurement examples' shaders: `examples/branch_cost.rs`, `load_cost.rs`,
+/// `subgroup_cost.rs`).
 pub fn measured_compute(
     device: &wgpu::Device,
     module: &wgpu::ShaderModule,
@@ -71,6 +72,32 @@ pub fn measured_compute(
         compilation_options: Default::default(),
         cache: None,
     })
+}
+
+/// A buffer of `count` positions spread over a 3 m cube by the golden ratio, for the
+/// searches' measurement examples (`examples/load_cost.rs`, `subgroup_cost.rs`), with the
+/// positions themselves.
+pub fn scattered_positions(gpu: &Gpu, count: u32) -> (wgpu::Buffer, Vec<[f32; 4]>) {
+    let positions: Vec<[f32; 4]> = (0..count)
+        .map(|i| {
+            let h = (i as f32 * 0.618_034).fract();
+            [
+                h * 3.0,
+                (h * 7.0).fract() * 3.0,
+                (h * 13.0).fract() * 3.0,
+                0.0,
+            ]
+        })
+        .collect();
+    let buffer = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("scattered positions"),
+        size: 16 * u64::from(count),
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    gpu.queue
+        .write_buffer(&buffer, 0, bytemuck::cast_slice(&positions));
+    (buffer, positions)
 }
 
 /// The middle of `samples` (the upper one of an even count).
