@@ -7,7 +7,7 @@
 //! Times, medians of 5 batches of 5: `cargo run --release --example load_cost`.
 
 use mps_wheel::gpu::Gpu;
-use mps_wheel::studies::bench::drawing::{batch_ms, measured_compute, median, scattered_positions};
+use mps_wheel::studies::bench::drawing::{dispatch_ms, measured_compute, scattered_positions};
 
 const PARTICLES: u32 = 32768;
 const CANDIDATES: u32 = 328;
@@ -165,18 +165,7 @@ fn main() {
                 entries: &entries,
             });
             let threads = PARTICLES / search.per_thread();
-            let ms = median(
-                (0..5)
-                    .map(|_| {
-                        batch_ms(&gpu, 5, |encoder| {
-                            let mut pass = encoder.begin_compute_pass(&Default::default());
-                            pass.set_pipeline(&pipeline);
-                            pass.set_bind_group(0, &group, &[]);
-                            pass.dispatch_workgroups(threads / 64, 1, 1);
-                        })
-                    })
-                    .collect(),
-            );
+            let ms = dispatch_ms(&gpu, &pipeline, &group, threads / 64);
             let ns = ms * 1e6 / (PARTICLES as f64 * CANDIDATES as f64);
             let per = search.per_thread();
             println!("| {name} | {per} | {store} | {ms:.2} | {ns:.2} |");

@@ -6,7 +6,7 @@
 //! Times, medians of 5 batches of 5: `cargo run --release --example subgroup_cost`.
 
 use mps_wheel::gpu::Gpu;
-use mps_wheel::studies::bench::drawing::{batch_ms, measured_compute, median, scattered_positions};
+use mps_wheel::studies::bench::drawing::{dispatch_ms, measured_compute, scattered_positions};
 
 const PARTICLES: u32 = 32768;
 const CANDIDATES: u32 = 328;
@@ -123,18 +123,7 @@ fn main() {
                 },
             ],
         });
-        let ms = median(
-            (0..5)
-                .map(|_| {
-                    batch_ms(&gpu, 5, |encoder| {
-                        let mut pass = encoder.begin_compute_pass(&Default::default());
-                        pass.set_pipeline(&pipeline);
-                        pass.set_bind_group(0, &group, &[]);
-                        pass.dispatch_workgroups(threads / 64, 1, 1);
-                    })
-                })
-                .collect(),
-        );
+        let ms = dispatch_ms(&gpu, &pipeline, &group, threads / 64);
         let ns = ms * 1e6 / (PARTICLES as f64 * CANDIDATES as f64);
         println!("| {name} | {ms:.2} | {ns:.2} |");
     }

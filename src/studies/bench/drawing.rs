@@ -74,6 +74,25 @@ pub fn measured_compute(
     })
 }
 
+/// Milliseconds of one dispatch of `workgroups` workgroups of `pipeline` with `group` bound:
+/// the median of 5 batches of 5 (`examples/load_cost.rs`, `subgroup_cost.rs`).
+pub fn dispatch_ms(
+    gpu: &Gpu,
+    pipeline: &wgpu::ComputePipeline,
+    group: &wgpu::BindGroup,
+    workgroups: u32,
+) -> f64 {
+    let batch = || {
+        batch_ms(gpu, 5, |encoder| {
+            let mut pass = encoder.begin_compute_pass(&Default::default());
+            pass.set_pipeline(pipeline);
+            pass.set_bind_group(0, group, &[]);
+            pass.dispatch_workgroups(workgroups, 1, 1);
+        })
+    };
+    median((0..5).map(|_| batch()).collect())
+}
+
 /// A buffer of `count` positions spread over a 3 m cube by the golden ratio, for the
 /// searches' measurement examples (`examples/load_cost.rs`, `subgroup_cost.rs`), with the
 /// positions themselves.
