@@ -62,6 +62,34 @@ fn wall_collisions(r: vec3<f32>, u: vec3<f32>) -> vec3<f32> {
     return du;
 }
 
+// The partners among candidates [first, last) (at most 32): a bit marks each one within the
+// collision distance, and only the marked ones read a velocity. lavapipe runs a per-lane
+// branch's body for every lane, so testing first and looping over the marks after makes the
+// many candidates that are not partners cost a load and a compare (docs/PERFORMANCE.md,
+// "Stop 37"). Adds each pair's du, and to `torque` the angular impulse it gave the wheel
+// (-m_f du of a pair with a wheel particle).
+fn collide_run(i: u32, ri: vec3<f32>, ui: vec3<f32>, first: u32, last: u32, du: ptr<function, vec3<f32>>, torque: ptr<function, f32>) {
+    let reach2 = scene.collision_distance * scene.collision_distance;
+    var near = 0u;
+    for (var j = first; j < last; j++) {
+        let x = position[j].xyz - ri;
+        near |= select(0u, 1u << (j - first), dot(x, x) < reach2);
+    }
+    if i - first < 32u {
+        near &= ~(1u << (i - first));
+    }
+    let mi = scene.fluid_mass;
+    while near != 0u {
+        let j = first + firstTrailingBit(near);
+        near &= near - 1u;
+        let q = position[j];
+        let wheel = kind_of(q) == WHEEL;
+        let pair = collision_impulse(ri, ui, mi, q.xyz, velocity[j].xyz, select(mi, scene.wheel_mass, wheel));
+        *du += pair;
+        *torque -= select(0.0, dot(cross(q.xyz - scene.wheel_centre, mi * pair), scene.wheel_axis), wheel);
+    }
+}
+
 @compute @workgroup_size(PARTICLE_WORKGROUP)
 fn collide(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
@@ -83,21 +111,11 @@ fn collide(@builtin(global_invocation_id) gid: vec3<u32>) {
     var du = vec3<f32>(0.0);
     var torque = 0.0;
     let box = search_box_at_grid(p.xyz, scene.collision_distance);
-    let reach2 = scene.collision_distance * scene.collision_distance;
     for (var z = box.lo.z; z <= box.hi.z; z++) {
         for (var y = box.lo.y; y <= box.hi.y; y++) {
             let moving = row_span(box, y, z, 0u);
-            for (var j = moving.x; j < moving.y; j++) {
-                let q = position[j];
-                let x = q.xyz - p.xyz;
-                if dot(x, x) >= reach2 || j == i {
-                    continue; // most candidates: no velocity read for them
-                }
-                let wheel = kind_of(q) == WHEEL;
-                let pair = collision_impulse(p.xyz, u.xyz, mi, q.xyz, velocity[j].xyz, select(mi, scene.wheel_mass, wheel));
-                du += pair;
-                // The wheel particle's angular impulse, -m_f du of the pair.
-                torque -= select(0.0, dot(cross(q.xyz - scene.wheel_centre, mi * pair), scene.wheel_axis), wheel);
+            for (var first = moving.x; first < moving.y; first += 32u) {
+                collide_run(i, p.xyz, u.xyz, first, min(first + 32u, moving.y), &du, &torque);
             }
             if WALL_PARTICLES {
                 let walls = row_span(box, y, z, 1u);

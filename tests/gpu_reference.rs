@@ -198,6 +198,44 @@ fn collision_and_wheel_match_the_reference() {
     }
 }
 
+/// The collision marks its partners in runs of 32 candidates of a row (collision.wgsl,
+/// `collide_run`). Water squeezed to 0.4 of its size along each axis, 15.6 times as dense,
+/// puts more than 32 of them in a row: a particle's own row of cells holds at least the
+/// 1.55 x 1.55 l0 cells' section over the 1.8 l0 of its chord, 1.4 times the collision
+/// sphere's volume, so over 32 candidates where a particle has over 23 partners.
+#[test]
+fn collisions_among_more_than_32_candidates_of_a_row_match_the_reference() {
+    for boundary in BOUNDARIES {
+        let gpu = gpu();
+        let (mut initial, physics) = random_state(8, false, boundary);
+        for i in 0..initial.position.len() {
+            if initial.kind[i] == Kind::Fluid {
+                initial.position[i] *= 0.4;
+            }
+        }
+        let mut sim = Simulation::new(&gpu, &initial, &physics).unwrap();
+        let mut reference = Reference::new(&initial, &physics);
+        let reach = reference.constants.collision_distance;
+        let fluid: Vec<DVec3> = (0..initial.position.len())
+            .filter(|&i| initial.kind[i] == Kind::Fluid)
+            .map(|i| reference.position[i])
+            .collect();
+        let partners = fluid
+            .iter()
+            .map(|a| fluid.iter().filter(|b| (**b - *a).length() < reach).count() - 1)
+            .sum::<usize>() as f64
+            / fluid.len() as f64;
+        assert!(partners > 23.0, "{partners} partners a particle: too few");
+        run_pass(&mut sim, &gpu, Pass::Collision);
+        reference.collide(DT);
+        let (dr, du) = differences(&sim.snapshot(&gpu), &reference);
+        assert!(
+            dr < 1e-5 && du < 1e-4,
+            "position {dr} l0, velocity {du} m/s"
+        );
+    }
+}
+
 #[test]
 fn pressure_gradient_matches_the_reference() {
     for boundary in BOUNDARIES {
