@@ -39,6 +39,25 @@ fn differences(s: &Snapshot, r: &Reference) -> (f64, f64) {
     worst
 }
 
+/// `pass` on the GPU and `step` on the reference agree: positions within 1e-5 l0,
+/// velocities within `velocity_most` m/s.
+fn assert_pass_matches(
+    gpu: &Gpu,
+    sim: &mut Simulation,
+    reference: &mut Reference,
+    pass: Pass,
+    step: impl FnOnce(&mut Reference),
+    velocity_most: f64,
+) {
+    run_pass(sim, gpu, pass);
+    step(reference);
+    let (dr, du) = differences(&sim.snapshot(gpu), reference);
+    assert!(
+        dr < 1e-5 && du < velocity_most,
+        "{pass:?}: position {dr} l0, velocity {du} m/s"
+    );
+}
+
 fn run_pass(sim: &mut Simulation, gpu: &mps_wheel::gpu::Gpu, pass: Pass) {
     sim.set_dt(&gpu.queue, DT);
     let mut encoder = gpu.device.create_command_encoder(&Default::default());
@@ -226,12 +245,14 @@ fn collisions_among_more_than_32_candidates_of_a_row_match_the_reference() {
             .sum::<usize>() as f64
             / fluid.len() as f64;
         assert!(partners > 23.0, "{partners} partners a particle: too few");
-        run_pass(&mut sim, &gpu, Pass::Collision);
-        reference.collide(DT);
-        let (dr, du) = differences(&sim.snapshot(&gpu), &reference);
-        assert!(
-            dr < 1e-5 && du < 1e-4,
-            "position {dr} l0, velocity {du} m/s"
+        let collide = |r: &mut Reference| drop(r.collide(DT));
+        assert_pass_matches(
+            &gpu,
+            &mut sim,
+            &mut reference,
+            Pass::Collision,
+            collide,
+            1e-4,
         );
     }
 }
@@ -244,13 +265,15 @@ fn pressure_gradient_matches_the_reference() {
         let mut sim = Simulation::new(&gpu, &initial, &physics).unwrap();
         let mut reference = Reference::new(&initial, &physics);
         reference.update_pressure();
-        run_pass(&mut sim, &gpu, Pass::PressureGradient);
-        reference.correct(DT);
         // u' = dt grad P / rho: with P ~ 1e3 Pa over l0, |u'| ~ 0.1 m/s, f32 relative 1e-5.
-        let (dr, du) = differences(&sim.snapshot(&gpu), &reference);
-        assert!(
-            dr < 1e-5 && du < 1e-5,
-            "position {dr} l0, velocity {du} m/s"
+        let correct = |r: &mut Reference| r.correct(DT);
+        assert_pass_matches(
+            &gpu,
+            &mut sim,
+            &mut reference,
+            Pass::PressureGradient,
+            correct,
+            1e-5,
         );
     }
 }
