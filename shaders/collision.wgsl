@@ -70,14 +70,12 @@ fn wall_collisions(r: vec3<f32>, u: vec3<f32>) -> vec3<f32> {
 // (-m_f du of a pair with a wheel particle).
 fn collide_run(i: u32, ri: vec3<f32>, ui: vec3<f32>, first: u32, last: u32, du: ptr<function, vec3<f32>>, torque: ptr<function, f32>) {
     let reach2 = scene.collision_distance * scene.collision_distance;
-    var near = 0u;
+    var marks = 0u;
     for (var j = first; j < last; j++) {
         let x = position[j].xyz - ri;
-        near |= select(0u, 1u << (j - first), dot(x, x) < reach2);
+        marks |= select(0u, 1u << (j - first), dot(x, x) < reach2);
     }
-    if i - first < 32u {
-        near &= ~(1u << (i - first));
-    }
+    var near = marks_of_others(marks, i, first);
     let mi = scene.fluid_mass;
     while near != 0u {
         let j = first + firstTrailingBit(near);

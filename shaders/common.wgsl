@@ -235,6 +235,15 @@ fn row_range(y: i32, z: i32, cells: vec2<i32>, table: u32) -> vec2<u32> {
     return vec2<u32>(cell_start[base + row + u32(cells.x)], cell_start[base + row + u32(cells.y) + 1u]);
 }
 
+// A run's marks (bit k: candidate first + k, steps 3 and 5 taking a row's candidates 32 at
+// a time) without the particle i itself.
+fn marks_of_others(marks: u32, i: u32, first: u32) -> u32 {
+    if i - first < 32u {
+        return marks & ~(1u << (i - first));
+    }
+    return marks;
+}
+
 // Eq. 3 (or eq. 2's form): weight of number density and viscosity.
 fn density_weight(r: f32) -> f32 {
     if r <= 0.0 || r >= scene.re_density {

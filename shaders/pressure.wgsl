@@ -110,10 +110,7 @@ fn add_moving(s: ptr<function, Summed>, q: vec4<f32>) -> bool {
 // lane; docs/PERFORMANCE.md, "Stop 36"). Past LISTED_MOST they go to the last slot, which
 // is never read.
 fn list_near(s: ptr<function, Summed>, first: u32, near: u32) {
-    var left = select(0u, near, (*s).fluid);
-    if (*s).i - first < 32u {
-        left &= ~(1u << ((*s).i - first));
-    }
+    var left = marks_of_others(select(0u, near, (*s).fluid), (*s).i, first);
     while left != 0u {
         let k = firstTrailingBit(left);
         left &= left - 1u;
