@@ -161,6 +161,18 @@ fn cell_of(p: vec3<f32>) -> vec3<i32> {
     return clamp(c, vec3<i32>(0), vec3<i32>(scene.grid) - vec3<i32>(1));
 }
 
+// The cell of the counting sort for particle i at p: its grid cell, or when inactive the tail
+// cells after the real ones, TAIL_BLOCK by index, so that inactive particles keep their
+// order after the active ones.
+fn sorting_cell(i: u32, p: vec4<f32>) -> u32 {
+    if kind_of(p) == INACTIVE {
+        return scene.cell_count + min(i / TAIL_BLOCK, scene.tail_cells - 1u);
+    }
+    let c = vec3<u32>(cell_of(p.xyz));
+    let g = scene.grid;
+    return (c.z * g.y + c.y) * g.x + c.x;
+}
+
 // The search around r to radius + search_margin: the cells of the cube of that half-width,
 // clamped to the grid, and for each row the cells its chord of the sphere crosses
 // (`row_span`). The margin covers how far particles move after the grid was built in a step.

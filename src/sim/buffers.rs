@@ -124,8 +124,6 @@ pub struct Buffers {
     pub particle_cell: wgpu::Buffer,
     /// The counted slots as the scatter fills each cell, in the order of its atomics.
     pub cell_slots: wgpu::Buffer,
-    /// The same slots with each cell's in index order.
-    pub sorted_index: wgpu::Buffer,
     /// xyz, w = kind code.
     pub position: wgpu::Buffer,
     /// xyz, w = pressure (eq. 8).
@@ -223,7 +221,6 @@ impl Buffers {
         block_sums,
         particle_cell,
         cell_slots,
-        sorted_index,
         position,
         velocity,
         id,
@@ -289,7 +286,6 @@ impl Buffers {
             block_sums: zero("block sums", 4 * block_count as u64),
             particle_cell: zero("particle cell", 4 * n),
             cell_slots: zero("cell slots", 4 * n),
-            sorted_index: zero("sorted index", 4 * n),
             position: vertices("position", &moving.position),
             velocity: vertices("velocity", &moving.velocity),
             id: init("id", bytemuck::cast_slice(&moving.id), U::empty()),

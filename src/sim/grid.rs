@@ -1,7 +1,7 @@
 //! The neighbour grid of the moving particles, rebuilt every step by a stable counting sort:
-//! count per cell, prefix sum, scatter, rank inside each cell, gather into cell order.
-//! Shaders `cell_count`, `prefix_sum`, `cell_scatter`, `cell_sort`, `reorder`. Only the slots
-//! that may hold active particles are sorted (`Flow::sorted`); the inactive ones after them
+//! count per cell, prefix sum, scatter, rank inside each cell and gather into cell order.
+//! Shaders `cell_count`, `prefix_sum`, `cell_scatter`, `cell_sort`. Only the slots that may
+//! hold active particles are sorted (`Flow::sorted`); the inactive ones after them
 //! stay where they are.
 
 use super::buffers::Buffers;
@@ -22,7 +22,6 @@ pub struct NeighbourGrid {
     scan_whole: Kernel,
     scatter: Kernel,
     sort_cells: Kernel,
-    reorder: Kernel,
     /// Tail cells of inactive particles, after the real ones.
     tail_cells: u32,
 }
@@ -49,11 +48,6 @@ impl NeighbourGrid {
             "cell_sort",
             include_str!("../../shaders/cell_sort.wgsl"),
         );
-        let reorder = Shader::new(
-            context,
-            "reorder",
-            include_str!("../../shaders/reorder.wgsl"),
-        );
         let b = context.buffers;
         NeighbourGrid {
             count_cells: count.kernel(context, "count_cells", &[]),
@@ -63,7 +57,6 @@ impl NeighbourGrid {
             scan_whole: scan.kernel(context, "scan_whole", &[]),
             scatter: scatter.kernel(context, "scatter", &[]),
             sort_cells: sort.kernel(context, "sort_cells", &[]),
-            reorder: reorder.kernel(context, "reorder", &[]),
             tail_cells: b.moving_table - b.cell_count - 1,
         }
     }
@@ -86,7 +79,6 @@ impl NeighbourGrid {
         }
         self.scatter.dispatch(pass, active);
         self.sort_cells.dispatch(pass, active);
-        self.reorder.dispatch(pass, active);
     }
 
     /// Take the first `active` slots of the gathered arrays as the particle arrays.

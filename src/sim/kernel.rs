@@ -314,7 +314,7 @@ mod tests {
     use super::*;
 
     /// Every compute shader of the simulation, as the passes build them.
-    const SHADERS: [(&str, &str, bool); 15] = [
+    const SHADERS: [(&str, &str, bool); 14] = [
         (
             "cell_count",
             include_str!("../../shaders/cell_count.wgsl"),
@@ -335,7 +335,6 @@ mod tests {
             include_str!("../../shaders/cell_sort.wgsl"),
             true,
         ),
-        ("reorder", include_str!("../../shaders/reorder.wgsl"), true),
         ("predict", include_str!("../../shaders/predict.wgsl"), true),
         (
             "viscosity",
