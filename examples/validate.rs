@@ -188,8 +188,8 @@ fn sampled(series: &[(f64, f64)], every: usize, digits: usize) -> String {
 }
 
 /// The dam break at `columns` particles across (20: the shipped scenarios/dam-break.toml,
-/// l0 = 7.3 mm): the front's error raw and with the gate correction, and, `in_full`, the
-/// front at each of the experiment's times.
+/// l0 = 7.3 mm): the front's error raw and with the gate correction, the front at each of
+/// the experiment's times both ways, and, `in_full`, the run's cost.
 fn print_dam_break(
     gpu: &Gpu,
     columns: u32,
@@ -206,10 +206,16 @@ fn print_dam_break(
         dam_break::GATE_DELAY,
         d.cost.wall_seconds
     );
+    for ((t, sim, exp), (_, delayed, _)) in d.comparison.iter().zip(&d.gate_corrected) {
+        println!(
+            "  T = {t:.3}: Z = {sim:.3}, at T - {} {delayed:.3} (experiment {exp:.3}; {:+.1} %, \
+             {:+.1} %)",
+            dam_break::GATE_DELAY,
+            100.0 * (sim - exp) / exp,
+            100.0 * (delayed - exp) / exp
+        );
+    }
     if in_full {
-        for (t, sim, exp) in &d.comparison {
-            println!("  T = {t:.3}: Z = {sim:.3} (experiment {exp:.3})");
-        }
         println!("  {:?}", d.cost);
     }
     Ok(())

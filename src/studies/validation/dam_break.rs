@@ -41,6 +41,8 @@ pub struct DamBreak {
     pub front: Vec<(f64, f64)>,
     /// (T, Z simulated, Z measured) at the experiment's T > 0.
     pub comparison: Vec<(f64, f64, f64)>,
+    /// The same with Z simulated at T - GATE_DELAY.
+    pub gate_corrected: Vec<(f64, f64, f64)>,
     /// sqrt(mean(((Z_sim - Z_exp) / Z_exp)^2)) over `comparison`.
     pub rms_relative_error: f64,
     /// The same with Z_sim taken at T - GATE_DELAY (the gate correction).
@@ -78,13 +80,14 @@ pub fn run(gpu: &Gpu, columns: u32, overrides: &Overrides) -> anyhow::Result<Dam
             .collect()
     };
     let comparison = compare(0.0);
-    let gate_corrected_error = rms_relative(&compare(GATE_DELAY));
+    let gate_corrected = compare(GATE_DELAY);
     Ok(DamBreak {
         spacing,
         rms_relative_error: rms_relative(&comparison),
-        gate_corrected_error,
+        gate_corrected_error: rms_relative(&gate_corrected),
         front,
         comparison,
+        gate_corrected,
         cost: run.cost(),
     })
 }
