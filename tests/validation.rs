@@ -25,6 +25,23 @@ fn dam_break_front_follows_the_experiment_at_ten_particles_across() {
         z > 3.0 && z <= 4.05,
         "Z({t}) = {z}: the front must near the far wall at Z = 4"
     );
+    // The gate correction takes each point GATE_DELAY earlier in T: a front that only
+    // advances is behind the raw one at every point (to half a spacing, the front's step
+    // as particles leave the floor). Its error, measured 0.072 at this resolution, is
+    // mostly the early points' lag behind the gate's experiment (docs/ACCURACY.md).
+    let slack = 0.5 * run.spacing / dam_break::COLUMN_WIDTH;
+    for ((t, raw, _), (_, delayed, _)) in run.comparison.iter().zip(&run.gate_corrected) {
+        assert!(
+            *delayed <= raw + slack,
+            "T = {t}: Z {delayed} delayed, {raw} raw"
+        );
+    }
+    assert!(
+        run.gate_corrected_error < 0.12,
+        "gate-corrected RMS relative error {:.4}: {:?}",
+        run.gate_corrected_error,
+        run.gate_corrected
+    );
 }
 
 #[test]
