@@ -17,7 +17,7 @@
 // the grid when the list overflowed. Walls that are fields join with their sites at the
 // water's pressure extrapolated to them (`wall_terms`, walls/field.rs); with FLOOR_WEIGHT
 // only the floor's sites carry weight, and the fluid pairs' vertical terms make up for the
-// side walls' (`add_support`). Written into the scratch buffer, since neighbours still
+// side walls' (`add_support`), as does the walls' answer to the pairs' P_i. Written into the scratch buffer, since neighbours still
 // read the old positions; its tail holds the velocity gradients with RECONSTRUCTED
 // (`velocity_gradient_at`) and the vertical supports with FLOOR_WEIGHT (`support_at`).
 
@@ -207,12 +207,17 @@ fn correct(@builtin(global_invocation_id) gid: vec3<u32>) {
     let floor = select(sums.smallest, -pair_pressure(u.w), SYMMETRIC);
     var sum = sums.weighted_pressure - floor * sums.weighted;
     if !WALL_PARTICLES {
-        sum += wall_terms(wall_sums(p.xyz, true), u.w, floor, &sums);
-    }
-    if FLOOR_WEIGHT {
-        let support = scratch[support_at(i, RECONSTRUCTED)].x;
-        let vertical = sums.supported_pressure + pair_pressure(u.w) * (support - 1.0) * sums.fluid_vertical;
-        sum += vertical * normalize(scene.gravity);
+        let walls = wall_sums(p.xyz, true);
+        sum += wall_terms(walls, u.w, floor, &sums);
+        if FLOOR_WEIGHT {
+            // The walls answer the fluid pairs' P_i (background) term through P_i V; as those
+            // pairs bring P_i s_i along g, so does V's vertical part.
+            let support = scratch[support_at(i, RECONSTRUCTED)].x;
+            let down = normalize(scene.gravity);
+            let background = sums.fluid_vertical + dot(walls.gradient, down);
+            let vertical = sums.supported_pressure + pair_pressure(u.w) * (support - 1.0) * background;
+            sum += vertical * down;
+        }
     }
     var gradient = 3.0 / scene.n0_gradient * sum;
     let moment = sums.moment * (3.0 / scene.n0_gradient);

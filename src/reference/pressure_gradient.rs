@@ -52,7 +52,8 @@ impl Reference {
     ///
     /// With `wall_weight = "floor"` (the symmetric form), the field's H holds the floor's
     /// sites only, and each fluid pair's vertical term takes the particles' vertical
-    /// supports (`vertical_supports`): P_i s_i + P_j s_j in place of P_i + P_j along g.
+    /// supports (`vertical_supports`): P_i s_i + P_j s_j in place of P_i + P_j along g; the
+    /// walls' P_i V, which answers the pairs' P_i, takes P_i s_i along g too.
     pub(super) fn pressure_gradient(&self) -> Vec<Gradient> {
         let c = &self.constants;
         let grid = self.grid();
@@ -97,13 +98,7 @@ impl Reference {
                         }
                     }
                 });
-                if let Some(walls) = &self.walls {
-                    let s = walls.at(self.position[i], c.spacing);
-                    let (base, head) = self.water_pressure_around(&grid, i);
-                    let squeeze = c.wall_squeeze(self.pressure[i]);
-                    sum += (squeeze * base - p_min) * s.gradient
-                        + squeeze * head * c.density * s.hydrostatic;
-                }
+                sum += self.wall_terms(&grid, i, p_min, supports.as_ref().map(|s| s[i]));
                 if supports.is_some() {
                     sum += supported * down;
                 }
@@ -150,6 +145,35 @@ impl Reference {
                 -self.constants.pair_pressure(p_i)
             }
         }
+    }
+
+    /// The walls' terms of eq. 9 at fluid particle i where the walls are fields (none
+    /// otherwise): the sites at the water's pressure extrapolated to them,
+    /// (P~_i - Pmin_i) V + f_i rho0 H. With the
+    /// floor's vertical support s_i (`wall_weight = "floor"`), V's part along g, which
+    /// answers the pairs' P_i, takes P_i s_i as the pairs bring it.
+    fn wall_terms(
+        &self,
+        grid: &super::neighbours::Grid,
+        i: usize,
+        p_min: f64,
+        support: Option<f64>,
+    ) -> DVec3 {
+        let c = &self.constants;
+        let Some(walls) = &self.walls else {
+            return DVec3::ZERO;
+        };
+        let s = walls.at(self.position[i], c.spacing);
+        let (base, head) = self.water_pressure_around(grid, i);
+        let squeeze = c.wall_squeeze(self.pressure[i]);
+        let mut terms =
+            (squeeze * base - p_min) * s.gradient + squeeze * head * c.density * s.hydrostatic;
+        if let Some(support) = support {
+            let down = c.gravity.normalize_or_zero();
+            terms +=
+                c.pair_pressure(self.pressure[i]) * (support - 1.0) * down.dot(s.gradient) * down;
+        }
+        terms
     }
 
     /// The water's pressure around fluid particle i, for the walls that are fields
