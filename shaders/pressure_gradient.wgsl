@@ -17,9 +17,10 @@
 // the grid when the list overflowed. Walls that are fields join with their sites at the
 // water's pressure extrapolated to them (`wall_terms`, walls/field.rs); with FLOOR_WEIGHT
 // only the floor's sites carry weight, and the fluid pairs' vertical terms make up for the
-// side walls' (`add_support`), as does the walls' answer to the pairs' P_i. Written into the scratch buffer, since neighbours still
-// read the old positions; its tail holds the velocity gradients with RECONSTRUCTED
-// (`velocity_gradient_at`) and the vertical supports with FLOOR_WEIGHT (`support_at`).
+// side walls' (`add_support`), as does the walls' answer to the pairs' P_i. Written into
+// the scratch buffer, since neighbours still read the old positions; its tail holds the
+// velocity gradients with RECONSTRUCTED (`velocity_gradient_at`) and the vertical supports
+// with FLOOR_WEIGHT (`support_at`).
 
 @group(1) @binding(0) var<storage, read> position: array<vec4<f32>>;
 @group(1) @binding(1) var<storage, read> velocity: array<vec4<f32>>;

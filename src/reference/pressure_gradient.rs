@@ -148,8 +148,8 @@ impl Reference {
     }
 
     /// The walls' terms of eq. 9 at fluid particle i where the walls are fields (none
-    /// otherwise): the sites at the water's pressure extrapolated to them,
-    /// (P~_i - Pmin_i) V + f_i rho0 H. With the
+    /// otherwise; `wall_terms` in `shaders/pressure_gradient.wgsl`): the sites at the
+    /// water's pressure extrapolated to them, (P~_i - Pmin_i) V + f_i rho0 H. With the
     /// floor's vertical support s_i (`wall_weight = "floor"`), V's part along g, which
     /// answers the pairs' P_i, takes P_i s_i as the pairs bring it.
     fn wall_terms(
