@@ -2,7 +2,7 @@
 //! the fault has one) and a fix, never a panic. The binary-level checks (exit code, no
 //! backtrace) are in `cli.rs`.
 
-use mps_wheel::scenario::{load, GradientForm, Physics, ScenarioError};
+use mps_wheel::scenario::{load, GradientForm, Physics, ScenarioError, WallWeight};
 use std::path::PathBuf;
 
 const GOOD: &str = r#"
@@ -350,9 +350,27 @@ fn the_seed_method_sets_its_options_and_the_scenarios_own_win() {
             .collect();
         load(path.to_str().unwrap(), &sets).unwrap().0.physics
     };
-    assert_eq!(load_with(&[]), Physics::default());
+    // Under the default method, where the walls are fields, the floor holds the weight.
+    let stabilized = Physics {
+        wall_weight: WallWeight::Floor,
+        ..Physics::default()
+    };
+    assert_eq!(load_with(&[]), stabilized);
+    assert_eq!(load_with(&[("physics.method", "stabilized")]), stabilized);
     assert_eq!(
-        load_with(&[("physics.method", "stabilized")]),
+        load_with(&[("tank.boundary", "\"particles\"")]),
+        Physics::default()
+    );
+    assert_eq!(
+        load_with(&[("physics.gradient", "\"minimum\"")]).wall_weight,
+        WallWeight::Shared
+    );
+    assert_eq!(
+        load_with(&[("physics.gravity", "[0.0, 0.0, 0.0]")]).wall_weight,
+        WallWeight::Shared
+    );
+    assert_eq!(
+        load_with(&[("physics.wall_weight", "\"shared\"")]),
         Physics::default()
     );
     let seed = load_with(&[("physics.method", "seed")]);

@@ -35,30 +35,31 @@ fn resting_water_does_not_turn_the_seeds_wheel() {
 }
 
 // docs/WHEEL.md: the ratios at three spacings (`cargo run --release --example validate -- torque`).
+// Under the default the floor holds the water's weight where the walls are fields
+// (`physics.wall_weight = "floor"`, since stop 39), so the narrow tank's side walls take none
+// of it: issue 11's 0.97 to 1.03 (measured 1.013 and 1.009 here).
 #[test]
 fn resting_water_presses_a_thick_blade_with_its_weight() {
     let t = torque(3, Coupling::ImpulsePressure);
-    assert!((t.ratio() - 1.0).abs() < 0.2, "{t:?}");
+    assert!((t.ratio() - 1.0).abs() < 0.03, "{t:?}");
 }
 
 #[test]
 fn resting_water_presses_a_thin_blade_with_its_weight() {
     let t = torque(1, Coupling::ImpulsePressure);
-    assert!((t.ratio() - 1.0).abs() < 0.2, "{t:?}");
+    assert!((t.ratio() - 1.0).abs() < 0.03, "{t:?}");
 }
 
-/// With the floor holding the weight (`physics.wall_weight = "floor"`, docs/WHEEL.md), the
-/// narrow tank's side walls take none of it: issue 11's 0.97 to 1.03 (measured 1.010 and
-/// 1.007 here; 0.921 and 0.924 with the side walls sharing it).
+/// With the side walls sharing the weight (`physics.wall_weight = "shared"`, as wall
+/// particles do; the default until stop 39) they hold part of the water beside them, and the
+/// blade feels less of its weight: measured 0.920 and 0.926. The bound catches a coupling
+/// that loses the pressure.
 #[test]
-fn resting_water_presses_the_blade_with_all_its_weight_when_the_floor_holds_it() {
-    let overrides = [
-        ("physics.method", "stabilized"),
-        ("physics.wall_weight", "floor"),
-    ]
-    .map(|(k, v)| (k.to_string(), v.to_string()));
+fn resting_water_presses_the_blade_with_most_of_its_weight_when_the_side_walls_share_it() {
+    let overrides =
+        [("physics.wall_weight", "shared")].map(|(k, v)| (k.to_string(), v.to_string()));
     for thickness in [3, 1] {
         let t = torque_with(thickness, Coupling::ImpulsePressure, &overrides);
-        assert!((t.ratio() - 1.0).abs() < 0.03, "{thickness} thick: {t:?}");
+        assert!((t.ratio() - 1.0).abs() < 0.2, "{thickness} thick: {t:?}");
     }
 }

@@ -172,6 +172,10 @@ pub fn parse(source: &Source) -> Result<Scenario, ScenarioError> {
         })?;
     }
     expand_method(&mut table);
+    let wall_weight_named = table
+        .get("physics")
+        .and_then(toml::Value::as_table)
+        .is_some_and(|physics| physics.contains_key("wall_weight"));
     if let Some(key) = first_non_finite(&table, "") {
         return Err(key_error(
             source,
@@ -180,8 +184,8 @@ pub fn parse(source: &Source) -> Result<Scenario, ScenarioError> {
             "give a finite number".into(),
         ));
     }
-    let scenario: Scenario =
-        serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
+    let mut scenario: Scenario = serde_path_to_error::deserialize(toml::Value::Table(table))
+        .map_err(|e| {
             let key = e.path().to_string().replace('[', ".").replace(']', "");
             let message = e.inner().message().to_string();
             key_error(
@@ -191,6 +195,9 @@ pub fn parse(source: &Source) -> Result<Scenario, ScenarioError> {
                 "see the scenario format in README.md".into(),
             )
         })?;
+    if !wall_weight_named {
+        scenario.physics.wall_weight = scenario.default_wall_weight();
+    }
     validate(&scenario).map_err(|(key, message, fix)| key_error(source, key, message, fix))?;
     Ok(scenario)
 }

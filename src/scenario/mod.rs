@@ -42,6 +42,23 @@ pub struct Scenario {
     pub video: Video,
 }
 
+impl Scenario {
+    /// What holds the water's weight where the file does not say (`physics.wall_weight`):
+    /// under `method = "stabilized"` the floor alone, wherever it can (walls as fields,
+    /// gravity, a symmetric gradient), which makes the static torque true to rho g V
+    /// (docs/ACCURACY.md, stop 39); elsewhere the side walls share it, as wall particles do.
+    pub fn default_wall_weight(&self) -> WallWeight {
+        let floor_can = self.tank.boundary == Boundary::Fields
+            && self.physics.gravity != [0.0; 3]
+            && self.physics.gradient != GradientForm::Minimum;
+        if self.physics.method == Method::Stabilized && floor_can {
+            WallWeight::Floor
+        } else {
+            WallWeight::Shared
+        }
+    }
+}
+
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Particles {
@@ -371,7 +388,9 @@ pub struct Physics {
     pub packing: Packing,
     /// Where the walls are fields: whether the side walls share the water's weight with
     /// the floor (`"shared"`, as wall particles do) or the floor holds all of it
-    /// (`"floor"`).
+    /// (`"floor"`). A file that does not name it gets `Scenario::default_wall_weight` as it
+    /// loads (`"floor"` under `stabilized` with the walls as fields); `Physics::default()`
+    /// holds `"shared"`.
     pub wall_weight: WallWeight,
 }
 

@@ -77,7 +77,8 @@ pub const SEED: Variant = Variant {
     overrides: &[("physics.method", "seed")],
 };
 
-/// Issue 11's stabilized scheme, the default.
+/// Issue 11's stabilized scheme, the default (the floor holding the water's weight where the
+/// walls are fields, `Scenario::default_wall_weight`).
 pub const STABILIZED: Variant = Variant {
     name: "stabilized",
     overrides: &[("physics.method", "stabilized")],
@@ -88,8 +89,9 @@ pub const STABILIZED: Variant = Variant {
 /// combination; issue 11's ingredients added to it one at a time; the stabilized scheme,
 /// and that on the fcc lattice (with the walls as particles, as stop 22 measured it, there
 /// also with the artificial viscosity reconstructed; and since stop 33 with the walls as
-/// fields), the compressible gradient on either lattice (stop 34), and with the floor
-/// holding the water's weight.
+/// fields), the compressible gradient on either lattice (stop 34), and with the side walls
+/// sharing the water's weight (the default until stop 39, which gave it to the floor where
+/// the walls are fields).
 pub const VARIANTS: [Variant; 19] = [
     SEED,
     Variant {
@@ -193,10 +195,10 @@ pub const VARIANTS: [Variant; 19] = [
         ],
     },
     Variant {
-        name: "stabilized, floor weight",
+        name: "stabilized, shared weight",
         overrides: &[
             ("physics.method", "stabilized"),
-            ("physics.wall_weight", "floor"),
+            ("physics.wall_weight", "shared"),
         ],
     },
 ];
