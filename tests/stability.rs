@@ -197,7 +197,8 @@ fn a_long_run_writes_its_record_and_chart() {
         "a header and one row per frame:\n{csv}"
     );
     let chart = image::open(&run.chart).unwrap();
-    assert_eq!((chart.width(), chart.height()), (900, 720));
+    // Four panels of 200 pixels (`stability::chart`).
+    assert_eq!((chart.width(), chart.height()), (900, 800));
     // A tank at rest: no wheel energy, density near n0 (the lattice start is at n0).
     assert!(run.samples.iter().all(|s| s.wheel_energy == 0.0));
     assert!(run

@@ -1,6 +1,8 @@
-//! Line charts without text (no font is needed): stacked panels over a shared time axis,
-//! light gridlines at round values; the scales are written beside the chart instead.
+//! Line charts: stacked panels over a shared time axis, each titled with what it shows,
+//! light gridlines at round values with their numbers, in the bundled font
+//! (`output::chart`).
 
+use crate::output::chart::{save_chart, Area};
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -49,7 +51,9 @@ impl Scale {
 }
 
 /// One panel: points (time, value) on a scale; values outside it are drawn at its edge.
+/// `title` says what the value is, with its unit.
 pub struct Panel {
+    pub title: &'static str,
     pub points: Vec<(f64, f64)>,
     pub scale: Scale,
 }
@@ -61,42 +65,60 @@ const COLOURS: [RGBColor; 4] = [
     RGBColor(20, 140, 60),
 ];
 
-/// Draw the panels top to bottom, each `PANEL_HEIGHT` pixels, and save a PNG.
+const WIDTH: u32 = 900;
+const PANEL_HEIGHT: u32 = 200;
+
+/// Draw the panels top to bottom, each `PANEL_HEIGHT` pixels, the time axis's numbers (s)
+/// under the last, and save a PNG.
 pub fn draw(path: &Path, time: Scale, panels: &[Panel]) -> anyhow::Result<()> {
-    const WIDTH: u32 = 900;
-    const PANEL_HEIGHT: u32 = 180;
     let height = PANEL_HEIGHT * panels.len() as u32;
-    let mut pixels = vec![0u8; (WIDTH * height * 3) as usize];
-    {
-        let root = BitMapBackend::with_buffer(&mut pixels, (WIDTH, height)).into_drawing_area();
-        root.fill(&WHITE)?;
+    save_chart(path, (WIDTH, height), |root| {
         let areas = root.split_evenly((panels.len(), 1));
         for (k, (area, panel)) in areas.iter().zip(panels).enumerate() {
-            let s = panel.scale;
-            let mut chart = ChartBuilder::on(area)
-                .margin(10)
-                .build_cartesian_2d(time.min..time.max, s.min..s.max)?;
-            let grey = RGBColor(215, 215, 215);
-            let across = s.lines().map(|y| vec![(time.min, y), (time.max, y)]);
-            let down = time.lines().map(|t| vec![(t, s.min), (t, s.max)]);
-            chart.draw_series(across.chain(down).map(|line| PathElement::new(line, grey)))?;
-            let points = panel
-                .points
-                .iter()
-                .filter(|(_, y)| y.is_finite())
-                .map(|&(t, y)| (t, s.clamp(y)));
-            chart.draw_series(LineSeries::new(
-                points,
-                COLOURS[k % COLOURS.len()].stroke_width(2),
-            ))?;
-            let frame = [(time.min, s.min), (time.max, s.max)];
-            chart.draw_series(std::iter::once(Rectangle::new(frame, BLACK)))?;
+            let last = k + 1 == panels.len();
+            draw_panel(area, time, panel, COLOURS[k % COLOURS.len()], last)?;
         }
-        root.present()?;
+        Ok(())
+    })
+}
+
+/// One panel on `area`: its title, the value's numbers at the gridlines, and with `last`
+/// the time's.
+fn draw_panel(
+    area: &Area,
+    time: Scale,
+    panel: &Panel,
+    colour: RGBColor,
+    last: bool,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let s = panel.scale;
+    let mut chart = ChartBuilder::on(area)
+        .margin(10)
+        .caption(panel.title, ("sans-serif", 15))
+        .y_label_area_size(70)
+        .x_label_area_size(if last { 40 } else { 0 })
+        .build_cartesian_2d(time.min..time.max, s.min..s.max)?;
+    let mut mesh = chart.configure_mesh();
+    mesh.disable_mesh()
+        .y_labels(s.lines().count())
+        .x_labels(time.lines().count())
+        .label_style(("sans-serif", 13));
+    if last {
+        mesh.x_desc("simulated time (s)");
     }
-    let image = image::RgbImage::from_raw(WIDTH, height, pixels)
-        .ok_or_else(|| anyhow::anyhow!("chart buffer of the wrong size"))?;
-    image.save(path)?;
+    mesh.draw()?;
+    let grey = RGBColor(215, 215, 215);
+    let across = s.lines().map(|y| vec![(time.min, y), (time.max, y)]);
+    let down = time.lines().map(|t| vec![(t, s.min), (t, s.max)]);
+    chart.draw_series(across.chain(down).map(|line| PathElement::new(line, grey)))?;
+    let points = panel
+        .points
+        .iter()
+        .filter(|(_, y)| y.is_finite())
+        .map(|&(t, y)| (t, s.clamp(y)));
+    chart.draw_series(LineSeries::new(points, colour.stroke_width(2)))?;
+    let frame = [(time.min, s.min), (time.max, s.max)];
+    chart.draw_series(std::iter::once(Rectangle::new(frame, BLACK)))?;
     Ok(())
 }
 

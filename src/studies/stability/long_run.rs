@@ -134,6 +134,14 @@ pub struct Record {
     pub scales: [Scale; 4],
 }
 
+/// The chart's panels, top to bottom.
+const TITLES: [&str; 4] = [
+    "largest speed (m/s)",
+    "mean n / n0 of the fluid",
+    "escaped particles",
+    "wheel's kinetic energy (J)",
+];
+
 /// Write `long-run-NAME.csv` and `long-run-NAME.png` under `out`.
 fn write_record(
     name: &str,
@@ -165,7 +173,12 @@ fn write_record(
     let panels: Vec<Panel> = [speed, density, escaped, energy]
         .into_iter()
         .zip(scales)
-        .map(|(points, scale)| Panel { points, scale })
+        .zip(TITLES)
+        .map(|((points, scale), title)| Panel {
+            title,
+            points,
+            scale,
+        })
         .collect();
     let chart_path = out.join(format!("long-run-{name}.png"));
     chart::draw(&chart_path, time_scale, &panels)?;
