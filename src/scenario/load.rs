@@ -3,8 +3,8 @@
 
 use super::shipped::{shipped, Shipped, SHIPPED};
 use super::{
-    Boundary, Drain, GradientForm, Inflow, Packing, Particles, Physics, Render, Scenario, Surface,
-    Tank, Time, Video, WallWeight, WaterBlock, WheelSpec,
+    Drain, Inflow, Packing, Particles, Physics, Render, Scenario, Surface, Tank, Time, Video,
+    WallWeight, WaterBlock, WheelSpec,
 };
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -467,38 +467,16 @@ fn check_tank(tank: &Tank, l0: f64) -> Result<(), Invalid> {
     Ok(())
 }
 
-/// Across the tables: only walls that are fields can leave the weight to the floor, and
-/// only under the symmetric gradient, whose pair terms the vertical supports keep equal and
-/// opposite.
+/// Across the tables: the floor holds the weight alone only where it can
+/// (`Scenario::floor_weight_refusal`).
 fn check_wall_weight(s: &Scenario) -> Result<(), Invalid> {
     if s.physics.wall_weight == WallWeight::Shared {
         return Ok(());
     }
-    check(
-        s.tank.boundary == Boundary::Fields,
-        "physics.wall_weight",
-        "wall_weight = \"floor\" shapes the walls' fields; wall particles always share the \
-         weight"
-            .into(),
-        "drop tank.boundary = \"particles\", or drop wall_weight",
-    )?;
-    check(
-        s.physics.gravity != [0.0; 3],
-        "physics.wall_weight",
-        "wall_weight = \"floor\" leaves the weight to the floor, and without gravity there is \
-         none"
-            .into(),
-        "drop wall_weight, or give physics.gravity",
-    )?;
-    check(
-        s.physics.gradient != GradientForm::Minimum,
-        "physics.wall_weight",
-        "wall_weight = \"floor\" needs a symmetric gradient (its pair terms stay equal and \
-         opposite)"
-            .into(),
-        "set gradient = \"symmetric\" (the default, which method = \"seed\" turns off) or \
-         \"compressible\", or drop wall_weight",
-    )
+    match s.floor_weight_refusal() {
+        None => Ok(()),
+        Some((message, fix)) => Err(("physics.wall_weight".into(), message.into(), fix.into())),
+    }
 }
 
 /// Across the tables: something to simulate, water, an inflow or a wheel.

@@ -48,14 +48,40 @@ impl Scenario {
     /// gravity, a symmetric gradient), which makes the static torque true to rho g V
     /// (docs/ACCURACY.md, stop 39); elsewhere the side walls share it, as wall particles do.
     pub fn default_wall_weight(&self) -> WallWeight {
-        let floor_can = self.tank.boundary == Boundary::Fields
-            && self.physics.gravity != [0.0; 3]
-            && self.physics.gradient != GradientForm::Minimum;
-        if self.physics.method == Method::Stabilized && floor_can {
+        if self.physics.method == Method::Stabilized && self.floor_weight_refusal().is_none() {
             WallWeight::Floor
         } else {
             WallWeight::Shared
         }
+    }
+
+    /// Why the floor cannot hold the weight alone in this scene, as (message, fix), if it
+    /// cannot: it needs walls that are fields, gravity, and a symmetric gradient, whose pair
+    /// terms the vertical supports keep equal and opposite.
+    pub fn floor_weight_refusal(&self) -> Option<(&'static str, &'static str)> {
+        if self.tank.boundary != Boundary::Fields {
+            return Some((
+                "wall_weight = \"floor\" shapes the walls' fields; wall particles always share \
+                 the weight",
+                "drop tank.boundary = \"particles\", or drop wall_weight",
+            ));
+        }
+        if self.physics.gravity == [0.0; 3] {
+            return Some((
+                "wall_weight = \"floor\" leaves the weight to the floor, and without gravity \
+                 there is none",
+                "drop wall_weight, or give physics.gravity",
+            ));
+        }
+        if self.physics.gradient == GradientForm::Minimum {
+            return Some((
+                "wall_weight = \"floor\" needs a symmetric gradient (its pair terms stay equal \
+                 and opposite)",
+                "set gradient = \"symmetric\" (the default, which method = \"seed\" turns off) \
+                 or \"compressible\", or drop wall_weight",
+            ));
+        }
+        None
     }
 }
 
