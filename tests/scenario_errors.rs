@@ -350,13 +350,22 @@ fn the_seed_method_sets_its_options_and_the_scenarios_own_win() {
             .collect();
         load(path.to_str().unwrap(), &sets).unwrap().0.physics
     };
-    // Under the default method, where the walls are fields, the floor holds the weight.
+    // Under the default method, where the walls are fields and the wheel feels the
+    // pressure, the floor holds the weight; a wheel driven by impulses alone, or none,
+    // leaves it shared.
     let stabilized = Physics {
         wall_weight: WallWeight::Floor,
         ..Physics::default()
     };
     assert_eq!(load_with(&[]), stabilized);
     assert_eq!(load_with(&[("physics.method", "stabilized")]), stabilized);
+    assert_eq!(
+        load_with(&[("wheel.coupling", "\"impulse\"")]),
+        Physics::default()
+    );
+    let no_wheel = write("method-no-wheel", GOOD.split("[wheel]").next().unwrap());
+    let (s, _) = load(no_wheel.to_str().unwrap(), &[]).unwrap();
+    assert_eq!(s.physics, Physics::default());
     assert_eq!(
         load_with(&[("tank.boundary", "\"particles\"")]),
         Physics::default()

@@ -11,8 +11,7 @@ use mps_wheel::studies::validation::{dam_break, hydrostatic, precision, wheel};
 fn dam_break_front_follows_the_experiment_at_ten_particles_across() {
     let gpu = gpu();
     let run = dam_break::run(&gpu, 10, &[]).unwrap();
-    // Measured 0.029 under the default (0.032 with the side walls sharing the weight, the
-    // default before stop 39; the seed's scheme: 0.036; the simulated front
+    // Measured 0.031 under the default (the seed's scheme: 0.036; the simulated front
     // leads the experiment late in the run, as MPS does without the gate's opening time). A
     // front that does not move, runs away or is taken from splashes ends far above 0.10.
     assert!(
@@ -28,7 +27,7 @@ fn dam_break_front_follows_the_experiment_at_ten_particles_across() {
     );
     // The gate correction takes each point GATE_DELAY earlier in T: a front that only
     // advances is behind the raw one at every point (to half a spacing, the front's step
-    // as particles leave the floor). Its error, measured 0.074 at this resolution (0.072 shared), is
+    // as particles leave the floor). Its error, measured 0.072 at this resolution, is
     // mostly the early points' lag behind the gate's experiment (docs/ACCURACY.md).
     let slack = 0.5 * run.spacing / dam_break::COLUMN_WIDTH;
     for ((t, raw, _), (_, delayed, _)) in run.comparison.iter().zip(&run.gate_corrected) {
@@ -49,10 +48,9 @@ fn dam_break_front_follows_the_experiment_at_ten_particles_across() {
 fn still_tank_carries_its_weight_at_four_centimetre_spacing() {
     let gpu = gpu();
     let h = hydrostatic::run(&gpu, 0.04, hydrostatic::Window::default(), &[]).unwrap();
-    // Measured under the default: bottom pressure 2.2 % below rho g h, slope 3.6 % above
-    // rho g (with the side walls sharing the weight, stop 38: +0.6 % and +6.0 %; the seed's
-    // scheme: -4.4 % and +0.2 %; at this spacing the surface layers, short of neighbours,
-    // are a third of the depth). 5 % and 10 % catch a wrong pressure
+    // Measured under the default: bottom pressure within 0.01 % of rho g h, slope 5.2 %
+    // above rho g (the seed's scheme: -4.4 % and +0.2 %; at this spacing the surface layers,
+    // short of neighbours, are a third of the depth). 5 % and 10 % catch a wrong pressure
     // scale (eq. 8), gradient (eq. 9) or wall.
     assert!(
         h.bottom_pressure_error.abs() < 0.05,
@@ -64,8 +62,8 @@ fn still_tank_carries_its_weight_at_four_centimetre_spacing() {
     let slope = h.slope / h.weight_gradient;
     assert!((slope - 1.0).abs() < 0.10, "dP/d(depth) = {slope:.4} rho g");
     // On the cubic lattice the tank keeps moving, less under the default: measured mean |u|
-    // 0.027 m/s (0.031 shared; the seed's scheme: 0.083, which fails the bound) and a
-    // surface 0.22 l0 rough (0.17 shared). The bounds catch a tank that boils as the seed's does, or sloshes.
+    // 0.028 m/s (the seed's scheme: 0.083, which fails the bound) and a surface 0.18 l0
+    // rough. The bounds catch a tank that boils as the seed's does, or sloshes.
     assert!(h.mean_speed < 0.05, "mean |u| {:.4} m/s", h.mean_speed);
     assert!(
         h.surface_roughness < 0.5 * h.spacing,
@@ -85,22 +83,20 @@ fn overrides(pairs: &[(&str, &str)]) -> Vec<(String, String)> {
 #[test]
 fn still_water_on_the_fcc_lattice_comes_to_rest_at_four_centimetre_spacing() {
     let gpu = gpu();
-    // The walls as fields of the fcc lattice (the default boundary), the floor holding the
-    // weight (the default where the walls are fields).
+    // The walls as fields of the fcc lattice (the default boundary).
     let stabilized_fcc = overrides(&[
         ("physics.method", "\"stabilized\""),
         ("physics.packing", "\"fcc\""),
     ]);
     let window = hydrostatic::Window::default();
     let h = hydrostatic::run(&gpu, 0.04, window, &stabilized_fcc).unwrap();
-    // Measured from 1 to 1.5 s: mean |u| 0.0015 m/s, max 0.0093 m/s (with the side walls
-    // sharing the weight 0.0017 and 0.0073; with wall particles 0.0046 and 0.028). The same tank on the cubic lattice (packing = "cubic", the rest
+    // Measured from 1 to 1.5 s: mean |u| 0.0017 m/s, max 0.0073 m/s (with wall particles
+    // 0.0046 and 0.028). The same tank on the cubic lattice (packing = "cubic", the rest
     // alike) moves at 0.031 and 0.110 m/s: it fails both bounds, which say that the water
     // is nearly still.
     assert!(h.mean_speed < 0.01, "mean |u| {:.4} m/s", h.mean_speed);
     assert!(h.max_speed < 0.05, "max |u| {:.4} m/s", h.max_speed);
-    // It still carries its weight (measured: slope 0.992 rho g at this spacing; 0.975
-    // shared).
+    // It still carries its weight (measured: slope 0.975 rho g at this spacing).
     let slope = h.slope / h.weight_gradient;
     assert!((slope - 1.0).abs() < 0.15, "dP/d(depth) = {slope:.4} rho g");
 }
@@ -109,18 +105,15 @@ fn still_water_on_the_fcc_lattice_comes_to_rest_at_four_centimetre_spacing() {
 fn the_compressible_gradient_gives_the_fcc_tank_its_weight_at_four_centimetre_spacing() {
     // The symmetric form's background term over water squeezed by its weight holds up part
     // of it (docs/ACCURACY.md, "The compressible gradient"): on fcc with the walls as fields
-    // the bottom reads 4.0 % low at this spacing, slope 0.975 rho g (the test above, the
-    // side walls sharing the weight). With the compressible form (the walls standing in for
-    // squeezed water too), measured: bottom +2.4 %, slope 1.052 rho g (1.009 at 20 mm,
-    // 1.000 at 14.3), mean |u| 0.0014 m/s. The 3 % bound fails the symmetric form. These
-    // are the side walls sharing the weight, as the option was measured (stop 34); with
-    // the floor holding it the slope at this spacing is 1.075 (docs/ACCURACY.md, stop 39).
+    // the bottom reads 4.0 % low at this spacing, slope 0.975 rho g (the test above). With
+    // the compressible form (the walls standing in for squeezed water too), measured:
+    // bottom +2.4 %, slope 1.052 rho g (1.009 at 20 mm, 1.000 at 14.3), mean |u| 0.0014
+    // m/s. The 3 % bound fails the symmetric form.
     let gpu = gpu();
     let compressible = overrides(&[
         ("physics.method", "\"stabilized\""),
         ("physics.packing", "\"fcc\""),
         ("physics.gradient", "\"compressible\""),
-        ("physics.wall_weight", "\"shared\""),
     ]);
     let h = hydrostatic::run(&gpu, 0.04, hydrostatic::Window::default(), &compressible).unwrap();
     assert!(

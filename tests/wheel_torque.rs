@@ -35,8 +35,8 @@ fn resting_water_does_not_turn_the_seeds_wheel() {
 }
 
 // docs/WHEEL.md: the ratios at three spacings (`cargo run --release --example validate -- torque`).
-// Under the default the floor holds the water's weight where the walls are fields
-// (`physics.wall_weight = "floor"`, since stop 39), so the narrow tank's side walls take none
+// Under the default the floor holds the water's weight where the walls are fields and the
+// wheel feels the pressure (`physics.wall_weight = "floor"`, since stop 39), so the narrow tank's side walls take none
 // of it: issue 11's 0.97 to 1.03 (measured 1.013 and 1.009 here).
 #[test]
 fn resting_water_presses_a_thick_blade_with_its_weight() {

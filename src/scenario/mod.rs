@@ -44,11 +44,20 @@ pub struct Scenario {
 
 impl Scenario {
     /// What holds the water's weight where the file does not say (`physics.wall_weight`):
-    /// under `method = "stabilized"` the floor alone, wherever it can (walls as fields,
-    /// gravity, a symmetric gradient), which makes the static torque true to rho g V
-    /// (docs/ACCURACY.md, stop 39); elsewhere the side walls share it, as wall particles do.
+    /// the floor alone in a scene whose wheel feels the water's pressure, under
+    /// `method = "stabilized"` and wherever the floor can (walls as fields, gravity, a
+    /// symmetric gradient), which makes the static torque true to rho g V (docs/ACCURACY.md,
+    /// stop 39); elsewhere the side walls share it, as wall particles do, which costs less
+    /// and changes nothing else measured (stop 40).
     pub fn default_wall_weight(&self) -> WallWeight {
-        if self.physics.method == Method::Stabilized && self.floor_weight_refusal().is_none() {
+        let pressure_wheel = self
+            .wheel
+            .as_ref()
+            .is_some_and(|w| w.coupling == Coupling::ImpulsePressure);
+        if pressure_wheel
+            && self.physics.method == Method::Stabilized
+            && self.floor_weight_refusal().is_none()
+        {
             WallWeight::Floor
         } else {
             WallWeight::Shared
@@ -415,8 +424,8 @@ pub struct Physics {
     /// Where the walls are fields: whether the side walls share the water's weight with
     /// the floor (`"shared"`, as wall particles do) or the floor holds all of it
     /// (`"floor"`). A file that does not name it gets `Scenario::default_wall_weight` as it
-    /// loads (`"floor"` under `stabilized` with the walls as fields); `Physics::default()`
-    /// holds `"shared"`.
+    /// loads (`"floor"` under `stabilized` with the walls as fields and a wheel coupled by
+    /// pressure); `Physics::default()` holds `"shared"`.
     pub wall_weight: WallWeight,
 }
 

@@ -78,7 +78,7 @@ pub const SEED: Variant = Variant {
 };
 
 /// Issue 11's stabilized scheme, the default (the floor holding the water's weight where the
-/// walls are fields, `Scenario::default_wall_weight`).
+/// walls are fields and a wheel feels the pressure, `Scenario::default_wall_weight`).
 pub const STABILIZED: Variant = Variant {
     name: "stabilized",
     overrides: &[("physics.method", "stabilized")],
@@ -89,9 +89,9 @@ pub const STABILIZED: Variant = Variant {
 /// combination; issue 11's ingredients added to it one at a time; the stabilized scheme,
 /// and that on the fcc lattice (with the walls as particles, as stop 22 measured it, there
 /// also with the artificial viscosity reconstructed; and since stop 33 with the walls as
-/// fields), the compressible gradient on either lattice (stop 34), and with the side walls
-/// sharing the water's weight (the default until stop 39, which gave it to the floor where
-/// the walls are fields).
+/// fields), the compressible gradient on either lattice (stop 34), and with the floor
+/// holding the water's weight (the default only where a wheel feels the pressure, since
+/// stop 40: there, as in the wheel's case, this variant is the default's twin).
 pub const VARIANTS: [Variant; 19] = [
     SEED,
     Variant {
@@ -195,10 +195,10 @@ pub const VARIANTS: [Variant; 19] = [
         ],
     },
     Variant {
-        name: "stabilized, shared weight",
+        name: "stabilized, floor weight",
         overrides: &[
             ("physics.method", "stabilized"),
-            ("physics.wall_weight", "shared"),
+            ("physics.wall_weight", "floor"),
         ],
     },
 ];

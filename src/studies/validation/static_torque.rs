@@ -8,7 +8,7 @@ use crate::gpu::Gpu;
 use crate::particle::Kind;
 use crate::scenario::{parse, Boundary, Coupling, InitialState, Scenario, Source};
 use crate::sim::{NoSink, Stepper};
-use anyhow::{anyhow, bail, Context};
+use anyhow::{anyhow, bail};
 
 /// The blade under test and how the wheel and the walls are modelled.
 #[derive(Debug, Clone, Copy)]
@@ -38,8 +38,7 @@ impl Torque {
 pub fn static_torque(gpu: &Gpu, blade: Blade, overrides: &Overrides) -> anyhow::Result<Torque> {
     let scenario = resting_water(blade, overrides)?;
     let l0 = blade.spacing;
-    let mut initial = InitialState::build(&scenario);
-    initial.wheel.as_mut().context("no wheel")?.coupling = blade.coupling;
+    let initial = InitialState::build(&scenario);
     let fluid: Vec<usize> = (0..initial.position.len())
         .filter(|&i| initial.kind[i] == Kind::Fluid)
         .collect();
@@ -81,12 +80,17 @@ fn resting_water(blade: Blade, overrides: &Overrides) -> anyhow::Result<Scenario
         Boundary::Fields => "fields",
         Boundary::Particles => "particles",
     };
+    let coupling = match blade.coupling {
+        Coupling::Impulse => "impulse",
+        Coupling::ImpulsePressure => "impulse+pressure",
+    };
     let text = format!(
         "[particles]\nspacing = {l0}\n[tank]\nsize = [{width}, 0.2, {depth}]\n\
          boundary = \"{boundary}\"\n\
          [[water]]\nmin = [0.0, {}, 0.0]\nmax = [{width}, {}, {depth}]\n\
          [wheel]\nshape = \"cross\"\nblades = 1\ncentre = [{}, {centre_y}, {}]\n\
          radius = {}\nblade_width = {}\nblade_thickness = {}\nfixed = true\n\
+         coupling = \"{coupling}\"\n\
          [time]\nframe_interval = 0.02\n",
         centre_y + 1.5 * l0,
         centre_y + 1.5 * l0 + 0.05,
