@@ -120,6 +120,13 @@ const WALL_BIT: u32 = 0x80000000u;
 // A list holds at most LISTED_MOST neighbours (generated; src/sim/sizes.rs says why); a longer
 // count means it overflowed, and the pass reading it searches the grid instead.
 
+// The last slot of a list, past LISTED_MOST: the sink for neighbours past a full list while
+// step 5 searches, then, with `wall_weight = "floor"`, a fluid particle's vertical support
+// s_i (as f32 bits) for step 6 (`vertical_support` in pressure.wgsl).
+fn support_slot(i: u32) -> u32 {
+    return list_slot(i, LISTED_MOST + 1u);
+}
+
 // Number density weight: eq. 3 (re/r + r/re - 2) when true, re/r - 1 otherwise.
 override SMOOTH_WEIGHT: bool = true;
 // The walls are the seed's wall particles when true, fields of position otherwise.
@@ -373,13 +380,6 @@ fn is_wall_site(c: vec3<f32>) -> bool {
     let within = all(c >= vec3<f32>(-l)) && c.x < n.x + l && c.y < n.y && c.z < n.z + l;
     let inside = all(c >= vec3<f32>(0.0)) && c.x < n.x && c.z < n.z;
     return within && !inside;
-}
-
-// Where moving particle j's vertical support lies in the scratch buffer's tail
-// (wall_support.wgsl): after the positions and velocities, and after the velocity gradients
-// when there are any (buffers.rs).
-fn support_at(j: u32, after_gradients: bool) -> u32 {
-    return select(2u, 5u, after_gradients) * scene.dynamic_count + j;
 }
 
 // The inverse of a 3x3 matrix (its determinant nonzero).

@@ -8,7 +8,8 @@
 // for step 6 (`neighbours`: a count, then the indices; walls flagged by WALL_BIT). After
 // the search, under the pressure coupling, it adds itself to the list of each wheel
 // particle within that radius (counted in `near_fluid`, listed in the wheel particle's
-// slots of `neighbours`), so that the wheel's pressure need not search.
+// slots of `neighbours`), so that the wheel's pressure need not search. With FLOOR_WEIGHT
+// it then gathers its vertical support over its list (`vertical_support`).
 // A thread sums for two particles, neighbours in the cells' order whose searches share most
 // of their candidates, and loads each candidate once for both (docs/PERFORMANCE.md, "Stop
 // 35": lavapipe loads lane by lane, so the loads were most of the pass).
@@ -24,6 +25,9 @@
 // The wheel's own number density is summed only when its pressure comes from it (the
 // seed's impulse coupling); the pressure coupling extrapolates it from the water listed here.
 override WHEEL_DENSITY: bool = true;
+// `physics.wall_weight = "floor"` (walls that are fields): each fluid particle's vertical
+// support s_i for step 6, in its list's last slot (`support_slot`).
+override FLOOR_WEIGHT: bool = false;
 
 // Fluid particle i is within re_gradient of wheel particle j: i joins j's list, which lies
 // in j's own slots of `neighbours` (a wheel particle lists none of its own here), after the
@@ -108,7 +112,7 @@ fn add_moving(s: ptr<function, Summed>, q: vec4<f32>) -> bool {
 // The candidates first + k for each bit k of `near` but the particle itself, in order, into
 // a fluid particle's list: a store per neighbour, not per candidate (lavapipe stores lane by
 // lane; docs/PERFORMANCE.md, "Stop 36"). Past LISTED_MOST they go to the last slot, which
-// is never read.
+// no pass reads as a neighbour (`support_slot`).
 fn list_near(s: ptr<function, Summed>, first: u32, near: u32) {
     var left = marks_of_others(select(0u, near, (*s).fluid), (*s).i, first);
     while left != 0u {
@@ -156,7 +160,54 @@ fn either_cells(a: vec2<i32>, b: vec2<i32>) -> vec2<i32> {
     return vec2<i32>(min(a.x, b.x), max(a.y, b.y));
 }
 
-// The sums done: the list's count, the walls' field, n and eq. 8.
+// With FLOOR_WEIGHT: how much of fluid particle i's vertical neighbourhood its moving
+// neighbours hold. Near a side wall the wall's sites fill the rest, but there they carry no
+// weight (walls/field.rs), so step 6 counts the fluid pairs' vertical terms for the whole:
+// s_i = (m_w + m_f) / m_f, with m_f = sum_j (g^ . x)^2 w / r^2 over the moving j within
+// re_gradient and m_w (`side_moment`) the side walls' share of the same sum (m_f at least a
+// quarter of the two; s_i = 1 away from the side walls). Step 6 uses P_i s_i + P_j s_j,
+// equal and opposite on i and j. The neighbours are i's list (the grid when it overflowed).
+fn vertical_support(i: u32, at: vec3<f32>, listed: u32, side_moment: f32) -> f32 {
+    if side_moment <= 0.0 {
+        return 1.0;
+    }
+    let own = moving_vertical_moment(i, at, listed);
+    let whole = side_moment + own;
+    return whole / max(own, 0.25 * whole);
+}
+
+fn vertical_moment(p: vec3<f32>, j: u32) -> f32 {
+    let x = position[j].xyz - p;
+    let r2 = dot(x, x);
+    if r2 >= scene.re_gradient * scene.re_gradient || r2 <= 0.0 {
+        return 0.0;
+    }
+    let up = dot(x, normalize(scene.gravity));
+    return up * up * gradient_weight(sqrt(r2)) / r2;
+}
+
+fn moving_vertical_moment(i: u32, p: vec3<f32>, listed: u32) -> f32 {
+    var moment = 0.0;
+    if listed <= LISTED_MOST {
+        for (var k = 1u; k <= listed; k++) {
+            moment += vertical_moment(p, neighbours[list_slot(i, k)]);
+        }
+        return moment;
+    }
+    let box = search_box(p, scene.re_gradient);
+    for (var z = box.lo.z; z <= box.hi.z; z++) {
+        for (var y = box.lo.y; y <= box.hi.y; y++) {
+            let moving = row_span(box, y, z, 0u);
+            for (var j = moving.x; j < moving.y; j++) {
+                moment += vertical_moment(p, j);
+            }
+        }
+    }
+    return moment;
+}
+
+// The sums done: the list's count, the walls' field, n and eq. 8, and with FLOOR_WEIGHT
+// the vertical support.
 fn finish(s: Summed) {
     if !s.sums {
         return;
@@ -170,7 +221,13 @@ fn finish(s: Summed) {
     }
     var n = s.n;
     if !WALL_PARTICLES {
-        n = density_with_walls(n, wall_sums(s.at, false).density);
+        let supported = FLOOR_WEIGHT && s.fluid;
+        let walls = wall_sums(s.at, supported);
+        n = density_with_walls(n, walls.density);
+        if supported {
+            let support = vertical_support(s.i, s.at, s.listed, walls.side_moment);
+            neighbours[support_slot(s.i)] = bitcast<u32>(support);
+        }
     }
     number_density[s.i] = n;
     velocity[s.i].w = pressure_of(n);

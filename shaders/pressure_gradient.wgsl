@@ -19,8 +19,8 @@
 // only the floor's sites carry weight, and the fluid pairs' vertical terms make up for the
 // side walls' (`add_support`), as does the walls' answer to the pairs' P_i. Written into
 // the scratch buffer, since neighbours still read the old positions; its tail holds the
-// velocity gradients with RECONSTRUCTED (`velocity_gradient_at`) and the vertical supports
-// with FLOOR_WEIGHT (`support_at`).
+// velocity gradients with RECONSTRUCTED (`velocity_gradient_at`). The vertical supports
+// with FLOOR_WEIGHT lie in the lists' last slots (`support_slot`).
 
 @group(1) @binding(0) var<storage, read> position: array<vec4<f32>>;
 @group(1) @binding(1) var<storage, read> velocity: array<vec4<f32>>;
@@ -57,7 +57,8 @@ override ARTIFICIAL_VISCOSITY: f32 = 0.0;
 override RECONSTRUCTED: bool = false;
 // `physics.wall_weight = "floor"` (walls that are fields, the symmetric form): the field's
 // H holds the floor's sites alone, and the fluid pairs' vertical terms take the particles'
-// vertical supports s (wall_support.wgsl): P_i s_i + P_j s_j in place of P_i + P_j.
+// vertical supports s (`vertical_support` in pressure.wgsl): P_i s_i + P_j s_j in place of
+// P_i + P_j.
 override FLOOR_WEIGHT: bool = false;
 
 // closing: the artificial viscosity's closing speed of the pair (`closing_speed`), zero
@@ -111,7 +112,7 @@ fn add_support(sums: ptr<function, GradientSums>, x: vec3<f32>, pressure: f32, j
     let r2 = dot(x, x);
     if r2 < scene.re_gradient * scene.re_gradient && r2 > 0.0 {
         let vertical = dot(x, normalize(scene.gravity)) * gradient_weight(sqrt(r2)) / r2;
-        let support = scratch[support_at(j, RECONSTRUCTED)].x;
+        let support = bitcast<f32>(neighbours[support_slot(j)]);
         (*sums).supported_pressure += pair_pressure(pressure) * (support - 1.0) * vertical;
         (*sums).fluid_vertical += vertical;
     }
@@ -213,7 +214,7 @@ fn correct(@builtin(global_invocation_id) gid: vec3<u32>) {
         if FLOOR_WEIGHT {
             // The walls answer the fluid pairs' P_i (background) term through P_i V; as those
             // pairs bring P_i s_i along g, so does V's vertical part.
-            let support = scratch[support_at(i, RECONSTRUCTED)].x;
+            let support = bitcast<f32>(neighbours[support_slot(i)]);
             let down = normalize(scene.gravity);
             let background = sums.fluid_vertical + dot(walls.gradient, down);
             let vertical = sums.supported_pressure + pair_pressure(u.w) * (support - 1.0) * background;

@@ -333,10 +333,8 @@ fn assert_gradient_pass_matches(
 ) {
     let gpu = gpu();
     let mut sim = Simulation::new(&gpu, initial, physics).unwrap();
-    for pass in [Pass::VelocityGradient, Pass::WallSupport] {
-        if sim.has(pass) {
-            run_pass(&mut sim, &gpu, pass);
-        }
+    if sim.has(Pass::VelocityGradient) {
+        run_pass(&mut sim, &gpu, Pass::VelocityGradient);
     }
     run_pass(&mut sim, &gpu, Pass::PressureGradient);
     let (dr, du) = differences(&sim.snapshot(&gpu), reference);

@@ -1,5 +1,6 @@
-//! Between steps 5 and 6, with `physics.wall_weight = "floor"`: each fluid particle's
-//! vertical support near the side walls, for the fluid pairs' terms of step 6.
+//! With `physics.wall_weight = "floor"`: each fluid particle's vertical support near the
+//! side walls, for the fluid pairs' terms of step 6 (on the GPU step 5 gathers it over the
+//! list it has just made, `vertical_support` in shaders/pressure.wgsl).
 
 use super::neighbours::Grid;
 use super::Reference;

@@ -134,10 +134,8 @@ pub struct Buffers {
     pub number_density: wgpu::Buffer,
     /// Two arrays of `dynamic_count` vec4: positions then velocities written by a pass;
     /// with `physics.viscosity_reconstruction`, then each moving particle's velocity
-    /// gradient, three vec4 (its columns), and with `physics.wall_weight = "floor"` its
-    /// vertical support, a vec4, from between steps 5 and 6 for step 6 (which writes the
-    /// first two arrays: a buffer of its own would pass the default limit of 8 storage
-    /// buffers per shader).
+    /// gradient, three vec4 (its columns), for step 6 (which writes the first two arrays: a
+    /// buffer of its own would pass the default limit of 8 storage buffers per shader).
     pub scratch: wgpu::Buffer,
     pub wall_position: wgpu::Buffer,
     /// Zero, for drawing walls with the same vertex layout as moving particles.
@@ -193,16 +191,14 @@ fn zeroed(device: &wgpu::Device, label: &str, bytes: u64, extra: U) -> wgpu::Buf
 }
 
 /// The scratch buffer: positions and velocities, with the viscosity's reconstruction the
-/// velocity gradients (three vec4 each), and with `wall_weight = "floor"` the vertical
-/// supports (one vec4 each; `Buffers::scratch`, `support_at` in common.wgsl).
+/// velocity gradients (three vec4 each; `Buffers::scratch`).
 fn scratch_bytes(moving: u64, constants: &Constants) -> u64 {
     let gradients = if constants.viscosity_reconstruction {
         3
     } else {
         0
     };
-    let supports = u64::from(constants.floor_holds_weight());
-    16 * (2 + gradients + supports) * moving
+    16 * (2 + gradients) * moving
 }
 
 /// Bytes per moving particle in the largest buffer (the neighbour list of steps 5-6), which

@@ -17,7 +17,6 @@ mod sizes;
 mod stepper;
 mod velocity_gradient;
 mod viscosity;
-mod wall_support;
 mod wheel;
 mod wheel_pressure;
 
@@ -44,7 +43,6 @@ use pressure::Pressure;
 use pressure_gradient::PressureGradient;
 use velocity_gradient::VelocityGradient;
 use viscosity::Viscosity;
-use wall_support::WallSupport;
 use wheel::Wheel;
 use wheel_pressure::WheelPressure;
 
@@ -109,13 +107,12 @@ pub enum Pass {
     Pressure,
     WheelPressure,
     VelocityGradient,
-    WallSupport,
     PressureGradient,
 }
 
 impl Pass {
     /// The passes of one step, in order (`encode_step` records the same).
-    pub const STEP: [Pass; 10] = [
+    pub const STEP: [Pass; 9] = [
         Pass::Viscosity,
         Pass::Predict,
         Pass::Grid,
@@ -124,7 +121,6 @@ impl Pass {
         Pass::Pressure,
         Pass::WheelPressure,
         Pass::VelocityGradient,
-        Pass::WallSupport,
         Pass::PressureGradient,
     ];
 
@@ -164,7 +160,6 @@ pub struct Simulation {
     inflow: Option<Inflow>,
     pressure: Pressure,
     velocity_gradient: Option<VelocityGradient>,
-    wall_support: Option<WallSupport>,
     pressure_gradient: PressureGradient,
     frame_stats: FrameStatsPass,
     /// Simulated time and steps so far.
@@ -227,13 +222,10 @@ impl Simulation {
             wheel: wheel.map(|_| Wheel::new(&context)),
             wheel_pressure: coupled.then(|| WheelPressure::new(&context)),
             inflow: initial.inflow.map(|body| Inflow::new(&context, body)),
-            pressure: Pressure::new(&context, !coupled),
+            pressure: Pressure::new(&context, !coupled, constants.floor_holds_weight()),
             velocity_gradient: constants
                 .viscosity_reconstruction
                 .then(|| VelocityGradient::new(&context)),
-            wall_support: constants
-                .floor_holds_weight()
-                .then(|| WallSupport::new(&context, &constants)),
             pressure_gradient: PressureGradient::new(&context, &constants),
             frame_stats: FrameStatsPass::new(&context),
             buffers,
@@ -380,11 +372,6 @@ impl Simulation {
                     v.record(pass, active)
                 }
             }
-            Pass::WallSupport => {
-                if let Some(w) = &self.wall_support {
-                    w.record(pass, active)
-                }
-            }
             Pass::PressureGradient => self.pressure_gradient.record(pass, active),
         }
     }
@@ -406,15 +393,13 @@ impl Simulation {
     }
 
     /// Whether the scene has this pass (viscosity only when nu > 0, the wheel's with a wheel,
-    /// the velocity gradient with the viscosity's reconstruction, the walls' support with
-    /// `wall_weight = "floor"`).
+    /// the velocity gradient with the viscosity's reconstruction).
     pub fn has(&self, pass: Pass) -> bool {
         match pass {
             Pass::Viscosity => self.viscosity.is_some(),
             Pass::Wheel => self.wheel.is_some(),
             Pass::WheelPressure => self.wheel_pressure.is_some(),
             Pass::VelocityGradient => self.velocity_gradient.is_some(),
-            Pass::WallSupport => self.wall_support.is_some(),
             _ => true,
         }
     }

@@ -1,5 +1,5 @@
-//! Step 5: number density and explicit pressure (eqs. 4, 8) of the moving particles
-//! (`shaders/pressure.wgsl`), and of the wall particles near fluid where the walls are
+//! Step 5: number density and explicit pressure (eqs. 4, 8) of the moving particles, and
+//! with `wall_weight = "floor"` the fluid's vertical supports (`shaders/pressure.wgsl`), and of the wall particles near fluid where the walls are
 //! particles (`shaders/wall_pressure.wgsl`).
 
 use super::kernel::{Context, Kernel, Shader};
@@ -13,14 +13,18 @@ pub struct Pressure {
 
 impl Pressure {
     /// `wheel_density`: the wheel's pressure comes from its own number density (the seed's
-    /// impulse coupling), so it is summed.
-    pub fn new(context: &Context, wheel_density: bool) -> Pressure {
+    /// impulse coupling), so it is summed; `floor_weight`: each fluid particle's vertical
+    /// support is gathered too (`physics.wall_weight = "floor"`).
+    pub fn new(context: &Context, wheel_density: bool, floor_weight: bool) -> Pressure {
         let shader = Shader::new(
             context,
             "pressure",
             include_str!("../../shaders/pressure.wgsl"),
         );
-        let wheel = [("WHEEL_DENSITY", wheel_density as u8 as f64)];
+        let options = [
+            ("WHEEL_DENSITY", wheel_density as u8 as f64),
+            ("FLOOR_WEIGHT", floor_weight as u8 as f64),
+        ];
         let wall_count = context.buffers.wall_count;
         let walls = (wall_count > 0).then(|| {
             let wgsl = include_str!("../../shaders/wall_pressure.wgsl");
@@ -31,7 +35,7 @@ impl Pressure {
             )
         });
         Pressure {
-            moving: shader.kernel(context, "moving_pressure", &wheel),
+            moving: shader.kernel(context, "moving_pressure", &options),
             walls,
             wall_count,
         }
