@@ -15,7 +15,7 @@ use mps_wheel::studies::bench::scaling::{scaling, to_markdown as scaling_markdow
 use mps_wheel::studies::bench::speed::{default_cases, speed, to_markdown, SpeedOptions};
 use mps_wheel::studies::bench::{accuracy, AccuracyOptions};
 use mps_wheel::studies::stability::limits::{find_limit, Bisection, Courant, LimitCase, RunCache};
-use mps_wheel::studies::stability::long_run::{from_output, long_run};
+use mps_wheel::studies::stability::long_run::{from_output, from_record, long_run};
 use mps_wheel::studies::stability::{stability, StabilityOptions};
 use mps_wheel::sweep::{merge, parse_shard, parse_vary, sweep, Grid, Shard, SweepOptions, Vary};
 use std::path::{Path, PathBuf};
@@ -245,8 +245,9 @@ enum Bench {
         #[arg(long, default_value_t = 2000, value_parser = clap::value_parser!(u32).range(1..))]
         frames: u32,
         /// Make the record from this render output folder instead of running (its
-        /// scenario.toml, stats.csv and wheel.csv).
-        #[arg(long, value_name = "DIR")]
+        /// scenario.toml, stats.csv and wheel.csv), or, given an earlier record
+        /// (long-run-NAME.csv), draw its chart again.
+        #[arg(long, value_name = "DIR|CSV")]
         from: Option<PathBuf>,
         #[arg(long, default_value = "out/stability")]
         out: PathBuf,
@@ -317,7 +318,11 @@ fn long_run_command(
     std::fs::create_dir_all(out)
         .with_context(|| format!("cannot create the output folder {}", out.display()))?;
     if let Some(folder) = from {
-        let (samples, record) = from_output(folder, scenario, out)?;
+        let (samples, record) = if folder.is_file() {
+            from_record(folder, scenario, out)?
+        } else {
+            from_output(folder, scenario, out)?
+        };
         return Ok(format!(
             "{scenario}: {} frames from {}; {} and {}",
             samples.len(),

@@ -11,7 +11,7 @@ use mps_wheel::studies::stability::detection::{
 };
 use mps_wheel::studies::stability::hard_cases::{run_case, HardCase, HardResult};
 use mps_wheel::studies::stability::limits::{find_limit, Bisection, Courant, LimitCase, RunCache};
-use mps_wheel::studies::stability::long_run::{from_output, long_run};
+use mps_wheel::studies::stability::long_run::{from_output, from_record, long_run};
 
 const G: f64 = 9.8;
 
@@ -231,5 +231,15 @@ fn a_render_output_makes_the_same_record_as_its_logs() {
         assert!(s.substeps > 0 && s.max_speed > 0.0);
     }
     assert!(record.chart.is_file() && record.csv.is_file());
+    // The record alone draws the same chart again: its numbers read back exactly.
+    let again = out.join("again");
+    std::fs::create_dir_all(&again).unwrap();
+    let (read, redrawn) = from_record(&record.csv, "tiny", &again).unwrap();
+    assert_eq!(read, samples);
+    assert_eq!(redrawn.csv, record.csv);
+    assert_eq!(
+        std::fs::read(&redrawn.chart).unwrap(),
+        std::fs::read(&record.chart).unwrap()
+    );
     std::fs::remove_dir_all(&out).unwrap();
 }

@@ -151,7 +151,17 @@ fn write_record(
 ) -> anyhow::Result<Record> {
     let csv = out.join(format!("long-run-{name}.csv"));
     write_table(&csv, HEADER, samples.iter().map(Sample::fields))?;
+    draw_record(name, samples, duration, csv, out)
+}
 
+/// Draw `long-run-NAME.png` under `out` for the record `csv` holds.
+fn draw_record(
+    name: &str,
+    samples: &[Sample],
+    duration: f64,
+    csv: PathBuf,
+    out: &Path,
+) -> anyhow::Result<Record> {
     let series = |value: fn(&Sample) -> f64| -> Vec<(f64, f64)> {
         samples.iter().map(|s| (s.time, value(s))).collect()
     };
@@ -188,6 +198,37 @@ fn write_record(
         time_scale,
         scales,
     })
+}
+
+/// The chart again from an earlier record, `long-run-NAME.csv` (its columns by name), drawn
+/// under `out`; the record itself is left as it is.
+pub fn from_record(csv: &Path, name: &str, out: &Path) -> anyhow::Result<(Vec<Sample>, Record)> {
+    let table = CsvTable::read(csv)?;
+    let column = |name: &str| table.numbers(name);
+    let columns = HEADER
+        .split(',')
+        .map(column)
+        .collect::<Result<Vec<_>, _>>()?;
+    let samples: Vec<Sample> = (0..table.rows.len())
+        .map(|k| {
+            let value = |c: usize| columns[c][k];
+            Sample {
+                frame: value(0) as u32,
+                time: value(1),
+                substeps: value(2) as u32,
+                dt: value(3),
+                max_speed: value(4),
+                mean_density_ratio: value(5),
+                max_density_ratio: value(6),
+                escaped: value(7) as u32,
+                wheel_omega: value(8),
+                wheel_energy: value(9),
+            }
+        })
+        .collect();
+    let duration = samples.last().map_or(0.0, |s| s.time);
+    let record = draw_record(name, &samples, duration, csv.to_path_buf(), out)?;
+    Ok((samples, record))
 }
 
 /// The same record from a render's output folder (`scenario.toml`, `stats.csv`,
