@@ -90,8 +90,8 @@ pub const STABILIZED: Variant = Variant {
 /// and that on the fcc lattice (with the walls as particles, as stop 22 measured it, there
 /// also with the artificial viscosity reconstructed; and since stop 33 with the walls as
 /// fields), the compressible gradient on either lattice (stop 34), and with the floor
-/// holding the water's weight (the default only where a wheel feels the pressure, since
-/// stop 40: there, as in the wheel's case, this variant is the default's twin).
+/// holding the water's weight (since stop 40 the default only where a wheel feels the
+/// pressure, as in the wheel's case, where this variant is the twin of `stabilized`).
 pub const VARIANTS: [Variant; 19] = [
     SEED,
     Variant {
