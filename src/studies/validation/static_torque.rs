@@ -76,21 +76,16 @@ fn resting_water(blade: Blade, overrides: &Overrides) -> anyhow::Result<Scenario
     let l0 = blade.spacing;
     let (width, depth) = (0.16, 0.04);
     let centre_y = ((0.08 / l0).round() + 0.5) * l0;
-    let boundary = match blade.boundary {
-        Boundary::Fields => "fields",
-        Boundary::Particles => "particles",
-    };
-    let coupling = match blade.coupling {
-        Coupling::Impulse => "impulse",
-        Coupling::ImpulsePressure => "impulse+pressure",
-    };
+    // TOML strings, as the scenario format spells them.
+    let boundary = toml::Value::try_from(blade.boundary)?;
+    let coupling = toml::Value::try_from(blade.coupling)?;
     let text = format!(
         "[particles]\nspacing = {l0}\n[tank]\nsize = [{width}, 0.2, {depth}]\n\
-         boundary = \"{boundary}\"\n\
+         boundary = {boundary}\n\
          [[water]]\nmin = [0.0, {}, 0.0]\nmax = [{width}, {}, {depth}]\n\
          [wheel]\nshape = \"cross\"\nblades = 1\ncentre = [{}, {centre_y}, {}]\n\
          radius = {}\nblade_width = {}\nblade_thickness = {}\nfixed = true\n\
-         coupling = \"{coupling}\"\n\
+         coupling = {coupling}\n\
          [time]\nframe_interval = 0.02\n",
         centre_y + 1.5 * l0,
         centre_y + 1.5 * l0 + 0.05,
